@@ -1,0 +1,37 @@
+// The reference's gap-seeking "best evade" direction (alphabet-soup reference, section 8).
+#pragma once
+
+#include "geometry.hpp"
+
+#include <vector>
+
+namespace ei {
+
+/// One obstacle as gap seeking sees it.
+struct GapObstacle {
+  double size;      ///< Angular-weight numerator: a disc's diameter, or a wall's chord.
+  double distance;  ///< Centre distance (disc) or perpendicular distance (wall).
+  double bearing;   ///< Absolute bearing from the robot, radians.
+};
+
+struct BestEvadeOptions {
+  /// Neighbours whose discs intersect a circle of this radius are considered (reference: 3 robot radii = 12).
+  double radius = 12.0;
+  /// Reproduce the reference quirk: the y = 0 wall sits at bearing 3*pi/2 instead of -pi/2, which can yield a
+  /// negative gap that then wins. False gives the clean behaviour (bearings all in (-pi, pi]).
+  bool south_wall_quirk = true;
+};
+
+/// Wall pseudo-obstacles for a robot at `p`: every wall closer than options.radius becomes one.
+std::vector<GapObstacle> wall_pseudo_obstacles(const Vec2& p, const MapRect& map, const BestEvadeOptions& options);
+
+/// Bisector of the lowest-cost angular gap between obstacles; `current_heading` if there are none.
+/// Cost of a gap = mean(size) / (mean(distance) * angular width). Obstacles need not be sorted.
+double lowest_cost_gap_bisector(std::vector<GapObstacle> obstacles, double current_heading);
+
+/// Best-evade heading for a robot at `p` given the neighbour discs (centres, radii) already selected by the
+/// caller (those intersecting the radius-12 circle); walls are added here.
+double best_evade_heading(const Vec2& p, double current_heading, const CentresRef& neighbour_centres,
+                          const RadiiRef& neighbour_radii, const MapRect& map, const BestEvadeOptions& options);
+
+}  // namespace ei

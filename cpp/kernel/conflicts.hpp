@@ -1,0 +1,75 @@
+// Conflict detection: the reference's forward-cone rule and a predictive time-to-collision variant.
+#pragma once
+
+#include "geometry.hpp"
+#include "neighbour_grid.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace ei {
+
+/// The reference's forward-cone conflict rule (alphabet-soup reference, section 7 step 3).
+struct ConeRule {
+  /// Half-angle of the forward cone around the heading, radians (reference: pi/4 + 0.5).
+  double half_angle = M_PI / 4.0 + 0.5;
+  /// An object whose centre is closer than this is a conflict (reference: 3 robot radii = 12 map units).
+  double lookahead = 12.0;
+  /// Count walls as obstacles (distance = perpendicular distance of the centre to the wall). Off in the
+  /// reference: a station 5 units from the east wall would otherwise be in permanent conflict.
+  bool walls = false;
+};
+
+/// The obstacle a test found: kind kNone means none.
+struct Obstacle {
+  ObjectKind kind = ObjectKind::kNone;
+  std::int32_t index = -1;
+  double distance = std::numeric_limits<double>::infinity();
+};
+
+/// Which objects a robot interacts with; mirrors reference section 4 (buckets only while carrying).
+struct InteractionMask {
+  bool robots = true;
+  bool buckets = true;  ///< Still only for a carrying robot.
+};
+
+/// A scene of robots and buckets as seen by conflict detection. Views, not owners.
+struct Scene {
+  CentresRef robot_centres;
+  RadiiRef robot_radii;
+  CentresRef bucket_centres;
+  RadiiRef bucket_radii;
+  MapRect map;
+};
+
+/// Bearing of `to - from` measured against `heading`, wrapped to (-pi, pi].
+double relative_bearing(const Vec2& from, double heading, const Vec2& to);
+
+/// Nearest object inside robot `robot`'s forward cone whose centre is closer than rule.lookahead.
+/// `carried_bucket` is the robot's own bucket (skipped), or -1 when it carries none (then buckets are ignored).
+Obstacle nearest_in_cone(const Scene& scene, std::int32_t robot, double heading, std::int32_t carried_bucket,
+                         const ConeRule& rule, const InteractionMask& mask);
+
+/// Same test accelerated by grids built over the scene's robots and buckets (either may be null when
+/// the corresponding interaction is off). `pad` widens the search to allow for motion since the build.
+Obstacle nearest_in_cone(const Scene& scene, const NeighbourGrid* robot_grid, const NeighbourGrid* bucket_grid,
+                         double pad, std::int32_t robot, double heading, std::int32_t carried_bucket,
+                         const ConeRule& rule, const InteractionMask& mask);
+
+/// Earliest t in [0, horizon] at which two discs moving at constant velocity touch; 0 if they already
+/// touch or overlap; +infinity if they do not touch within the horizon.
+double time_to_collision(const Vec2& p1, const Vec2& v1, double r1, const Vec2& p2, const Vec2& v2, double r2,
+                         double horizon);
+
+/// Earliest t in [0, horizon] at which a disc moving at constant velocity touches a wall; +inf otherwise.
+double time_to_wall(const Vec2& p, const Vec2& v, double r, const MapRect& map, double horizon, Wall* which = nullptr);
+
+/// Predictive conflict: the object a robot would touch first, moving at constant velocity within the horizon.
+/// `distance` of the result holds the time to collision (seconds).
+Obstacle first_predicted_collision(const Scene& scene, const Eigen::Ref<const Centres>& robot_velocities,
+                                   std::int32_t robot, std::int32_t carried_bucket, double horizon, bool walls,
+                                   const InteractionMask& mask);
+
+}  // namespace ei

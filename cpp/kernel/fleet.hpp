@@ -1,0 +1,216 @@
+// The fleet stepper: advances every robot with the reference's kinematics and runs the per-robot
+// controllers (move, drive, hold, evade) held in the kernel, so Python is called per event only.
+//
+// One step of length dt, read top to bottom (alphabet-soup reference, sections 3, 4, 7, 9):
+//   1. file robots and buckets in neighbour grids (positions at the start of the step);
+//   2. for each robot in index order (Gauss-Seidel: it sees the moves of robots before it):
+//        a. skip it while it is frozen by a collision penalty;
+//        b. run its controller: the active manoeuvre if any, else its task command; a controller may
+//           raise an event (arrived, command done, conflict, blocked);
+//        c. a stopping event suspends the step right here and returns it to the caller, who may install
+//           new commands; the next call resumes with this robot;
+//        d. move it: velocity follows the target velocity within max speed and max accel * dt, the
+//           Euler-integrated move is validated against walls, robots and (when carrying) buckets, and a
+//           rejected move freezes the robot for the collision penalty and counts the collision by cause;
+//   3. advance the clock by dt.
+#pragma once
+
+#include "best_evade.hpp"
+#include "conflicts.hpp"
+#include "geometry.hpp"
+#include "neighbour_grid.hpp"
+#include "random.hpp"
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <vector>
+
+namespace ei {
+
+/// Event kinds; the numeric values are part of the Python API.
+enum class EventKind : std::int8_t {
+  kArrived = 0,        ///< a move_to command reached its goal at rest (the task command is now idle)
+  kCommandDone = 1,    ///< a drive or hold task command ran its duration out (the task command is now idle)
+  kConflict = 2,       ///< a move_to's forward-cone test found an obstacle closer than the look-ahead
+  kBlocked = 3,        ///< a move_to stood still for longer than the stuck time (reference section 7 step 4)
+  kManoeuvreDone = 4,  ///< a manoeuvre ended and the task command resumed (end of an active interval)
+  kCollided = 5,       ///< a move was rejected; other_kind says by what
+};
+constexpr int kEventKinds = 6;
+
+struct Event {
+  double time;           ///< seconds; the start time of the step in which it happened
+  std::int32_t robot;
+  EventKind kind;
+  ObjectKind other_kind;  ///< for conflicts and collisions: what the robot met
+  std::int32_t other;     ///< its index (robot, bucket or Wall value), or -1
+};
+
+/// Task commands: what a robot is doing for the warehouse.
+enum class TaskKind : std::int8_t { kIdle = 0, kMoveTo = 1, kDrive = 2, kHold = 3 };
+/// Manoeuvres: temporary overrides of the task command for coordination; when one ends the task resumes.
+enum class ManoeuvreKind : std::int8_t { kNone = 0, kEvade = 1, kDrive = 2, kHold = 3, kProceed = 4 };
+
+/// A manoeuvre the kernel installs by itself when a conflict or blocked event happens, without asking Python.
+/// Fixed coordination methods use reflexes so that a run without learning never leaves the kernel on conflicts.
+enum class ReflexKind : std::int8_t {
+  kAsk = 0,           ///< no reflex: the event stops the stepper and the caller decides
+  kEvade = 1,         ///< reference evade with commitment `duration`
+  kDriveRelative = 2, ///< drive at `speed` along heading + `angle` (+ uniform noise in +-`spread`) for `duration`
+  kDriveAbsolute = 3, ///< drive at `speed` along absolute heading `angle` for `duration`
+  kDriveBestEvade = 4,///< drive at `speed` along the best-evade heading for `duration`
+  kHold = 5,          ///< stand still for `duration`
+  kProceed = 6,       ///< keep doing the task, conflict test suppressed, for `duration`
+};
+struct Reflex {
+  ReflexKind kind = ReflexKind::kAsk;
+  double duration = 0.0;  ///< seconds
+  double speed = 0.0;     ///< map units per second
+  double angle = 0.0;     ///< radians
+  double spread = 0.0;    ///< radians
+};
+
+struct FleetParams {
+  MapRect map;
+  double dt = 1.0 / 60.0;               ///< seconds per step
+  double max_speed = 50.0;              ///< map units per second
+  double max_accel = 100.0;             ///< map units per second squared
+  double collision_penalty = 0.5;       ///< seconds frozen after a rejected move
+  double arrival_tolerance = 2.5 / 3.0; ///< map units (reference: tolerance / 3)
+  ConeRule cone;                        ///< conflict test of move_to
+  BestEvadeOptions best_evade;          ///< gap seeking used by evade
+  double evade_commit = 0.25;           ///< seconds an evade drives blindly after a conflict
+  /// Per-step probabilities of the reference, defined at reference_dt; converted to rates so that halving dt
+  /// leaves the per-second behaviour unchanged: p(dt) = 1 - (1 - p_ref)^(dt / reference_dt).
+  double evade_wait_probability = 0.7;
+  double evade_exit_probability = 0.5;
+  double reference_dt = 1.0 / 60.0;
+  /// A move_to whose speed has been exactly 0 for longer than this raises kBlocked (reference: 3 evaluations
+  /// of 1/60 s).
+  double stuck_time = 3.0 / 60.0;
+  /// Reproduce the reference's cruise-commitment estimate, which uses the acceleration time where the
+  /// deceleration time belongs (reference section 7 step 8).
+  bool cruise_estimate_quirk = true;
+  bool robot_interaction = true;   ///< false = GoThru: robots neither block nor perceive each other
+  bool bucket_interaction = true;  ///< false (with robot_interaction false) = nothing interacts but walls
+  std::uint64_t seed = 0;
+  /// Which event kinds suspend the stepper; the others are only logged. Bit k is EventKind k.
+  std::uint32_t stop_mask = (1u << 0) | (1u << 1) | (1u << 2) | (1u << 3);
+};
+
+class Fleet {
+ public:
+  /// robot_centres: N x 2, robot_radii: N; bucket_centres: M x 2, bucket_radii: M. Headings start at 0.
+  /// Throws std::invalid_argument on bad parameters or discs outside the map.
+  Fleet(const FleetParams& params, const CentresRef& robot_centres, const RadiiRef& robot_radii,
+        const CentresRef& bucket_centres, const RadiiRef& bucket_radii);
+
+  // ---- commands (Python calls these per event) ----
+  void move_to(int robot, const Vec2& goal, bool detect_conflicts = true);
+  void drive(int robot, double heading, double speed, double duration);
+  void hold(int robot, double duration);  ///< duration may be +infinity
+  void idle(int robot);                   ///< clears the task command (robot brakes and stands)
+
+  void begin_evade(int robot, double commit);
+  void begin_drive(int robot, double heading, double speed, double duration);
+  void begin_hold(int robot, double duration);
+  void begin_proceed(int robot, double duration);
+  void end_manoeuvre(int robot);  ///< logs kManoeuvreDone if one was active
+
+  void set_reflex(int robot, EventKind trigger, const Reflex& reflex);  ///< trigger: kConflict or kBlocked
+  void set_heading(int robot, double heading);
+
+  /// Reference pickup: no bucket, speed exactly 0, centre within `reach` of the bucket's centre, bucket not carried.
+  /// The robot snaps onto the bucket centre when that position is legal; otherwise the bucket keeps its offset.
+  bool pickup(int robot, int bucket, double reach);
+  /// Reference setdown: speed exactly 0; the bucket stays where it is. Returns false if not carrying or moving.
+  bool setdown(int robot);
+  /// Teleport a bucket that nobody carries (used to set up scenes); no legality check.
+  void place_bucket(int bucket, const Vec2& centre);
+
+  // ---- stepping ----
+  /// Steps until a stopping event (returned) or until time >= until (returns nullopt). Every event, stopping
+  /// or not, is also appended to the log.
+  std::optional<Event> advance(double until);
+  /// Moves the log out (the fleet's log is empty afterwards).
+  std::vector<Event> drain_log();
+
+  // ---- queries ----
+  /// Would robot `robot` be legal at `p` (inside the map, not touching another interacting robot, and when
+  /// carrying, its bucket not touching another bucket)?
+  bool is_position_free(int robot, const Vec2& p) const;
+  double best_evade_heading_of(int robot) const;
+  Obstacle cone_obstacle_of(int robot) const;
+
+  // ---- state (read by the bindings as numpy views) ----
+  int robot_count() const { return static_cast<int>(robot_radii_.size()); }
+  int bucket_count() const { return static_cast<int>(bucket_radii_.size()); }
+  double time() const { return time_; }
+  const FleetParams& params() const { return params_; }
+
+  Centres& positions() { return positions_; }
+  Centres& velocities() { return velocities_; }
+  Eigen::VectorXd& headings() { return headings_; }
+  Eigen::VectorXd& target_speeds() { return target_speed_; }
+  Eigen::VectorXd& frozen_until() { return frozen_until_; }
+  Eigen::VectorXd& distance_travelled() { return distance_; }
+  Eigen::VectorXd& last_conflict_time() { return last_conflict_; }  ///< -inf before the first conflict
+  Eigen::VectorXd& last_resume_time() { return last_resume_; }      ///< -inf before the first resume
+  Eigen::Matrix<std::int64_t, Eigen::Dynamic, 3, Eigen::RowMajor>& collisions() { return collisions_; }
+  Eigen::Matrix<std::int32_t, Eigen::Dynamic, 1>& carrying() { return carrying_; }
+  Eigen::Matrix<std::int8_t, Eigen::Dynamic, 1>& task_kinds() { return task_kind_; }
+  Eigen::Matrix<std::int8_t, Eigen::Dynamic, 1>& manoeuvre_kinds() { return manoeuvre_kind_; }
+  Centres& goals() { return goal_; }
+  Centres& bucket_positions() { return bucket_positions_; }
+  Eigen::Matrix<std::int32_t, Eigen::Dynamic, 1>& bucket_carriers() { return bucket_carrier_; }
+  const Eigen::VectorXd& robot_radii() const { return robot_radii_; }
+  const Eigen::VectorXd& bucket_radii() const { return bucket_radii_; }
+
+ private:
+  enum class Outcome { kContinue, kStop };
+  void begin_step();
+  Outcome run_controller(int robot);
+  Outcome controller_move_to(int robot);
+  Outcome controller_evade(int robot);
+  Outcome controller_timed(int robot);
+  Outcome raise(int robot, EventKind kind, ObjectKind other_kind, std::int32_t other);
+  Outcome decide(int robot, EventKind trigger, const Obstacle& obstacle);
+  void apply_reflex(int robot, const Reflex& reflex);
+  void integrate(int robot);
+  void finish_manoeuvre(int robot);
+  double wait_probability() const;
+  double exit_probability() const;
+  bool anything_visible(int robot, double radius) const;
+  void validate_robot(int robot) const;
+  Scene scene() const;
+
+  FleetParams params_;
+  Random random_;
+  double time_ = 0.0;
+  int cursor_ = 0;           // next robot of the current step
+  bool step_open_ = false;   // begin_step() ran for the current step
+  int suspended_ = -1;       // robot whose controller raised the stopping event
+  bool suspended_skip_controller_ = false;  // decisions resume at motion; arrivals re-run the controller
+  std::vector<Event> log_;
+
+  Eigen::VectorXd robot_radii_, bucket_radii_;
+  double max_robot_radius_ = 0.0, max_bucket_radius_ = 0.0;
+  Centres positions_, velocities_, goal_, bucket_positions_;
+  Centres carry_offset_;  // bucket centre minus robot centre while carrying
+  Eigen::VectorXd headings_, target_speed_, frozen_until_, distance_, last_conflict_, last_resume_;
+  Eigen::Matrix<std::int64_t, Eigen::Dynamic, 3, Eigen::RowMajor> collisions_;
+  Eigen::Matrix<std::int32_t, Eigen::Dynamic, 1> carrying_, bucket_carrier_;
+  Eigen::Matrix<std::int8_t, Eigen::Dynamic, 1> task_kind_, manoeuvre_kind_;
+  // task command state
+  std::vector<bool> detect_conflicts_;
+  Eigen::VectorXd task_heading_, task_speed_, task_end_, frustration_, cruise_until_, zero_speed_time_;
+  // manoeuvre state
+  Eigen::VectorXd man_heading_, man_speed_, man_end_;
+  std::vector<std::array<Reflex, 2>> reflexes_;  // [0] conflict, [1] blocked
+
+  NeighbourGrid robot_grid_, bucket_grid_;
+};
+
+}  // namespace ei

@@ -1,0 +1,66 @@
+// Uniform cell list over discs in the map rectangle: the kernel's neighbour search.
+#pragma once
+
+#include "geometry.hpp"
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace ei {
+
+/// A counting-sort cell list, rebuilt from scratch in O(N + cells) each time the centres change.
+/// Centres outside the map are filed in the nearest border cell, so every disc is always found.
+/// The grid stores indices only; callers read current centres themselves, which lets the fleet stepper
+/// query a grid built at the start of a step while robots move within it (it pads the reach).
+class NeighbourGrid {
+ public:
+  /// cell_size > 0; choose it near the typical query reach (too small costs memory, too large costs scans).
+  NeighbourGrid(const MapRect& map, double cell_size);
+
+  /// Re-files all centres. Afterwards indices 0..rows-1 of `centres` are searchable.
+  void rebuild(const CentresRef& centres);
+
+  /// Calls visit(index) for every disc filed in a cell that overlaps the square [p - reach, p + reach].
+  /// A superset of the discs within `reach` of p: callers apply the exact test.
+  template <class Visit>
+  void for_each_candidate(const Vec2& p, double reach, Visit&& visit) const {
+    const int cx0 = cell_x(p.x() - reach), cx1 = cell_x(p.x() + reach);
+    const int cy0 = cell_y(p.y() - reach), cy1 = cell_y(p.y() + reach);
+    for (int cy = cy0; cy <= cy1; ++cy) {
+      for (int cx = cx0; cx <= cx1; ++cx) {
+        const int cell = cy * columns_ + cx;
+        for (std::int32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) visit(sorted_[k]);
+      }
+    }
+  }
+
+  double cell_size() const { return cell_size_; }
+  int columns() const { return columns_; }
+  int rows() const { return rows_; }
+
+ private:
+  int cell_x(double x) const;
+  int cell_y(double y) const;
+
+  MapRect map_;
+  double cell_size_;
+  int columns_;
+  int rows_;
+  std::vector<std::int32_t> cell_of_;     // per disc
+  std::vector<std::int32_t> cell_start_;  // prefix sums, size cells + 1
+  std::vector<std::int32_t> sorted_;      // disc indices ordered by cell
+};
+
+/// All pairs (i < j) of discs whose surfaces are at most `gap` apart: |c_i - c_j| - r_i - r_j <= gap.
+/// Pairs are sorted lexicographically, so the result is identical to a brute-force double loop.
+std::vector<std::array<std::int32_t, 2>> pairs_within(const CentresRef& centres, const RadiiRef& radii,
+                                                      const MapRect& map, double gap);
+
+/// Indices (ascending) of the discs whose surfaces are at most `gap` from the query disc.
+/// `exclude` (or -1) drops one index, typically the querying disc itself.
+std::vector<std::int32_t> neighbours_of(const NeighbourGrid& grid, const CentresRef& centres, const RadiiRef& radii,
+                                        double max_radius, const Vec2& centre, double radius, double gap,
+                                        std::int32_t exclude = -1);
+
+}  // namespace ei

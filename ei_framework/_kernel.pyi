@@ -1,0 +1,263 @@
+"""The compiled collision kernel (C++17, Eigen) of ei_framework.
+
+The kernel advances the whole fleet -- kinematics, collisions, conflict detection and the per-step
+controllers of the reference simulator -- and hands Python *events*. Python reacts per event (arrived,
+conflict, blocked, manoeuvre done, ...), never per robot per step.
+
+Arrays cross the boundary without per-element copies: inputs must be C-contiguous float64 arrays of the
+documented shape (anything else raises ``ValueError`` naming the argument), and the state properties of
+:class:`Fleet` are read-only numpy views into the kernel's own memory, valid while the fleet lives.
+"""
+
+from typing import Final
+
+import numpy as np
+import numpy.typing as npt
+
+# Event kinds (``Event.kind`` / ``EVENT_DTYPE['kind']``).
+ARRIVED: Final[int]  # a move_to reached its goal at rest; the task command is now idle
+COMMAND_DONE: Final[int]  # a drive or hold task command ran its duration out
+CONFLICT: Final[int]  # the forward-cone test of a move_to found an obstacle closer than the look-ahead
+BLOCKED: Final[int]  # a move_to stood still longer than the stuck time
+MANOEUVRE_DONE: Final[int]  # a manoeuvre ended and the task command resumed
+COLLIDED: Final[int]  # a move was rejected; other_kind tells by what
+
+# Object kinds (``other_kind`` of events, ``kind`` of obstacles).
+NONE: Final[int]
+ROBOT: Final[int]
+BUCKET: Final[int]
+WALL: Final[int]
+
+# Wall indices (``other`` when other_kind == WALL).
+WEST: Final[int]
+EAST: Final[int]
+SOUTH: Final[int]
+NORTH: Final[int]
+
+# Task command kinds (``Fleet.task_kinds``) and manoeuvre kinds (``Fleet.manoeuvre_kinds``).
+TASK_IDLE: Final[int]
+TASK_MOVE_TO: Final[int]
+TASK_DRIVE: Final[int]
+TASK_HOLD: Final[int]
+MANOEUVRE_NONE: Final[int]
+MANOEUVRE_EVADE: Final[int]
+MANOEUVRE_DRIVE: Final[int]
+MANOEUVRE_HOLD: Final[int]
+MANOEUVRE_PROCEED: Final[int]
+
+# Reflex kinds: manoeuvres the kernel installs on a conflict/blocked event without asking Python.
+REFLEX_ASK: Final[int]  # no reflex: the event stops advance() and Python decides
+REFLEX_EVADE: Final[int]  # reference evade; duration = commitment (s)
+REFLEX_DRIVE_RELATIVE: Final[int]  # heading + angle (+ uniform noise within +-spread), speed, duration
+REFLEX_DRIVE_ABSOLUTE: Final[int]  # absolute heading angle, speed, duration
+REFLEX_DRIVE_BEST_EVADE: Final[int]  # best-evade heading, speed, duration
+REFLEX_HOLD: Final[int]  # stand still for duration
+REFLEX_PROCEED: Final[int]  # keep doing the task with the conflict test off for duration
+
+EVENT_DTYPE: np.dtype  # fields: time f8, robot i4, kind i1, other_kind i1, other i4
+
+Event = tuple[float, int, int, int, int]
+"""(time_s, robot, kind, other_kind, other) as returned by :meth:`Fleet.advance`."""
+
+class FleetParams:
+    """Every constant of the stepper; defaults are the reference simulator's (alphabet-soup reference)."""
+
+    width: float  # map units
+    height: float  # map units
+    dt: float  # seconds per step
+    max_speed: float  # map units / s
+    max_accel: float  # map units / s^2
+    collision_penalty: float  # seconds frozen after a rejected move
+    arrival_tolerance: float  # map units
+    cone_half_angle: float  # radians
+    cone_lookahead: float  # map units (centre distance)
+    cone_walls: bool  # walls count in the conflict test (off in the reference)
+    evade_radius: float  # map units, gap-seeking neighbourhood
+    south_wall_quirk: bool  # reference bug: y = 0 wall at bearing 3*pi/2
+    evade_commit: float  # seconds
+    evade_wait_probability: float  # per reference step
+    evade_exit_probability: float  # per reference step
+    reference_dt: float  # seconds; the step the probabilities are defined at
+    stuck_time: float  # seconds at speed 0 before BLOCKED
+    cruise_estimate_quirk: bool  # reference bug in the cruise commitment estimate
+    robot_interaction: bool  # False = GoThru
+    bucket_interaction: bool  # False with robot_interaction False = nothing interacts but walls
+    seed: int
+    stop_mask: int  # bit k set = event kind k stops advance(); others are only logged
+    def __init__(self) -> None: ...
+
+class Fleet:
+    """All robots and buckets of one world, stepped together."""
+
+    def __init__(
+        self,
+        params: FleetParams,
+        robot_centres: npt.NDArray[np.float64],  # (N, 2)
+        robot_radii: npt.NDArray[np.float64],  # (N,)
+        bucket_centres: npt.NDArray[np.float64],  # (M, 2)
+        bucket_radii: npt.NDArray[np.float64],  # (M,)
+    ) -> None: ...
+
+    # Task commands: what the robot does for the warehouse. Each replaces the previous task command.
+    def move_to(self, robot: int, x: float, y: float, detect_conflicts: bool = True) -> None:
+        """Reference move behaviour towards (x, y); ARRIVED when within tolerance at rest."""
+    def drive(self, robot: int, heading: float, speed: float, duration: float) -> None:
+        """Drive along a heading (rad) at a speed for a duration (s); COMMAND_DONE at the end."""
+    def hold(self, robot: int, duration: float) -> None:
+        """Stand still for a duration (s, may be inf); COMMAND_DONE at the end."""
+    def idle(self, robot: int) -> None:
+        """Clear the task command; the robot brakes and stands, raising nothing."""
+
+    # Manoeuvres: coordination overrides; when one ends MANOEUVRE_DONE is logged and the task resumes.
+    def begin_evade(self, robot: int, commit: float) -> None: ...
+    def begin_drive(self, robot: int, heading: float, speed: float, duration: float) -> None: ...
+    def begin_hold(self, robot: int, duration: float) -> None: ...
+    def begin_proceed(self, robot: int, duration: float) -> None: ...
+    def end_manoeuvre(self, robot: int) -> None: ...
+    def set_reflex(
+        self,
+        robot: int,
+        trigger: int,
+        kind: int,
+        duration: float = 0.0,
+        speed: float = 0.0,
+        angle: float = 0.0,
+        spread: float = 0.0,
+    ) -> None:
+        """Install the manoeuvre to apply by itself on trigger (CONFLICT or BLOCKED); robot -1 = all."""
+    def set_heading(self, robot: int, heading: float) -> None: ...
+    def pickup(self, robot: int, bucket: int, reach: float) -> bool:
+        """Reference pickup rule; True if the robot now carries the bucket."""
+    def setdown(self, robot: int) -> bool:
+        """Reference setdown rule; True if the bucket was set down."""
+    def place_bucket(self, bucket: int, x: float, y: float) -> None: ...
+
+    def advance(self, until: float) -> Event | None:
+        """Step until a stopping event (returned) or until time >= until (None)."""
+    def drain_log(self) -> npt.NDArray[np.void]:
+        """Every event since the last drain, as an EVENT_DTYPE array; empties the log."""
+
+    def is_position_free(self, robot: int, x: float, y: float) -> bool: ...
+    def best_evade_heading(self, robot: int) -> float: ...
+    def cone_obstacle(self, robot: int) -> tuple[int, int, float]:
+        """(kind, index, centre distance) of the forward-cone conflict, kind NONE if none."""
+
+    @property
+    def time(self) -> float: ...
+    @property
+    def robot_count(self) -> int: ...
+    @property
+    def bucket_count(self) -> int: ...
+    @property
+    def params(self) -> FleetParams: ...
+    @property
+    def positions(self) -> npt.NDArray[np.float64]: ...  # (N, 2)
+    @property
+    def velocities(self) -> npt.NDArray[np.float64]: ...  # (N, 2)
+    @property
+    def headings(self) -> npt.NDArray[np.float64]: ...  # (N,)
+    @property
+    def goals(self) -> npt.NDArray[np.float64]: ...  # (N, 2), last move_to goal
+    @property
+    def frozen_until(self) -> npt.NDArray[np.float64]: ...  # (N,)
+    @property
+    def distance_travelled(self) -> npt.NDArray[np.float64]: ...  # (N,)
+    @property
+    def last_conflict_time(self) -> npt.NDArray[np.float64]: ...  # (N,), -inf before the first
+    @property
+    def last_resume_time(self) -> npt.NDArray[np.float64]: ...  # (N,), -inf before the first
+    @property
+    def collisions(self) -> npt.NDArray[np.int64]: ...  # (N, 3): by robot, bucket, wall
+    @property
+    def carrying(self) -> npt.NDArray[np.int32]: ...  # (N,), bucket index or -1
+    @property
+    def task_kinds(self) -> npt.NDArray[np.int8]: ...  # (N,)
+    @property
+    def manoeuvre_kinds(self) -> npt.NDArray[np.int8]: ...  # (N,)
+    @property
+    def bucket_positions(self) -> npt.NDArray[np.float64]: ...  # (M, 2)
+    @property
+    def bucket_carriers(self) -> npt.NDArray[np.int32]: ...  # (M,), robot index or -1
+
+def pairs_within(
+    centres: npt.NDArray[np.float64], radii: npt.NDArray[np.float64], width: float, height: float, gap: float
+) -> npt.NDArray[np.int32]:
+    """All pairs i < j whose surfaces are at most gap apart, (K, 2), sorted lexicographically."""
+
+def neighbours_of(
+    centres: npt.NDArray[np.float64],
+    radii: npt.NDArray[np.float64],
+    width: float,
+    height: float,
+    x: float,
+    y: float,
+    radius: float,
+    gap: float,
+    exclude: int = -1,
+) -> npt.NDArray[np.int32]:
+    """Indices of the discs whose surfaces are at most gap from the query disc, ascending."""
+
+def nearest_in_cone(
+    robot_centres: npt.NDArray[np.float64],
+    robot_radii: npt.NDArray[np.float64],
+    bucket_centres: npt.NDArray[np.float64],
+    bucket_radii: npt.NDArray[np.float64],
+    width: float,
+    height: float,
+    robot: int,
+    heading: float,
+    carried_bucket: int = -1,
+    half_angle: float = ...,
+    lookahead: float = 12.0,
+    walls: bool = False,
+    robots: bool = True,
+    buckets: bool = True,
+) -> tuple[int, int, float]:
+    """(kind, index, centre distance) of the reference's forward-cone conflict, kind NONE if none."""
+
+def time_to_collision(
+    p1: tuple[float, float],
+    v1: tuple[float, float],
+    r1: float,
+    p2: tuple[float, float],
+    v2: tuple[float, float],
+    r2: float,
+    horizon: float,
+) -> float:
+    """Earliest touching time in [0, horizon] of two constant-velocity discs; inf if none."""
+
+def best_evade_heading(
+    x: float,
+    y: float,
+    heading: float,
+    neighbour_centres: npt.NDArray[np.float64],
+    neighbour_radii: npt.NDArray[np.float64],
+    width: float,
+    height: float,
+    radius: float = 12.0,
+    south_wall_quirk: bool = True,
+) -> float:
+    """The reference's gap-seeking direction (radians)."""
+
+def evaluate_dynamic_window(
+    position: tuple[float, float],
+    velocity: tuple[float, float],
+    radius: float,
+    goal: tuple[float, float],
+    obstacle_centres: npt.NDArray[np.float64],
+    obstacle_velocities: npt.NDArray[np.float64],
+    obstacle_radii: npt.NDArray[np.float64],
+    width: float,
+    height: float,
+    max_speed: float = 50.0,
+    max_accel: float = 100.0,
+    window: float = 0.25,
+    horizon: float = 1.0,
+    headings: int = 32,
+    speeds: int = 5,
+    weight_goal: float = 1.0,
+    weight_clearance: float = 1.0,
+    weight_speed: float = 0.5,
+    clearance_cap: float = 24.0,
+) -> tuple[bool, float, float, float]:
+    """(found, heading, speed, score) of the best collision-free reachable candidate."""
