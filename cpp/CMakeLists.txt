@@ -1,0 +1,60 @@
+# Eigen comes from PyPI's cmeel-eigen, whose CMake config sits in <site-packages>/cmeel.prefix.
+find_package(Eigen3 3.4 CONFIG QUIET)
+if(NOT Eigen3_FOUND)
+  find_package(Python COMPONENTS Interpreter REQUIRED)
+  execute_process(
+    COMMAND "${Python_EXECUTABLE}" -c
+      "import os, sys; print(';'.join(p for p in (os.path.join(d, 'cmeel.prefix') for d in sys.path) if os.path.isdir(p)))"
+    OUTPUT_VARIABLE _ei_cmeel_prefixes
+    OUTPUT_STRIP_TRAILING_WHITESPACE)
+  list(APPEND CMAKE_PREFIX_PATH ${_ei_cmeel_prefixes})
+  find_package(Eigen3 3.4 CONFIG)
+  if(NOT Eigen3_FOUND)
+    message(FATAL_ERROR "Eigen 3.4 not found: run `${Python_EXECUTABLE} -m pip install cmeel-eigen` or set Eigen3_DIR")
+  endif()
+endif()
+
+if(MSVC)
+  add_compile_options(/W4 $<$<BOOL:${EI_WERROR}>:/WX>)
+else()
+  add_compile_options(-Wall -Wextra $<$<BOOL:${EI_WERROR}>:-Werror>)
+endif()
+
+# Built once; the Python module and every test executable link this same library.
+file(GLOB EI_KERNEL_SOURCES CONFIGURE_DEPENDS kernel/*.cpp)
+add_library(ei_kernel STATIC ${EI_KERNEL_SOURCES})
+target_include_directories(ei_kernel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/kernel)
+target_link_libraries(ei_kernel PUBLIC Eigen3::Eigen)
+# Hidden visibility matches what pybind11 gives the module it is linked into.
+set_target_properties(ei_kernel PROPERTIES
+  POSITION_INDEPENDENT_CODE ON
+  CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON)
+
+if(EI_BUILD_PYTHON)
+  find_package(Python 3.10 COMPONENTS Interpreter Development.Module REQUIRED)
+  find_package(pybind11 CONFIG QUIET)
+  if(NOT pybind11_FOUND)
+    execute_process(
+      COMMAND "${Python_EXECUTABLE}" -m pybind11 --cmakedir
+      OUTPUT_VARIABLE pybind11_DIR
+      OUTPUT_STRIP_TRAILING_WHITESPACE)
+    find_package(pybind11 CONFIG REQUIRED)
+  endif()
+  file(GLOB EI_BINDING_SOURCES CONFIGURE_DEPENDS bindings/*.cpp)
+  pybind11_add_module(_kernel MODULE ${EI_BINDING_SOURCES})
+  target_link_libraries(_kernel PRIVATE ei_kernel)
+  install(TARGETS _kernel LIBRARY DESTINATION ei_framework)
+endif()
+
+if(EI_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  file(GLOB EI_TEST_SOURCES CONFIGURE_DEPENDS tests/test_*.cpp)
+  foreach(source IN LISTS EI_TEST_SOURCES)
+    get_filename_component(name ${source} NAME_WE)
+    add_executable(${name} ${source})
+    target_link_libraries(${name} PRIVATE ei_kernel GTest::gtest_main)
+    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST)
+  endforeach()
+endif()
