@@ -143,6 +143,7 @@ class Fleet {
   bool is_position_free(int robot, const Vec2& p) const;
   double best_evade_heading_of(int robot) const;
   Obstacle cone_obstacle_of(int robot) const;
+  std::uint64_t steps_taken() const { return steps_; }
 
   // ---- state (read by the bindings as numpy views) ----
   int robot_count() const { return static_cast<int>(robot_radii_.size()); }
@@ -150,59 +151,68 @@ class Fleet {
   double time() const { return time_; }
   const FleetParams& params() const { return params_; }
 
-  Centres& positions() { return positions_; }
-  Centres& velocities() { return velocities_; }
-  Eigen::VectorXd& headings() { return headings_; }
-  Eigen::VectorXd& target_speeds() { return target_speed_; }
-  Eigen::VectorXd& frozen_until() { return frozen_until_; }
-  Eigen::VectorXd& distance_travelled() { return distance_; }
-  Eigen::VectorXd& last_conflict_time() { return last_conflict_; }  ///< -inf before the first conflict
-  Eigen::VectorXd& last_resume_time() { return last_resume_; }      ///< -inf before the first resume
-  Eigen::Matrix<std::int64_t, Eigen::Dynamic, 3, Eigen::RowMajor>& collisions() { return collisions_; }
-  Eigen::Matrix<std::int32_t, Eigen::Dynamic, 1>& carrying() { return carrying_; }
-  Eigen::Matrix<std::int8_t, Eigen::Dynamic, 1>& task_kinds() { return task_kind_; }
-  Eigen::Matrix<std::int8_t, Eigen::Dynamic, 1>& manoeuvre_kinds() { return manoeuvre_kind_; }
-  Centres& goals() { return goal_; }
-  Centres& bucket_positions() { return bucket_positions_; }
-  Eigen::Matrix<std::int32_t, Eigen::Dynamic, 1>& bucket_carriers() { return bucket_carrier_; }
+  using Int8Vector = Eigen::Matrix<std::int8_t, Eigen::Dynamic, 1>;
+  using Int32Vector = Eigen::Matrix<std::int32_t, Eigen::Dynamic, 1>;
+  using Counts = Eigen::Matrix<std::int64_t, Eigen::Dynamic, 3, Eigen::RowMajor>;
+  const Centres& positions() const { return positions_; }
+  const Centres& velocities() const { return velocities_; }
+  const Eigen::VectorXd& headings() const { return headings_; }
+  const Eigen::VectorXd& target_speeds() const { return target_speed_; }
+  const Eigen::VectorXd& frozen_until() const { return frozen_until_; }
+  const Eigen::VectorXd& distance_travelled() const { return distance_; }
+  const Eigen::VectorXd& last_conflict_time() const { return last_conflict_; }  ///< -inf before the first conflict
+  const Eigen::VectorXd& last_resume_time() const { return last_resume_; }      ///< -inf before the first resume
+  const Counts& collisions() const { return collisions_; }  ///< per robot: by robot, bucket, wall
+  const Int32Vector& carrying() const { return carrying_; }
+  const Int8Vector& task_kinds() const { return task_kind_; }
+  const Int8Vector& manoeuvre_kinds() const { return manoeuvre_kind_; }
+  const Centres& goals() const { return goal_; }
+  const Centres& bucket_positions() const { return bucket_positions_; }
+  const Int32Vector& bucket_carriers() const { return bucket_carrier_; }
   const Eigen::VectorXd& robot_radii() const { return robot_radii_; }
   const Eigen::VectorXd& bucket_radii() const { return bucket_radii_; }
 
  private:
   enum class Outcome { kContinue, kStop };
-  void begin_step();
+  void ensure_grids() const;
   Outcome run_controller(int robot);
-  Outcome controller_move_to(int robot);
+  Outcome controller_move_to(int robot, bool suppress_conflicts);
   Outcome controller_evade(int robot);
-  Outcome controller_timed(int robot);
   Outcome raise(int robot, EventKind kind, ObjectKind other_kind, std::int32_t other);
   Outcome decide(int robot, EventKind trigger, const Obstacle& obstacle);
   void apply_reflex(int robot, const Reflex& reflex);
-  void integrate(int robot);
-  void finish_manoeuvre(int robot);
+  Outcome integrate(int robot);
+  Outcome finish_manoeuvre(int robot);
+  Outcome run_task(int robot, bool suppress_conflicts);
+  ObjectKind move_blocker(int robot, const Vec2& centre, std::int32_t* other) const;
+  void check_robot(int robot) const;
+  void check_bucket(int bucket) const;
+  void clear_manoeuvre_state(int robot);
   double wait_probability() const;
   double exit_probability() const;
   bool anything_visible(int robot, double radius) const;
-  void validate_robot(int robot) const;
   Scene scene() const;
 
   FleetParams params_;
   Random random_;
-  double time_ = 0.0;
-  int cursor_ = 0;           // next robot of the current step
-  bool step_open_ = false;   // begin_step() ran for the current step
-  int suspended_ = -1;       // robot whose controller raised the stopping event
+  double time_ = 0.0;         // start time of the current (or next) step: steps_ * dt
+  std::uint64_t steps_ = 0;   // completed steps
+  int cursor_ = 0;            // next robot of the open step
+  bool step_open_ = false;    // a step has started and not all robots have moved
+  int suspended_ = -1;        // robot whose controller raised the stopping event
   bool suspended_skip_controller_ = false;  // decisions resume at motion; arrivals re-run the controller
+  Event pending_{};
   std::vector<Event> log_;
+  double pad_ = 0.0;  // map units a disc may have moved since the grids were built
 
   Eigen::VectorXd robot_radii_, bucket_radii_;
   double max_robot_radius_ = 0.0, max_bucket_radius_ = 0.0;
   Centres positions_, velocities_, goal_, bucket_positions_;
   Centres carry_offset_;  // bucket centre minus robot centre while carrying
   Eigen::VectorXd headings_, target_speed_, frozen_until_, distance_, last_conflict_, last_resume_;
-  Eigen::Matrix<std::int64_t, Eigen::Dynamic, 3, Eigen::RowMajor> collisions_;
-  Eigen::Matrix<std::int32_t, Eigen::Dynamic, 1> carrying_, bucket_carrier_;
-  Eigen::Matrix<std::int8_t, Eigen::Dynamic, 1> task_kind_, manoeuvre_kind_;
+  Counts collisions_;
+  Int32Vector carrying_, bucket_carrier_;
+  Int8Vector task_kind_, manoeuvre_kind_;
   // task command state
   std::vector<bool> detect_conflicts_;
   Eigen::VectorXd task_heading_, task_speed_, task_end_, frustration_, cruise_until_, zero_speed_time_;
@@ -210,7 +220,10 @@ class Fleet {
   Eigen::VectorXd man_heading_, man_speed_, man_end_;
   std::vector<std::array<Reflex, 2>> reflexes_;  // [0] conflict, [1] blocked
 
-  NeighbourGrid robot_grid_, bucket_grid_;
+  mutable NeighbourGrid robot_grid_, bucket_grid_;
+  mutable bool grids_valid_ = false;
+  mutable Centres scratch_centres_;
+  mutable Eigen::VectorXd scratch_radii_;
 };
 
 }  // namespace ei

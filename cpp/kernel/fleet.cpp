@@ -1,0 +1,729 @@
+#include "fleet.hpp"
+
+#include "angles.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace ei {
+namespace {
+
+// Times are compared with a small slack so that durations that are whole multiples of dt end on the step
+// they name rather than one step late because of rounding.
+constexpr double kTimeSlack = 1e-9;
+
+void require(bool ok, const std::string& message) {
+  if (!ok) throw std::invalid_argument(message);
+}
+
+bool finite(double x) { return std::isfinite(x); }
+
+// Converts a per-step probability defined at reference_dt into the probability for a step of dt, so that
+// the expected waiting time in seconds does not depend on the step length.
+double rescale_probability(double p, double dt, double reference_dt) {
+  if (p <= 0.0) return 0.0;
+  if (p >= 1.0) return 1.0;
+  return 1.0 - std::pow(1.0 - p, dt / reference_dt);
+}
+
+const FleetParams& validated(const FleetParams& p) {
+  require(finite(p.map.width) && p.map.width > 0.0, "width must be a finite number > 0");
+  require(finite(p.map.height) && p.map.height > 0.0, "height must be a finite number > 0");
+  require(finite(p.dt) && p.dt > 0.0, "dt must be a finite number > 0 (seconds)");
+  require(finite(p.max_speed) && p.max_speed > 0.0, "max_speed must be a finite number > 0");
+  require(finite(p.max_accel) && p.max_accel > 0.0, "max_accel must be a finite number > 0");
+  require(finite(p.collision_penalty) && p.collision_penalty >= 0.0, "collision_penalty must be >= 0");
+  require(finite(p.arrival_tolerance) && p.arrival_tolerance > 0.0, "arrival_tolerance must be > 0");
+  require(finite(p.cone.half_angle) && p.cone.half_angle >= 0.0 && p.cone.half_angle <= M_PI,
+          "cone_half_angle must be in [0, pi]");
+  require(finite(p.cone.lookahead) && p.cone.lookahead >= 0.0, "cone_lookahead must be >= 0");
+  require(finite(p.best_evade.radius) && p.best_evade.radius > 0.0, "evade_radius must be > 0");
+  require(finite(p.evade_commit) && p.evade_commit >= 0.0, "evade_commit must be >= 0");
+  require(p.evade_wait_probability >= 0.0 && p.evade_wait_probability <= 1.0,
+          "evade_wait_probability must be in [0, 1]");
+  require(p.evade_exit_probability > 0.0 && p.evade_exit_probability <= 1.0,
+          "evade_exit_probability must be in (0, 1] (0 would trap robots in evade forever)");
+  require(finite(p.reference_dt) && p.reference_dt > 0.0, "reference_dt must be > 0");
+  require(finite(p.stuck_time) && p.stuck_time >= 0.0, "stuck_time must be >= 0");
+  require(p.stop_mask < (1u << kEventKinds), "stop_mask has bits beyond the event kinds");
+  return p;
+}
+
+}  // namespace
+
+Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const RadiiRef& robot_radii,
+             const CentresRef& bucket_centres, const RadiiRef& bucket_radii)
+    : params_(validated(params)),
+      random_(params.seed),
+      robot_grid_(params_.map, 1.0),
+      bucket_grid_(params_.map, 1.0) {
+  const auto n = robot_centres.rows();
+  const auto m = bucket_centres.rows();
+  require(robot_radii.size() == n, "robot_radii must have one entry per robot centre");
+  require(bucket_radii.size() == m, "bucket_radii must have one entry per bucket centre");
+  robot_radii_ = robot_radii;
+  bucket_radii_ = bucket_radii;
+  positions_ = robot_centres;
+  bucket_positions_ = bucket_centres;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    require(finite(robot_radii_[i]) && robot_radii_[i] > 0.0, "robot_radii must be finite and > 0");
+    require(positions_.row(i).allFinite(), "robot_centres must be finite");
+    require(disc_inside_map(positions_.row(i).transpose(), robot_radii_[i], params_.map),
+            "robot_centres: robot " + std::to_string(i) + " lies (partly) outside the map");
+  }
+  for (Eigen::Index b = 0; b < m; ++b) {
+    require(finite(bucket_radii_[b]) && bucket_radii_[b] > 0.0, "bucket_radii must be finite and > 0");
+    require(bucket_positions_.row(b).allFinite(), "bucket_centres must be finite");
+    require(disc_inside_map(bucket_positions_.row(b).transpose(), bucket_radii_[b], params_.map),
+            "bucket_centres: bucket " + std::to_string(b) + " lies (partly) outside the map");
+  }
+  max_robot_radius_ = n > 0 ? robot_radii_.maxCoeff() : 0.0;
+  max_bucket_radius_ = m > 0 ? bucket_radii_.maxCoeff() : 0.0;
+
+  velocities_ = Centres::Zero(n, 2);
+  goal_ = positions_;
+  carry_offset_ = Centres::Zero(n, 2);
+  headings_ = Eigen::VectorXd::Zero(n);
+  target_speed_ = Eigen::VectorXd::Zero(n);
+  frozen_until_ = Eigen::VectorXd::Constant(n, -std::numeric_limits<double>::infinity());
+  distance_ = Eigen::VectorXd::Zero(n);
+  last_conflict_ = Eigen::VectorXd::Constant(n, -std::numeric_limits<double>::infinity());
+  last_resume_ = Eigen::VectorXd::Constant(n, -std::numeric_limits<double>::infinity());
+  collisions_.setZero(n, 3);
+  carrying_ = Int32Vector::Constant(n, -1);
+  bucket_carrier_ = Int32Vector::Constant(m, -1);
+  task_kind_ = Int8Vector::Constant(n, static_cast<std::int8_t>(TaskKind::kIdle));
+  manoeuvre_kind_ = Int8Vector::Constant(n, static_cast<std::int8_t>(ManoeuvreKind::kNone));
+  detect_conflicts_.assign(static_cast<std::size_t>(n), true);
+  task_heading_ = Eigen::VectorXd::Zero(n);
+  task_speed_ = Eigen::VectorXd::Zero(n);
+  task_end_ = Eigen::VectorXd::Zero(n);
+  frustration_ = Eigen::VectorXd::Zero(n);
+  cruise_until_ = Eigen::VectorXd::Zero(n);
+  zero_speed_time_ = Eigen::VectorXd::Zero(n);
+  man_heading_ = Eigen::VectorXd::Zero(n);
+  man_speed_ = Eigen::VectorXd::Zero(n);
+  man_end_ = Eigen::VectorXd::Zero(n);
+  reflexes_.assign(static_cast<std::size_t>(n), {});
+
+  // Every query a controller makes reaches at most the look-ahead, the gap-seeking circle plus a radius, or
+  // a collision distance; cells of that size keep queries to a 3 x 3 block.
+  const double max_radius = std::max(max_robot_radius_, max_bucket_radius_);
+  pad_ = params_.max_speed * params_.dt * 1.001 + 1e-9;
+  const double cell = std::max({params_.cone.lookahead, params_.best_evade.radius + max_radius, 2.0 * max_radius}) + pad_;
+  robot_grid_ = NeighbourGrid(params_.map, cell);
+  bucket_grid_ = NeighbourGrid(params_.map, cell);
+}
+
+// ---------------------------------------------------------------- commands
+
+void Fleet::check_robot(int robot) const {
+  require(robot >= 0 && robot < robot_count(),
+          "robot index " + std::to_string(robot) + " out of range [0, " + std::to_string(robot_count()) + ")");
+}
+
+void Fleet::check_bucket(int bucket) const {
+  require(bucket >= 0 && bucket < bucket_count(),
+          "bucket index " + std::to_string(bucket) + " out of range [0, " + std::to_string(bucket_count()) + ")");
+}
+
+void Fleet::move_to(int robot, const Vec2& goal, bool detect_conflicts) {
+  check_robot(robot);
+  require(goal.allFinite(), "move_to goal must be finite");
+  task_kind_[robot] = static_cast<std::int8_t>(TaskKind::kMoveTo);
+  goal_.row(robot) = goal.transpose();
+  detect_conflicts_[static_cast<std::size_t>(robot)] = detect_conflicts;
+  frustration_[robot] = 0.0;
+  zero_speed_time_[robot] = 0.0;
+  cruise_until_[robot] = time_;
+}
+
+void Fleet::drive(int robot, double heading, double speed, double duration) {
+  check_robot(robot);
+  require(finite(heading), "drive heading must be finite");
+  require(finite(speed) && speed >= 0.0, "drive speed must be finite and >= 0");
+  require(!std::isnan(duration) && duration >= 0.0, "drive duration must be >= 0");
+  task_kind_[robot] = static_cast<std::int8_t>(TaskKind::kDrive);
+  task_heading_[robot] = heading;
+  task_speed_[robot] = speed;
+  task_end_[robot] = time_ + duration;
+}
+
+void Fleet::hold(int robot, double duration) {
+  check_robot(robot);
+  require(!std::isnan(duration) && duration >= 0.0, "hold duration must be >= 0 (inf allowed)");
+  task_kind_[robot] = static_cast<std::int8_t>(TaskKind::kHold);
+  task_end_[robot] = time_ + duration;
+}
+
+void Fleet::idle(int robot) {
+  check_robot(robot);
+  task_kind_[robot] = static_cast<std::int8_t>(TaskKind::kIdle);
+}
+
+void Fleet::clear_manoeuvre_state(int robot) {
+  // A manoeuvre replaces the cruise commitment: when the task resumes it re-evaluates from scratch.
+  cruise_until_[robot] = time_;
+  zero_speed_time_[robot] = 0.0;
+}
+
+void Fleet::begin_evade(int robot, double commit) {
+  check_robot(robot);
+  require(finite(commit) && commit >= 0.0, "evade commit must be finite and >= 0");
+  manoeuvre_kind_[robot] = static_cast<std::int8_t>(ManoeuvreKind::kEvade);
+  clear_manoeuvre_state(robot);
+  if (commit > 0.0) {
+    // Reference section 7 step 3: turn to the best gap, full speed, drive blindly for the commitment.
+    headings_[robot] = best_evade_heading_of(robot);
+    target_speed_[robot] = params_.max_speed;
+    cruise_until_[robot] = time_ + commit;
+    frustration_[robot] = 0.0;
+  }
+}
+
+void Fleet::begin_drive(int robot, double heading, double speed, double duration) {
+  check_robot(robot);
+  require(finite(heading), "manoeuvre heading must be finite");
+  require(finite(speed) && speed >= 0.0, "manoeuvre speed must be finite and >= 0");
+  require(finite(duration) && duration >= 0.0, "manoeuvre duration must be finite and >= 0");
+  manoeuvre_kind_[robot] = static_cast<std::int8_t>(ManoeuvreKind::kDrive);
+  clear_manoeuvre_state(robot);
+  man_heading_[robot] = heading;
+  man_speed_[robot] = speed;
+  man_end_[robot] = time_ + duration;
+  headings_[robot] = heading;
+  target_speed_[robot] = speed;
+}
+
+void Fleet::begin_hold(int robot, double duration) {
+  check_robot(robot);
+  require(finite(duration) && duration >= 0.0, "manoeuvre duration must be finite and >= 0");
+  manoeuvre_kind_[robot] = static_cast<std::int8_t>(ManoeuvreKind::kHold);
+  clear_manoeuvre_state(robot);
+  man_end_[robot] = time_ + duration;
+  target_speed_[robot] = 0.0;
+}
+
+void Fleet::begin_proceed(int robot, double duration) {
+  check_robot(robot);
+  require(finite(duration) && duration >= 0.0, "manoeuvre duration must be finite and >= 0");
+  manoeuvre_kind_[robot] = static_cast<std::int8_t>(ManoeuvreKind::kProceed);
+  man_end_[robot] = time_ + duration;
+}
+
+void Fleet::end_manoeuvre(int robot) {
+  check_robot(robot);
+  if (manoeuvre_kind_[robot] == static_cast<std::int8_t>(ManoeuvreKind::kNone)) return;
+  manoeuvre_kind_[robot] = static_cast<std::int8_t>(ManoeuvreKind::kNone);
+  clear_manoeuvre_state(robot);
+  last_resume_[robot] = time_;
+  log_.push_back(Event{time_, robot, EventKind::kManoeuvreDone, ObjectKind::kNone, -1});
+}
+
+void Fleet::set_reflex(int robot, EventKind trigger, const Reflex& reflex) {
+  require(trigger == EventKind::kConflict || trigger == EventKind::kBlocked,
+          "reflex trigger must be CONFLICT or BLOCKED");
+  require(finite(reflex.duration) && reflex.duration >= 0.0, "reflex duration must be finite and >= 0");
+  require(finite(reflex.speed) && reflex.speed >= 0.0, "reflex speed must be finite and >= 0");
+  require(finite(reflex.angle), "reflex angle must be finite");
+  require(finite(reflex.spread) && reflex.spread >= 0.0, "reflex spread must be finite and >= 0");
+  const std::size_t slot = trigger == EventKind::kConflict ? 0 : 1;
+  if (robot == -1) {
+    for (auto& r : reflexes_) r[slot] = reflex;
+    return;
+  }
+  check_robot(robot);
+  reflexes_[static_cast<std::size_t>(robot)][slot] = reflex;
+}
+
+void Fleet::set_heading(int robot, double heading) {
+  check_robot(robot);
+  require(finite(heading), "heading must be finite");
+  headings_[robot] = heading;
+}
+
+bool Fleet::pickup(int robot, int bucket, double reach) {
+  check_robot(robot);
+  check_bucket(bucket);
+  require(finite(reach) && reach >= 0.0, "pickup reach must be finite and >= 0");
+  if (carrying_[robot] >= 0 || bucket_carrier_[bucket] >= 0) return false;
+  if (!velocities_.row(robot).isZero(0.0)) return false;
+  const Vec2 p = positions_.row(robot).transpose();
+  const Vec2 b = bucket_positions_.row(bucket).transpose();
+  if ((p - b).norm() > reach) return false;
+  if (is_position_free(robot, b)) {
+    positions_.row(robot) = b.transpose();
+    carry_offset_.row(robot).setZero();
+  } else {
+    carry_offset_.row(robot) = (b - p).transpose();
+  }
+  carrying_[robot] = bucket;
+  bucket_carrier_[bucket] = robot;
+  grids_valid_ = false;
+  return true;
+}
+
+bool Fleet::setdown(int robot) {
+  check_robot(robot);
+  const int bucket = carrying_[robot];
+  if (bucket < 0 || !velocities_.row(robot).isZero(0.0)) return false;
+  carrying_[robot] = -1;
+  bucket_carrier_[bucket] = -1;
+  return true;
+}
+
+void Fleet::place_bucket(int bucket, const Vec2& centre) {
+  check_bucket(bucket);
+  require(centre.allFinite(), "bucket centre must be finite");
+  require(bucket_carrier_[bucket] < 0, "cannot place a bucket that is being carried");
+  require(disc_inside_map(centre, bucket_radii_[bucket], params_.map), "bucket centre lies outside the map");
+  bucket_positions_.row(bucket) = centre.transpose();
+  grids_valid_ = false;
+}
+
+// ---------------------------------------------------------------- stepping
+
+std::optional<Event> Fleet::advance(double until) {
+  require(!std::isnan(until), "until must not be NaN");
+  const int n = robot_count();
+  for (;;) {
+    if (!step_open_) {
+      if (time_ >= until - kTimeSlack) return std::nullopt;
+      step_open_ = true;
+      cursor_ = 0;
+      grids_valid_ = false;
+    }
+    ensure_grids();
+    while (cursor_ < n) {
+      const int i = cursor_;
+      bool run = true;
+      if (suspended_ == i) {
+        suspended_ = -1;
+        run = !suspended_skip_controller_;
+      }
+      if (frozen_until_[i] > time_ + kTimeSlack) {
+        ++cursor_;
+        continue;
+      }
+      if (run && run_controller(i) == Outcome::kStop) return pending_;
+      ++cursor_;
+      if (integrate(i) == Outcome::kStop) return pending_;
+    }
+    step_open_ = false;
+    ++steps_;
+    time_ = static_cast<double>(steps_) * params_.dt;
+  }
+}
+
+std::vector<Event> Fleet::drain_log() {
+  std::vector<Event> out;
+  out.swap(log_);
+  return out;
+}
+
+void Fleet::ensure_grids() const {
+  if (grids_valid_) return;
+  robot_grid_.rebuild(positions_);
+  bucket_grid_.rebuild(bucket_positions_);
+  grids_valid_ = true;
+}
+
+Fleet::Outcome Fleet::raise(int robot, EventKind kind, ObjectKind other_kind, std::int32_t other) {
+  const Event event{time_, robot, kind, other_kind, other};
+  log_.push_back(event);
+  if ((params_.stop_mask >> static_cast<unsigned>(kind)) & 1u) {
+    pending_ = event;
+    suspended_ = robot;
+    // A coordination decision has replaced this step's controller output; a finished task command lets the
+    // next command act at once, as the reference's state queue does.
+    suspended_skip_controller_ = kind == EventKind::kConflict || kind == EventKind::kBlocked;
+    return Outcome::kStop;
+  }
+  return Outcome::kContinue;
+}
+
+Fleet::Outcome Fleet::run_controller(int robot) {
+  switch (static_cast<ManoeuvreKind>(manoeuvre_kind_[robot])) {
+    case ManoeuvreKind::kEvade:
+      return controller_evade(robot);
+    case ManoeuvreKind::kDrive:
+      if (time_ >= man_end_[robot] - kTimeSlack) return finish_manoeuvre(robot);
+      headings_[robot] = man_heading_[robot];
+      target_speed_[robot] = man_speed_[robot];
+      return Outcome::kContinue;
+    case ManoeuvreKind::kHold:
+      if (time_ >= man_end_[robot] - kTimeSlack) return finish_manoeuvre(robot);
+      target_speed_[robot] = 0.0;
+      return Outcome::kContinue;
+    case ManoeuvreKind::kProceed:
+      if (time_ >= man_end_[robot] - kTimeSlack) return finish_manoeuvre(robot);
+      return run_task(robot, /*suppress_conflicts=*/true);
+    case ManoeuvreKind::kNone:
+      break;
+  }
+  return run_task(robot, false);
+}
+
+Fleet::Outcome Fleet::finish_manoeuvre(int robot) {
+  manoeuvre_kind_[robot] = static_cast<std::int8_t>(ManoeuvreKind::kNone);
+  clear_manoeuvre_state(robot);
+  last_resume_[robot] = time_;
+  if (raise(robot, EventKind::kManoeuvreDone, ObjectKind::kNone, -1) == Outcome::kStop) return Outcome::kStop;
+  // The reference pops the evade state and lets the interrupted move act in the same step.
+  return run_task(robot, false);
+}
+
+Fleet::Outcome Fleet::run_task(int robot, bool suppress_conflicts) {
+  switch (static_cast<TaskKind>(task_kind_[robot])) {
+    case TaskKind::kMoveTo:
+      return controller_move_to(robot, suppress_conflicts);
+    case TaskKind::kDrive:
+      if (time_ >= task_end_[robot] - kTimeSlack) {
+        task_kind_[robot] = static_cast<std::int8_t>(TaskKind::kIdle);
+        target_speed_[robot] = 0.0;
+        return raise(robot, EventKind::kCommandDone, ObjectKind::kNone, -1);
+      }
+      headings_[robot] = task_heading_[robot];
+      target_speed_[robot] = task_speed_[robot];
+      return Outcome::kContinue;
+    case TaskKind::kHold:
+      target_speed_[robot] = 0.0;
+      if (time_ >= task_end_[robot] - kTimeSlack) {
+        task_kind_[robot] = static_cast<std::int8_t>(TaskKind::kIdle);
+        return raise(robot, EventKind::kCommandDone, ObjectKind::kNone, -1);
+      }
+      return Outcome::kContinue;
+    case TaskKind::kIdle:
+      target_speed_[robot] = 0.0;
+      return Outcome::kContinue;
+  }
+  return Outcome::kContinue;
+}
+
+// Reference section 7, evaluated every unblocked step.
+Fleet::Outcome Fleet::controller_move_to(int robot, bool suppress_conflicts) {
+  const double t = time_;
+  const Vec2 p = positions_.row(robot).transpose();
+  const double speed = velocities_.row(robot).norm();
+  const double radius = robot_radii_[robot];
+  const double a = params_.max_accel;
+
+  // 1-2: while cruising with nothing in sight, the commitment stands.
+  const double committed = std::max(0.0, cruise_until_[robot] - t);
+  if (speed > 0.0 && committed > kTimeSlack) {
+    const double look = std::max(3.0 * radius, speed * committed + 2.0 * radius);
+    if (!anything_visible(robot, look)) return Outcome::kContinue;
+  }
+
+  // 3: conflict test.
+  if (detect_conflicts_[static_cast<std::size_t>(robot)] && !suppress_conflicts) {
+    const Obstacle obstacle = cone_obstacle_of(robot);
+    if (obstacle.kind != ObjectKind::kNone) {
+      frustration_[robot] = 0.0;
+      zero_speed_time_[robot] = 0.0;
+      return decide(robot, EventKind::kConflict, obstacle);
+    }
+  }
+
+  // 4: stuck rule.
+  if (speed == 0.0) {
+    zero_speed_time_[robot] += params_.dt;
+    if (zero_speed_time_[robot] > params_.stuck_time + kTimeSlack) {
+      zero_speed_time_[robot] = 0.0;
+      return decide(robot, EventKind::kBlocked, Obstacle{});
+    }
+  } else {
+    zero_speed_time_[robot] = 0.0;
+  }
+
+  // 5: arrival.
+  const Vec2 goal = goal_.row(robot).transpose();
+  const Vec2 to_goal = goal - p;
+  const double distance = to_goal.norm();
+  if (distance < params_.arrival_tolerance && speed == 0.0) {
+    task_kind_[robot] = static_cast<std::int8_t>(TaskKind::kIdle);
+    target_speed_[robot] = 0.0;
+    frustration_[robot] = 0.0;
+    return raise(robot, EventKind::kArrived, ObjectKind::kNone, -1);
+  }
+
+  // 6: aiming -- stop, turn, go.
+  const Vec2 heading_vec(std::cos(headings_[robot]), std::sin(headings_[robot]));
+  const Vec2 aim = p + distance * heading_vec;
+  const bool aim_on_map =
+      aim.x() >= 0.0 && aim.x() <= params_.map.width && aim.y() >= 0.0 && aim.y() <= params_.map.height;
+  if ((aim - goal).norm() >= params_.arrival_tolerance || !aim_on_map) {
+    if (distance > 0.0) headings_[robot] = std::atan2(to_goal.y(), to_goal.x());
+    target_speed_[robot] = 0.0;
+    cruise_until_[robot] = t;
+    return Outcome::kContinue;
+  }
+
+  // 7: braking.
+  if (speed * speed / (2.0 * a) > distance) {
+    target_speed_[robot] = 0.0;
+    frustration_[robot] = (frustration_[robot] + 1.0) / 2.0;
+    cruise_until_[robot] = t;
+    return Outcome::kContinue;
+  }
+
+  // 8: cruise towards the goal, committed until the end of acceleration or the estimated braking point.
+  const double cruise = params_.max_speed * std::max(1.0 - frustration_[robot], 1.0 / 128.0);
+  target_speed_[robot] = cruise;
+  const double accel_time = std::max(0.0, (cruise - speed) / a);
+  const double accel_distance = 0.5 * (speed + cruise) * accel_time;
+  // The reference estimates the braking distance with the acceleration time (quirk); the clean estimate
+  // uses the deceleration time cruise / a. Both agree when starting from rest.
+  const double decel_time = params_.cruise_estimate_quirk ? accel_time : cruise / a;
+  const double brake_distance = 0.5 * cruise * decel_time;
+  if (accel_time > kTimeSlack) {
+    cruise_until_[robot] = accel_distance + brake_distance <= distance ? t + accel_time : t;
+  } else {
+    cruise_until_[robot] = t + std::max(0.0, distance - brake_distance) / cruise;
+  }
+  return Outcome::kContinue;
+}
+
+Fleet::Outcome Fleet::decide(int robot, EventKind trigger, const Obstacle& obstacle) {
+  last_conflict_[robot] = time_;
+  const Reflex& reflex = reflexes_[static_cast<std::size_t>(robot)][trigger == EventKind::kConflict ? 0 : 1];
+  if (reflex.kind == ReflexKind::kAsk) return raise(robot, trigger, obstacle.kind, obstacle.index);
+  log_.push_back(Event{time_, robot, trigger, obstacle.kind, obstacle.index});
+  apply_reflex(robot, reflex);
+  return Outcome::kContinue;
+}
+
+void Fleet::apply_reflex(int robot, const Reflex& reflex) {
+  switch (reflex.kind) {
+    case ReflexKind::kEvade:
+      begin_evade(robot, reflex.duration);
+      break;
+    case ReflexKind::kDriveRelative: {
+      double angle = headings_[robot] + reflex.angle;
+      if (reflex.spread > 0.0) angle += random_.uniform(-reflex.spread, reflex.spread);
+      begin_drive(robot, wrap_angle(angle), reflex.speed, reflex.duration);
+      break;
+    }
+    case ReflexKind::kDriveAbsolute:
+      begin_drive(robot, reflex.angle, reflex.speed, reflex.duration);
+      break;
+    case ReflexKind::kDriveBestEvade:
+      begin_drive(robot, best_evade_heading_of(robot), reflex.speed, reflex.duration);
+      break;
+    case ReflexKind::kHold:
+      begin_hold(robot, reflex.duration);
+      break;
+    case ReflexKind::kProceed:
+      begin_proceed(robot, reflex.duration);
+      break;
+    case ReflexKind::kAsk:
+      break;
+  }
+}
+
+double Fleet::wait_probability() const {
+  return rescale_probability(params_.evade_wait_probability, params_.dt, params_.reference_dt);
+}
+
+double Fleet::exit_probability() const {
+  return rescale_probability(params_.evade_exit_probability, params_.dt, params_.reference_dt);
+}
+
+// Reference section 9, evaluated every unblocked step.
+Fleet::Outcome Fleet::controller_evade(int robot) {
+  if (time_ < cruise_until_[robot] - kTimeSlack) return Outcome::kContinue;
+  const bool moving_to = task_kind_[robot] == static_cast<std::int8_t>(TaskKind::kMoveTo);
+  const bool target_free = !moving_to || is_position_free(robot, goal_.row(robot).transpose());
+  if (!target_free && random_.bernoulli(wait_probability())) return Outcome::kContinue;
+  target_speed_[robot] = params_.max_speed;
+  headings_[robot] = best_evade_heading_of(robot);
+  if (random_.bernoulli(exit_probability())) return finish_manoeuvre(robot);
+  return Outcome::kContinue;
+}
+
+ObjectKind Fleet::move_blocker(int robot, const Vec2& centre, std::int32_t* other) const {
+  const double radius = robot_radii_[robot];
+  const int bucket = carrying_[robot];
+  const Vec2 bucket_centre = centre + carry_offset_.row(robot).transpose();
+  auto wall_hit = [&](const Vec2& c, double r) -> std::int32_t {
+    if (c.x() - r < 0.0) return static_cast<std::int32_t>(Wall::kWest);
+    if (c.x() + r > params_.map.width) return static_cast<std::int32_t>(Wall::kEast);
+    if (c.y() - r < 0.0) return static_cast<std::int32_t>(Wall::kSouth);
+    if (c.y() + r > params_.map.height) return static_cast<std::int32_t>(Wall::kNorth);
+    return -1;
+  };
+  std::int32_t wall = wall_hit(centre, radius);
+  if (wall < 0 && bucket >= 0) wall = wall_hit(bucket_centre, bucket_radii_[bucket]);
+  if (wall >= 0) {
+    *other = wall;
+    return ObjectKind::kWall;
+  }
+  std::int32_t hit = -1;
+  if (params_.robot_interaction) {
+    robot_grid_.for_each_candidate(centre, radius + max_robot_radius_ + pad_, [&](std::int32_t j) {
+      if (j == robot || (hit >= 0 && j > hit)) return;
+      if (discs_overlap(centre, radius, positions_.row(j).transpose(), robot_radii_[j])) hit = j;
+    });
+    if (hit >= 0) {
+      *other = hit;
+      return ObjectKind::kRobot;
+    }
+  }
+  if (bucket >= 0 && params_.bucket_interaction) {
+    const double br = bucket_radii_[bucket];
+    bucket_grid_.for_each_candidate(bucket_centre, br + max_bucket_radius_ + pad_, [&](std::int32_t k) {
+      if (k == bucket || (hit >= 0 && k > hit)) return;
+      if (discs_overlap(bucket_centre, br, bucket_positions_.row(k).transpose(), bucket_radii_[k])) hit = k;
+    });
+    if (hit >= 0) {
+      *other = hit;
+      return ObjectKind::kBucket;
+    }
+  }
+  *other = -1;
+  return ObjectKind::kNone;
+}
+
+// Reference section 4: the velocity follows the target within the limits; an illegal move is rejected.
+Fleet::Outcome Fleet::integrate(int robot) {
+  const double dt = params_.dt;
+  Vec2 target = target_speed_[robot] * Vec2(std::cos(headings_[robot]), std::sin(headings_[robot]));
+  const double target_norm = target.norm();
+  if (target_norm > params_.max_speed) target *= params_.max_speed / target_norm;
+  Vec2 velocity = velocities_.row(robot).transpose();
+  Vec2 change = target - velocity;
+  const double change_norm = change.norm();
+  const double change_limit = params_.max_accel * dt;
+  if (change_norm > change_limit) change *= change_limit / change_norm;
+  velocity += change;
+  if (velocity.isZero(0.0)) {
+    velocities_.row(robot).setZero();
+    return Outcome::kContinue;
+  }
+  const Vec2 from = positions_.row(robot).transpose();
+  const Vec2 to = from + velocity * dt;
+  std::int32_t other = -1;
+  const ObjectKind blocker = move_blocker(robot, to, &other);
+  if (blocker != ObjectKind::kNone) {
+    velocities_.row(robot).setZero();
+    target_speed_[robot] = 0.0;
+    frozen_until_[robot] = time_ + params_.collision_penalty;
+    const int cause = blocker == ObjectKind::kRobot ? 0 : blocker == ObjectKind::kBucket ? 1 : 2;
+    ++collisions_(robot, cause);
+    const Outcome outcome = raise(robot, EventKind::kCollided, blocker, other);
+    // Motion is this robot's last act of the step, so a stop here resumes with the next robot.
+    if (outcome == Outcome::kStop) suspended_ = -1;
+    return outcome;
+  }
+  velocities_.row(robot) = velocity.transpose();
+  positions_.row(robot) = to.transpose();
+  distance_[robot] += (to - from).norm();
+  const int bucket = carrying_[robot];
+  if (bucket >= 0) bucket_positions_.row(bucket) = (to + carry_offset_.row(robot).transpose()).transpose();
+  return Outcome::kContinue;
+}
+
+// ---------------------------------------------------------------- queries
+
+Scene Fleet::scene() const {
+  return Scene{positions_, robot_radii_, bucket_positions_, bucket_radii_, params_.map};
+}
+
+bool Fleet::is_position_free(int robot, const Vec2& p) const {
+  check_robot(robot);
+  ensure_grids();
+  const double radius = robot_radii_[robot];
+  if (!disc_inside_map(p, radius, params_.map)) return false;
+  bool blocked = false;
+  if (params_.robot_interaction) {
+    robot_grid_.for_each_candidate(p, radius + max_robot_radius_ + pad_, [&](std::int32_t j) {
+      if (j != robot && discs_overlap(p, radius, positions_.row(j).transpose(), robot_radii_[j])) blocked = true;
+    });
+    if (blocked) return false;
+  }
+  const int bucket = carrying_[robot];
+  if (bucket >= 0 && params_.bucket_interaction) {
+    const Vec2 c = p + carry_offset_.row(robot).transpose();
+    const double br = bucket_radii_[bucket];
+    if (!disc_inside_map(c, br, params_.map)) return false;
+    bucket_grid_.for_each_candidate(c, br + max_bucket_radius_ + pad_, [&](std::int32_t k) {
+      if (k != bucket && discs_overlap(c, br, bucket_positions_.row(k).transpose(), bucket_radii_[k])) blocked = true;
+    });
+  }
+  return !blocked;
+}
+
+bool Fleet::anything_visible(int robot, double radius) const {
+  const Vec2 p = positions_.row(robot).transpose();
+  bool seen = false;
+  if (params_.robot_interaction) {
+    robot_grid_.for_each_candidate(p, radius + max_robot_radius_ + pad_, [&](std::int32_t j) {
+      if (seen || j == robot) return;
+      const double reach = radius + robot_radii_[j];
+      if ((positions_.row(j).transpose() - p).squaredNorm() < reach * reach) seen = true;
+    });
+    if (seen) return true;
+  }
+  const int own = carrying_[robot];
+  if (own >= 0 && params_.bucket_interaction) {
+    bucket_grid_.for_each_candidate(p, radius + max_bucket_radius_ + pad_, [&](std::int32_t k) {
+      if (seen || k == own) return;
+      const double reach = radius + bucket_radii_[k];
+      if ((bucket_positions_.row(k).transpose() - p).squaredNorm() < reach * reach) seen = true;
+    });
+  }
+  return seen;
+}
+
+double Fleet::best_evade_heading_of(int robot) const {
+  check_robot(robot);
+  ensure_grids();
+  const Vec2 p = positions_.row(robot).transpose();
+  const double radius = params_.best_evade.radius;
+  // Neighbours are collected in index order (robots, then buckets) so the gap seeking sees a
+  // deterministic obstacle list.
+  std::vector<std::int32_t> robots, buckets;
+  if (params_.robot_interaction) {
+    robot_grid_.for_each_candidate(p, radius + max_robot_radius_ + pad_, [&](std::int32_t j) {
+      if (j == robot) return;
+      const double reach = radius + robot_radii_[j];
+      if ((positions_.row(j).transpose() - p).squaredNorm() < reach * reach) robots.push_back(j);
+    });
+  }
+  const int own = carrying_[robot];
+  if (own >= 0 && params_.bucket_interaction) {
+    bucket_grid_.for_each_candidate(p, radius + max_bucket_radius_ + pad_, [&](std::int32_t k) {
+      if (k == own) return;
+      const double reach = radius + bucket_radii_[k];
+      if ((bucket_positions_.row(k).transpose() - p).squaredNorm() < reach * reach) buckets.push_back(k);
+    });
+  }
+  std::sort(robots.begin(), robots.end());
+  std::sort(buckets.begin(), buckets.end());
+  const auto count = static_cast<Eigen::Index>(robots.size() + buckets.size());
+  scratch_centres_.resize(count, 2);
+  scratch_radii_.resize(count);
+  Eigen::Index row = 0;
+  for (const auto j : robots) {
+    scratch_centres_.row(row) = positions_.row(j);
+    scratch_radii_[row++] = robot_radii_[j];
+  }
+  for (const auto k : buckets) {
+    scratch_centres_.row(row) = bucket_positions_.row(k);
+    scratch_radii_[row++] = bucket_radii_[k];
+  }
+  return best_evade_heading(p, headings_[robot], scratch_centres_, scratch_radii_, params_.map, params_.best_evade);
+}
+
+Obstacle Fleet::cone_obstacle_of(int robot) const {
+  check_robot(robot);
+  ensure_grids();
+  const InteractionMask mask{params_.robot_interaction, params_.bucket_interaction};
+  return nearest_in_cone(scene(), params_.robot_interaction ? &robot_grid_ : nullptr,
+                         params_.bucket_interaction ? &bucket_grid_ : nullptr, pad_, robot, headings_[robot],
+                         carrying_[robot], params_.cone, mask);
+}
+
+}  // namespace ei
