@@ -1,0 +1,212 @@
+"""Where things are: station positions, the bucket storage grid and its FIFO of free spots.
+
+The storage grid follows the reference's formula. The usable area leaves, along x, a station radius plus
+8 bucket radii at each side (so stored buckets keep clear of the stations and of the station approach
+lanes) and, along y, 4 bucket radii at each side. Its columns are chosen so that cells are as close to
+square as possible for the number of buckets: ``columns = floor(w / sqrt(w * h / n))``, and
+``rows = ceil(n / columns)``. Buckets fill it row by row with x varying fastest.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections import deque
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from ei_framework.world.config import WorldConfig
+
+FloatArray = npt.NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class StorageGrid:
+    """The rectangle of bucket storage cells; cell ``i`` is in row ``i // columns``, column ``i % columns``.
+
+    Attributes:
+        origin_x: x of the grid's lower-left corner, map units.
+        origin_y: y of the grid's lower-left corner, map units.
+        usable_width: Extent of the grid along x, map units.
+        usable_height: Extent of the grid along y, map units.
+        columns: Cells per row.
+        rows: Rows of cells.
+    """
+
+    origin_x: float
+    origin_y: float
+    usable_width: float
+    usable_height: float
+    columns: int
+    rows: int
+
+    @property
+    def cell_width(self) -> float:
+        """Cell extent along x, map units."""
+        return self.usable_width / self.columns
+
+    @property
+    def cell_height(self) -> float:
+        """Cell extent along y, map units."""
+        return self.usable_height / self.rows
+
+    @property
+    def n_cells(self) -> int:
+        """Cells in the grid, at least the number of buckets."""
+        return self.columns * self.rows
+
+    def centres(self) -> FloatArray:
+        """Centres of all cells in storage order (row by row, x fastest), shape (n_cells, 2)."""
+        cells = np.arange(self.n_cells)
+        x = self.origin_x + (cells % self.columns + 0.5) * self.cell_width
+        y = self.origin_y + (cells // self.columns + 0.5) * self.cell_height
+        return np.column_stack((x, y))
+
+
+def storage_grid(config: WorldConfig) -> StorageGrid:
+    """Compute the reference storage grid for a world.
+
+    The column count is clamped to [1, n_buckets]; the reference formula would give 0 columns (and
+    divide by zero) for a single bucket on a tall map, and more columns than buckets on a very wide one.
+    """
+    margin_x = config.station_radius + 8 * config.bucket_radius
+    margin_y = 4 * config.bucket_radius
+    width = config.map_width - 2 * margin_x
+    height = config.map_height - 2 * margin_y
+    n = config.n_buckets
+    if width <= 0 or height <= 0:
+        columns = 1
+    else:
+        columns = min(max(1, math.floor(width / math.sqrt(width * height / n))), n)
+    rows = math.ceil(n / columns)
+    return StorageGrid(margin_x, margin_y, width, height, columns, rows)
+
+
+def letter_station_positions(config: WorldConfig) -> FloatArray:
+    """Letter station centres on the left edge, evenly spread in y, shape (n_letter_stations, 2)."""
+    return _edge_positions(config.station_radius, config.map_height, config.n_letter_stations)
+
+
+def word_station_positions(config: WorldConfig) -> FloatArray:
+    """Word station centres on the right edge, evenly spread in y, shape (n_word_stations, 2)."""
+    x = config.map_width - config.station_radius
+    return _edge_positions(x, config.map_height, config.n_word_stations)
+
+
+def _edge_positions(x: float, height: float, n: int) -> FloatArray:
+    y = height * np.arange(1, n + 1) / (n + 1)
+    return np.column_stack((np.full(n, x), y))
+
+
+def initial_bucket_positions(config: WorldConfig) -> FloatArray:
+    """Start positions of the buckets: the first n_buckets cells, shape (n_buckets, 2)."""
+    return storage_grid(config).centres()[: config.n_buckets]
+
+
+class StorageSpots:
+    """The storage spots of the grid and the FIFO of free ones.
+
+    A bucket that leaves for a station keeps its spot until its station task is done; the caller then
+    releases it. A returning bucket is sent to the oldest free spot, which is why buckets migrate around
+    the grid. Spots are cell indices of :class:`StorageGrid`.
+    """
+
+    def __init__(self, config: WorldConfig) -> None:
+        grid = storage_grid(config)
+        self._centres = grid.centres()
+        n_buckets = config.n_buckets
+        empty = list(range(n_buckets, grid.n_cells))
+        if config.storage_registers_one_empty_cell:
+            empty = empty[:1]
+        self._spots = np.arange(n_buckets + len(empty))
+        self._free: deque[int] = deque(empty)
+        # Bucket i starts in cell i; None while it is away from storage or travelling to a reserved spot.
+        self._spot_of_bucket: list[int | None] = list(range(n_buckets))
+
+    @property
+    def spots(self) -> npt.NDArray[np.int64]:
+        """Cell indices of all registered storage spots (occupied or free)."""
+        return self._spots
+
+    @property
+    def n_spots(self) -> int:
+        """Registered storage spots; 69 in the reference world because of the registration bug."""
+        return len(self._spots)
+
+    def position(self, spot: int) -> FloatArray:
+        """Centre of a spot, map units."""
+        return self._centres[spot]
+
+    def free_spots(self) -> list[int]:
+        """Free spots, oldest first."""
+        return list(self._free)
+
+    def spot_of(self, bucket: int) -> int | None:
+        """The spot a bucket holds (stored there, or away on a station task), None if it holds none."""
+        return self._spot_of_bucket[bucket]
+
+    def reserve_oldest(self) -> int | None:
+        """Take the oldest free spot for a returning bucket, or None if no spot is free."""
+        return self._free.popleft() if self._free else None
+
+    def store(self, bucket: int, spot: int) -> None:
+        """Record that a bucket now holds a spot reserved for it.
+
+        Raises:
+            ValueError: The bucket already holds a spot, or the spot is still in the free FIFO.
+        """
+        if self._spot_of_bucket[bucket] is not None:
+            raise ValueError(f"bucket {bucket} already holds spot {self._spot_of_bucket[bucket]}")
+        if spot in self._free:
+            raise ValueError(f"spot {spot} is free; reserve it before storing a bucket there")
+        self._spot_of_bucket[bucket] = spot
+
+    def release(self, bucket: int) -> int:
+        """Free the spot of a bucket whose station task is done; the spot joins the back of the FIFO.
+
+        Raises:
+            ValueError: The bucket holds no spot.
+        """
+        spot = self._spot_of_bucket[bucket]
+        if spot is None:
+            raise ValueError(f"bucket {bucket} holds no storage spot")
+        self._spot_of_bucket[bucket] = None
+        self._free.append(spot)
+        return spot
+
+    def held_spots(self) -> Iterable[int]:
+        """Spots currently held by a bucket, in bucket order."""
+        return (spot for spot in self._spot_of_bucket if spot is not None)
+
+
+def scaled(config: WorldConfig, factor: float) -> WorldConfig:
+    """Scale the world by ``factor`` at constant density, for benchmarks with ``factor`` times the robots.
+
+    Map width and height grow by sqrt(factor), so the area grows by factor; the numbers of letter stations,
+    word stations and buckets are multiplied by factor and rounded (at least 1 each). Object sizes, times,
+    speeds and capacities are unchanged. The storage grid is not scaled but recomputed by the same formula
+    as the reference (:func:`storage_grid`) for the new map and bucket count; since its margins are fixed
+    lengths, the storage area grows slightly faster than factor and buckets end up slightly less dense.
+
+    Stations stay on the left and right edges, whose length grows only by sqrt(factor) while their number
+    grows by factor: beyond factor ~18 neighbouring word stations overlap (allowed, as stations are not
+    obstacles, but their approach points crowd together).
+
+    Raises:
+        ValueError: factor is not a finite number > 0, or the scaled world is invalid.
+    """
+    if not (isinstance(factor, (int, float)) and math.isfinite(factor) and factor > 0):
+        raise ValueError(f"factor={factor!r} is invalid: must be a finite number > 0")
+    side = math.sqrt(factor)
+    result = dataclasses.replace(
+        config,
+        map_width=config.map_width * side,
+        map_height=config.map_height * side,
+        n_letter_stations=max(1, round(config.n_letter_stations * factor)),
+        n_word_stations=max(1, round(config.n_word_stations * factor)),
+        n_buckets=max(1, round(config.n_buckets * factor)),
+    )
+    return result.validate()
