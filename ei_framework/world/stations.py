@@ -130,7 +130,7 @@ class Station:
     def advance(self, now: float) -> list[Transfer]:
         """Process every station event up to and including ``now``; return the transfers that ended."""
         done: list[Transfer] = []
-        while (at := self.next_event_time()) <= now:
+        while (at := self.next_event_time()) <= now and at < math.inf:
             if self._current is not None:
                 service, self._current = self._current, None
                 done.append(self._finish(service))

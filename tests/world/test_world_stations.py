@@ -172,3 +172,11 @@ def test_letter_station_capacity():
         station.receive_bundle(A0)
     with pytest.raises(ValueError, match="capacity"):
         station.receive_bundle(A0)
+
+
+def test_advance_to_infinity_flushes_without_spinning():
+    station, _ = _word_station()
+    station.assign_word((E3, E3))
+    station.request(1, 0, E3, CENTRE, 0.0)
+    assert [t.finished for t in station.advance(math.inf)] == [2.0]
+    assert station.advance(math.inf) == []
