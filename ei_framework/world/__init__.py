@@ -6,7 +6,7 @@ Motion belongs to the kernel; everything here is called at event times by the si
 from ei_framework.world.config import WorldConfig
 from ei_framework.world.dictionary import Dictionary, load_dictionary
 from ei_framework.world.inventory import Inventory, initial_bundle_count, initial_inventory
-from ei_framework.world.layout import StorageGrid, StorageSpots, scaled, storage_grid
+from ei_framework.world.layout import StorageGrid, StorageSpots, initial_robot_positions, scaled, storage_grid
 from ei_framework.world.orders import (
     AvailableBundle,
     LetterManager,
@@ -39,6 +39,7 @@ __all__ = [
     "build_warehouse",
     "initial_bundle_count",
     "initial_inventory",
+    "initial_robot_positions",
     "load_dictionary",
     "scaled",
     "settle",

@@ -106,6 +106,41 @@ def initial_bucket_positions(config: WorldConfig) -> FloatArray:
     return storage_grid(config).centres()[: config.n_buckets]
 
 
+def initial_robot_positions(
+    config: WorldConfig, n_robots: int, rng: np.random.Generator, max_attempts_per_robot: int = 10_000
+) -> FloatArray:
+    """Uniformly random robot start positions, shape (n_robots, 2), as the reference places robots.
+
+    Each robot's disc lies inside the map and is clear of every station disc, every stored bucket disc
+    and every robot placed before it (touching counts as overlap, as in the collision test), so the
+    first step starts without collisions. Rejection sampling keeps the positions uniform over the
+    free area.
+
+    Raises:
+        ValueError: A robot found no free position within ``max_attempts_per_robot`` draws (the map is
+            too crowded for that many robots).
+    """
+    r = config.robot_radius
+    stations = np.vstack((letter_station_positions(config), word_station_positions(config)))
+    buckets = initial_bucket_positions(config)
+    centres = np.vstack((stations, buckets))
+    clearances = np.concatenate(
+        (np.full(len(stations), r + config.station_radius), np.full(len(buckets), r + config.bucket_radius))
+    )
+    placed = np.empty((n_robots, 2))
+    low, high = np.array([r, r]), np.array([config.map_width - r, config.map_height - r])
+    for i in range(n_robots):
+        for _ in range(max_attempts_per_robot):
+            candidate = rng.uniform(low, high)
+            clear = np.all(np.hypot(*(centres - candidate).T) > clearances)
+            if clear and np.all(np.hypot(*(placed[:i] - candidate).T) > 2 * r):
+                placed[i] = candidate
+                break
+        else:
+            raise ValueError(f"n_robots={n_robots} is invalid: robot {i} found no free start position")
+    return placed
+
+
 class StorageSpots:
     """The storage spots of the grid and the FIFO of free ones.
 
@@ -137,8 +172,9 @@ class StorageSpots:
         return len(self._spots)
 
     def position(self, spot: int) -> FloatArray:
-        """Centre of a spot, map units."""
-        return self._centres[spot]
+        """Centre of a spot, map units, shape (2,)."""
+        centre: FloatArray = self._centres[spot]
+        return centre
 
     def free_spots(self) -> list[int]:
         """Free spots, oldest first."""

@@ -7,6 +7,7 @@ from ei_framework.world.config import WorldConfig
 from ei_framework.world.layout import (
     StorageSpots,
     initial_bucket_positions,
+    initial_robot_positions,
     letter_station_positions,
     scaled,
     storage_grid,
@@ -132,3 +133,32 @@ def test_scaled_rejects_bad_factors(factor):
 def test_single_bucket_grid_does_not_divide_by_zero():
     g = storage_grid(WorldConfig(n_buckets=1))
     assert (g.columns, g.rows) == (1, 1)
+
+
+def test_robot_start_positions_are_clear_of_everything():
+    c = WorldConfig()
+    p = initial_robot_positions(c, 60, np.random.default_rng(4))
+    assert p.shape == (60, 2)
+    r = c.robot_radius
+    assert (p[:, 0] >= r).all() and (p[:, 0] <= 200 - r).all()
+    assert (p[:, 1] >= r).all() and (p[:, 1] <= 300 - r).all()
+    robot_gaps = np.linalg.norm(p[:, None] - p[None, :], axis=2) + np.eye(60) * 1e9
+    assert robot_gaps.min() > 8
+    buckets = initial_bucket_positions(c)
+    assert np.linalg.norm(p[:, None] - buckets[None, :], axis=2).min() > 8
+    stations = np.vstack((letter_station_positions(c), word_station_positions(c)))
+    assert np.linalg.norm(p[:, None] - stations[None, :], axis=2).min() > 9
+
+
+def test_robot_start_positions_are_uniform_over_free_area():
+    # The free area is nearly mirror-symmetric about x = 100, so a single robot lands left or right
+    # of it about equally often (an x-biased sampler would not).
+    c = WorldConfig()
+    many = np.vstack([initial_robot_positions(c, 1, np.random.default_rng(s)) for s in range(1500)])
+    left, right = (many[:, 0] < 100).mean(), (many[:, 0] >= 100).mean()
+    assert abs(left - right) < 0.1
+
+
+def test_too_many_robots_are_rejected():
+    with pytest.raises(ValueError, match=r"^n_robots=5000 "):
+        initial_robot_positions(WorldConfig(), 5000, np.random.default_rng(0), max_attempts_per_robot=50)
