@@ -74,7 +74,6 @@ class FleetParams:
     cone_walls: bool  # walls count in the conflict test (off in the reference)
     evade_radius: float  # map units, gap-seeking neighbourhood
     south_wall_quirk: bool  # reference bug: y = 0 wall at bearing 3*pi/2
-    evade_commit: float  # seconds
     evade_wait_probability: float  # per reference step
     evade_exit_probability: float  # per reference step
     reference_dt: float  # seconds; the step the probabilities are defined at

@@ -186,7 +186,6 @@ PYBIND11_MODULE(_kernel, m) {
       .def_property(
           "south_wall_quirk", [](const ei::FleetParams& p) { return p.best_evade.south_wall_quirk; },
           [](ei::FleetParams& p, bool v) { p.best_evade.south_wall_quirk = v; })
-      .def_readwrite("evade_commit", &ei::FleetParams::evade_commit)
       .def_readwrite("evade_wait_probability", &ei::FleetParams::evade_wait_probability)
       .def_readwrite("evade_exit_probability", &ei::FleetParams::evade_exit_probability)
       .def_readwrite("reference_dt", &ei::FleetParams::reference_dt)

@@ -40,7 +40,6 @@ const FleetParams& validated(const FleetParams& p) {
           "cone_half_angle must be in [0, pi]");
   require(finite(p.cone.lookahead) && p.cone.lookahead >= 0.0, "cone_lookahead must be >= 0");
   require(finite(p.best_evade.radius) && p.best_evade.radius > 0.0, "evade_radius must be > 0");
-  require(finite(p.evade_commit) && p.evade_commit >= 0.0, "evade_commit must be >= 0");
   require(p.evade_wait_probability >= 0.0 && p.evade_wait_probability <= 1.0,
           "evade_wait_probability must be in [0, 1]");
   require(p.evade_exit_probability > 0.0 && p.evade_exit_probability <= 1.0,

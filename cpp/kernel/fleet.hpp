@@ -81,7 +81,6 @@ struct FleetParams {
   double arrival_tolerance = 2.5 / 3.0; ///< map units (reference: tolerance / 3)
   ConeRule cone;                        ///< conflict test of move_to
   BestEvadeOptions best_evade;          ///< gap seeking used by evade
-  double evade_commit = 0.25;           ///< seconds an evade drives blindly after a conflict
   /// Per-step probabilities of the reference, defined at reference_dt; converted to rates so that halving dt
   /// leaves the per-second behaviour unchanged: p(dt) = 1 - (1 - p_ref)^(dt / reference_dt).
   double evade_wait_probability = 0.7;

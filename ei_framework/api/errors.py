@@ -1,0 +1,9 @@
+"""Errors that reach users: they must name what is wrong and what would be right."""
+
+
+class ConfigError(ValueError):
+    """A configuration value, plugin name or file is unusable; raised before any simulation starts."""
+
+
+class PluginError(TypeError):
+    """A plugin is malformed (wrong base class, duplicate name, bad parameter declaration)."""

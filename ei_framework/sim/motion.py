@@ -1,0 +1,98 @@
+"""Motion-controller constants of the reference (sections 3, 7, 9) and their translation to kernel params.
+
+They are separate from the world config because they describe how robots drive, not what the warehouse
+holds; a researcher sweeping the evade probabilities should not have to touch the warehouse.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields
+from typing import Any
+
+from ei_framework import _kernel
+from ei_framework.api.errors import ConfigError
+from ei_framework.world.config import WorldConfig
+
+
+@dataclass(frozen=True)
+class MotionConfig:
+    """How robots drive, detect conflicts and evade.
+
+    Attributes:
+        cone_half_angle_rad: Half-angle of the forward conflict cone (reference: pi/4 + 0.5).
+        lookahead_radii: Conflict distance in robot radii (reference: 3, i.e. 12 map units).
+        evade_radius_radii: Gap-seeking neighbourhood in robot radii (reference: 3).
+        evade_wait_probability: Per reference step, chance to keep waiting while the goal is occupied.
+        evade_exit_probability: Per reference step, chance to leave evade once it may.
+        reference_dt_s: The step the probabilities above are defined at (the reference's 1/60 s).
+        stuck_evaluations: Move evaluations at speed 0 tolerated before the stuck rule fires (reference 3).
+        cruise_estimate_quirk: Reproduce the reference's braking-point estimate bug.
+        south_wall_quirk: Reproduce the reference's y = 0 wall bearing of 3*pi/2 in gap seeking.
+        conflict_walls: Count walls in the conflict test (the reference does not).
+    """
+
+    cone_half_angle_rad: float = math.pi / 4 + 0.5
+    lookahead_radii: float = 3.0
+    evade_radius_radii: float = 3.0
+    evade_wait_probability: float = 0.7
+    evade_exit_probability: float = 0.5
+    reference_dt_s: float = 1.0 / 60.0
+    stuck_evaluations: int = 3
+    cruise_estimate_quirk: bool = True
+    south_wall_quirk: bool = True
+    conflict_walls: bool = False
+
+    @classmethod
+    def from_mapping(cls, values: dict[str, Any]) -> MotionConfig:
+        """Build from a config mapping; a misspelt key fails, naming the allowed keys."""
+        known = {f.name for f in fields(cls)}
+        for key in values:
+            if key not in known:
+                raise ConfigError(f"motion.{key}: unknown key; allowed keys are {sorted(known)}")
+        config = cls(**values)
+        config.validate()
+        return config
+
+    def validate(self) -> None:
+        """Reject impossible values, naming the key and its allowed range."""
+        checks = [
+            ("cone_half_angle_rad", 0.0 <= self.cone_half_angle_rad <= math.pi, "[0, pi]"),
+            ("lookahead_radii", self.lookahead_radii >= 0.0, ">= 0"),
+            ("evade_radius_radii", self.evade_radius_radii > 0.0, "> 0"),
+            ("evade_wait_probability", 0.0 <= self.evade_wait_probability <= 1.0, "[0, 1]"),
+            ("evade_exit_probability", 0.0 < self.evade_exit_probability <= 1.0, "(0, 1]"),
+            ("reference_dt_s", self.reference_dt_s > 0.0, "> 0"),
+            ("stuck_evaluations", self.stuck_evaluations >= 0, ">= 0"),
+        ]
+        for key, ok, allowed in checks:
+            if not ok:
+                raise ConfigError(f"motion.{key}={getattr(self, key)!r} is invalid: must be {allowed}")
+
+
+def fleet_params(
+    world: WorldConfig, motion: MotionConfig, *, dt: float, seed: int, gothru: bool, no_interaction: bool
+) -> _kernel.FleetParams:
+    """Kernel parameters for one run; the single place where config names meet kernel names."""
+    params = _kernel.FleetParams()
+    params.width = world.map_width
+    params.height = world.map_height
+    params.dt = dt
+    params.max_speed = world.max_velocity
+    params.max_accel = world.max_acceleration
+    params.collision_penalty = world.collision_penalty_time
+    params.arrival_tolerance = world.tolerance / 3.0
+    params.cone_half_angle = motion.cone_half_angle_rad
+    params.cone_lookahead = motion.lookahead_radii * world.robot_radius
+    params.cone_walls = motion.conflict_walls
+    params.evade_radius = motion.evade_radius_radii * world.robot_radius
+    params.south_wall_quirk = motion.south_wall_quirk
+    params.evade_wait_probability = motion.evade_wait_probability
+    params.evade_exit_probability = motion.evade_exit_probability
+    params.reference_dt = motion.reference_dt_s
+    params.stuck_time = motion.stuck_evaluations * motion.reference_dt_s
+    params.cruise_estimate_quirk = motion.cruise_estimate_quirk
+    params.robot_interaction = not (gothru or no_interaction)
+    params.bucket_interaction = not no_interaction
+    params.seed = seed
+    return params

@@ -1,0 +1,47 @@
+"""Everything one simulation run needs, validated, as plain data (so it can cross a process pool)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from ei_framework.sim.motion import MotionConfig
+from ei_framework.world.config import WorldConfig
+
+
+@dataclass(frozen=True)
+class PluginChoice:
+    """A plugin selected by registry name, with its (validated) parameters."""
+
+    name: str
+    params: Any
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One replication: world, motion, plugins and run length.
+
+    Attributes:
+        robots: Fleet size.
+        seed: Seeds every random stream of the run (world, placement, kernel, plugins).
+        duration_s: Simulated seconds.
+        window_s: The last ``window_s`` seconds are the measurement window.
+        dt_s: Kernel step.
+        gothru: Robots neither block nor perceive each other (paper section 4.4).
+        no_interaction: Nothing interacts (not even carried and stored buckets).
+        use_reflexes: Let the kernel apply fixed methods' answers itself (a speed-up; results are equal).
+    """
+
+    world: WorldConfig
+    motion: MotionConfig
+    allocator: PluginChoice
+    method: PluginChoice
+    robots: int = 20
+    seed: int = 0
+    duration_s: float = 600.0
+    window_s: float = 300.0
+    dt_s: float = 1.0 / 60.0
+    gothru: bool = False
+    no_interaction: bool = False
+    use_reflexes: bool = True
+    record: dict[str, Any] = field(default_factory=dict)  # the resolved config, echoed into results

@@ -1,0 +1,209 @@
+"""One simulation run: wire world, kernel and plugins together, then react to kernel events until the end.
+
+The loop below is the whole of Python's share of the time step: it asks the kernel to advance to the next
+moment Python cares about (a station finishing, the measurement window opening, a log drain) and handles
+the events the kernel stops for. Python never touches a robot between its events.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Any
+
+import numpy as np
+
+from ei_framework import _kernel
+from ei_framework.api import ALLOCATORS, METHODS
+from ei_framework.api.coordination import Conflict
+from ei_framework.sim.coordinator import FixedMethodCoordinator
+from ei_framework.sim.intervals import IntervalBook
+from ei_framework.sim.motion import fleet_params
+from ei_framework.sim.placement import place_robots
+from ei_framework.sim.run_spec import RunSpec
+from ei_framework.sim.task_executor import TaskExecutor
+from ei_framework.sim.time_shares import TimeShares
+from ei_framework.sim.warehouse_state import WarehouseState
+from ei_framework.world.warehouse import build_warehouse
+
+LOG_DRAIN_INTERVAL_S = 30.0
+"""Simulated seconds between bulk reads of the kernel log; bounds its memory, costs nothing measurable."""
+
+
+class Simulation:
+    """A warehouse, its fleet and its plugins, ready to run once."""
+
+    def __init__(self, spec: RunSpec) -> None:
+        self.spec = spec
+        world = spec.world
+        streams = np.random.SeedSequence(spec.seed).spawn(4)
+        world_rng, place_rng, allocator_rng, method_rng = (np.random.default_rng(s) for s in streams)
+        kernel_seed = int(np.random.SeedSequence(spec.seed).generate_state(2, dtype=np.uint64)[1])
+
+        self.warehouse = build_warehouse(world, world_rng)
+        stations = np.vstack(
+            [[s.xy for s in self.warehouse.word_stations], [s.xy for s in self.warehouse.letter_stations]]
+        )
+        obstacles = np.vstack([stations, self.warehouse.bucket_positions])
+        obstacle_radii = np.concatenate(
+            [
+                np.full(len(stations), world.station_radius),
+                np.full(len(self.warehouse.bucket_positions), world.bucket_radius),
+            ]
+        )
+        robots = place_robots(
+            spec.robots,
+            world.robot_radius,
+            world.map_width,
+            world.map_height,
+            obstacles,
+            obstacle_radii,
+            place_rng,
+        )
+        params = fleet_params(
+            world,
+            spec.motion,
+            dt=spec.dt_s,
+            seed=kernel_seed,
+            gothru=spec.gothru,
+            no_interaction=spec.no_interaction,
+        )
+        self.fleet = _kernel.Fleet(
+            params,
+            robots,
+            np.full(spec.robots, world.robot_radius),
+            np.ascontiguousarray(self.warehouse.bucket_positions, dtype=np.float64),
+            np.full(world.n_buckets, world.bucket_radius),
+        )
+        self.state = WarehouseState(self.warehouse, self.fleet)
+        self.allocator = ALLOCATORS.get(spec.allocator.name)(spec.allocator.params, self.state, allocator_rng)
+        method = METHODS.get(spec.method.name)(spec.method.params, self.fleet, method_rng)
+        self.coordinator = FixedMethodCoordinator(method, self.fleet, use_reflexes=spec.use_reflexes)
+        self.shares = TimeShares(spec.robots)
+        self.intervals = IntervalBook(spec.robots)
+        self.executor = TaskExecutor(
+            self.state, self.allocator.next_task, self._stations_touched, self.shares
+        )
+        self._station_wake = math.inf
+        self._stations_dirty = True
+        self._window_snapshot: dict[str, Any] | None = None
+
+    # ---- the loop
+    def run(self) -> dict[str, Any]:
+        """Simulate ``duration_s`` seconds and return the run's summary (one results.jsonl record)."""
+        spec = self.spec
+        fleet = self.fleet
+        end = spec.duration_s
+        window_start = end - spec.window_s
+        next_drain = LOG_DRAIN_INTERVAL_S
+        on_conflict = self.coordinator.on_conflict
+        step_finished = self.executor.step_finished
+        arrived, done = _kernel.ARRIVED, _kernel.COMMAND_DONE
+        started = time.perf_counter()
+        self.executor.start(0.0)
+        if window_start <= 0.0:
+            self._open_window(0.0)
+        while True:
+            if self._stations_dirty:
+                self._station_wake = min(
+                    (s.next_event_time() for s in self._all_stations()), default=math.inf
+                )
+                self._stations_dirty = False
+            until = min(
+                self._station_wake,
+                end,
+                next_drain,
+                window_start if self._window_snapshot is None else math.inf,
+            )
+            event = fleet.advance(until)
+            if event is not None:
+                t, robot, kind, other_kind, other = event
+                if kind in (arrived, done):
+                    step_finished(robot, t)
+                else:
+                    on_conflict(Conflict(t, robot, kind, other_kind, other))
+                continue
+            now = fleet.time
+            if now >= self._station_wake:
+                self._serve_stations(now)
+            if now >= next_drain:
+                self.intervals.record(fleet.drain_log())
+                next_drain += LOG_DRAIN_INTERVAL_S
+            if self._window_snapshot is None and now >= window_start:
+                self._open_window(now)
+            if now >= end:
+                break
+        wall = time.perf_counter() - started
+        self.intervals.record(fleet.drain_log())
+        self.shares.close(fleet.time)
+        return self._summary(wall)
+
+    def _all_stations(self) -> list[Any]:
+        return [*self.warehouse.word_stations, *self.warehouse.letter_stations]
+
+    def _stations_touched(self) -> None:
+        self._stations_dirty = True
+
+    def _serve_stations(self, now: float) -> None:
+        for station in self._all_stations():
+            if station.next_event_time() <= now:
+                for transfer in station.advance(now):
+                    self.executor.transfer_finished(transfer.robot, now)
+        self.warehouse.settle()
+        self._stations_dirty = True
+
+    def _open_window(self, now: float) -> None:
+        self.intervals.record(self.fleet.drain_log())
+        self.intervals.restart(now)
+        self.shares.restart(now)
+        self._window_snapshot = {
+            "time": now,
+            "letters_placed": self.warehouse.letters_placed,
+            "words_completed": self.warehouse.words_completed,
+            "collisions": np.asarray(self.fleet.collisions).sum(axis=0).copy(),
+            "distance": float(np.sum(self.fleet.distance_travelled)),
+        }
+
+    # ---- results
+    def _summary(self, wall_seconds: float) -> dict[str, Any]:
+        spec = self.spec
+        fleet = self.fleet
+        now = fleet.time
+        snap = self._window_snapshot or {}
+        collisions = np.asarray(fleet.collisions).sum(axis=0)
+        window_collisions = collisions - snap.get("collisions", 0)
+        active = self.intervals.active_seconds(now)
+        passive = self.intervals.passive_seconds(now)
+        by_kind = self.intervals.conflicts_by_kind
+        return {
+            "seed": spec.seed,
+            "robots": spec.robots,
+            "method": self.coordinator.method.describe(),
+            "allocator": spec.allocator.name,
+            "letters_placed": self.warehouse.letters_placed,
+            "letters_placed_window": self.warehouse.letters_placed - snap.get("letters_placed", 0),
+            "words_completed": self.warehouse.words_completed,
+            "words_completed_window": self.warehouse.words_completed - snap.get("words_completed", 0),
+            "collisions": {k: int(v) for k, v in zip(("robot", "bucket", "wall"), collisions, strict=True)},
+            "collisions_window": {
+                k: int(v) for k, v in zip(("robot", "bucket", "wall"), window_collisions, strict=True)
+            },
+            "conflicts": self.intervals.total_decisions,
+            "conflicts_window": {
+                "robot": int(by_kind[_kernel.ROBOT]),
+                "bucket": int(by_kind[_kernel.BUCKET]),
+                "wall": int(by_kind[_kernel.WALL]),
+                "blocked": int(self.intervals.blocked.sum()),
+            },
+            "active_share_window": float(active.sum() / max(active.sum() + passive.sum(), 1e-12)),
+            "distance": float(np.sum(fleet.distance_travelled)),
+            "distance_window": float(np.sum(fleet.distance_travelled)) - snap.get("distance", 0.0),
+            "time_shares_window": self.shares.shares(),
+            "dropped_requests": int(sum(s.dropped_requests for s in self._all_stations())),
+            "python_decisions": self.coordinator.decisions,
+            "sim_seconds": now,
+            "window_seconds": now - snap.get("time", 0.0),
+            "wall_seconds": wall_seconds,
+            "kernel_steps": int(fleet.steps_taken),
+            "config": spec.record,
+        }

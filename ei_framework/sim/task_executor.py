@@ -1,0 +1,162 @@
+"""Runs each robot's task as a queue of steps, one kernel command per step, advanced by kernel events.
+
+This is the reference's BucketbotExample state queue (alphabet-soup reference, section 6), driven by
+events instead of being polled every step: ARRIVED and COMMAND_DONE end a step, a station transfer ends a
+parked robot's wait, and an empty queue asks the allocator for the next task.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from collections.abc import Callable
+
+import numpy as np
+
+from ei_framework import _kernel
+from ei_framework.sim.tasks import (
+    BundleTransferStep,
+    DeliverLetter,
+    FetchBundle,
+    MoveStep,
+    PickupStep,
+    Roam,
+    SetdownStep,
+    Step,
+    StoreBucket,
+    Task,
+    WordTransferStep,
+)
+from ei_framework.sim.time_shares import TimeShares
+from ei_framework.sim.warehouse_state import WarehouseState
+
+
+class TaskExecutor:
+    """Owns every robot's current task and remaining steps."""
+
+    def __init__(
+        self,
+        state: WarehouseState,
+        next_task: Callable[[int], Task],
+        on_station_request: Callable[[], None],
+        shares: TimeShares,
+    ) -> None:
+        self.state = state
+        self.fleet = state.fleet
+        self.config = state.config
+        self._next_task = next_task
+        self._on_station_request = on_station_request
+        self.shares = shares
+        n = self.fleet.robot_count
+        self.tasks: list[Task | None] = [None] * n
+        self.steps: list[deque[Step]] = [deque() for _ in range(n)]
+        self.current: list[Step | None] = [None] * n
+        self.pickup_retries = 0
+        # Offset of the approach and exit points from a station centre: station radius + robot radius.
+        self._approach = self.config.station_radius + self.config.robot_radius
+
+    def start(self, now: float) -> None:
+        """Give every robot its first task."""
+        for robot in range(self.fleet.robot_count):
+            self._begin_next_task(robot, now)
+
+    # ---- events
+    def step_finished(self, robot: int, now: float) -> None:
+        """The current step's kernel command ended (ARRIVED or COMMAND_DONE)."""
+        step = self.current[robot]
+        if isinstance(step, PickupStep | SetdownStep | MoveStep) or step is None:
+            self._advance(robot, now)
+        # Transfer steps end with the station, not with the kernel's (infinite) hold.
+
+    def transfer_finished(self, robot: int, now: float) -> None:
+        """A station finished serving this robot: it may leave."""
+        self._advance(robot, now)
+
+    # ---- internals
+    def _advance(self, robot: int, now: float) -> None:
+        if not self.steps[robot]:
+            self._finish_task(robot, now)
+            self._begin_next_task(robot, now)
+            return
+        self._start_step(robot, self.steps[robot].popleft(), now)
+
+    def _begin_next_task(self, robot: int, now: float) -> None:
+        task = self._next_task(robot)
+        self.tasks[robot] = task
+        self.steps[robot] = deque(self._expand(robot, task))
+        self.shares.task_started(robot, task.kind, now)
+        self._advance(robot, now)
+
+    def _finish_task(self, robot: int, now: float) -> None:
+        task = self.tasks[robot]
+        storage = self.state.warehouse.storage
+        if isinstance(task, DeliverLetter | FetchBundle):
+            # The reference frees a bucket's spot only once its station task is done.
+            storage.release(task.bucket)
+        elif isinstance(task, StoreBucket):
+            self.state.bucket_busy[task.bucket] = False
+        self.tasks[robot] = None
+
+    def _expand(self, robot: int, task: Task) -> list[Step]:
+        if isinstance(task, Roam):
+            return [MoveStep(task.x, task.y)]
+        if isinstance(task, StoreBucket):
+            x, y = self.state.warehouse.storage.position(task.spot)
+            return [MoveStep(float(x), float(y)), SetdownStep(task.spot)]
+        steps: list[Step] = []
+        if self.state.carried_bucket(robot) != task.bucket:
+            bx, by = self.fleet.bucket_positions[task.bucket]
+            steps += [MoveStep(float(bx), float(by)), PickupStep(task.bucket)]
+        if isinstance(task, DeliverLetter):
+            sx, sy = self.state.word_station_xy[task.request.station]
+            transfer: Step = WordTransferStep(task.request.station, task.request.letter)
+        else:
+            sx, sy = self.state.letter_station_xy[task.bundle.station]
+            transfer = BundleTransferStep(task.bundle.station, task.bundle.letter)
+        sx, sy = float(sx), float(sy)
+        steps += [
+            MoveStep(sx, sy + self._approach),
+            MoveStep(sx, sy),
+            transfer,
+            MoveStep(sx, sy - self._approach),
+        ]
+        return steps
+
+    def _start_step(self, robot: int, step: Step, now: float) -> None:
+        self.current[robot] = step
+        self.shares.step_started(robot, step.kind, now)
+        fleet = self.fleet
+        if isinstance(step, MoveStep):
+            fleet.move_to(robot, step.x, step.y)
+        elif isinstance(step, PickupStep):
+            if fleet.pickup(robot, step.bucket, self.config.tolerance):
+                fleet.hold(robot, self.config.bucket_pickup_setdown_time)
+            else:
+                # Arrival leaves the robot at rest within tolerance/3 of the bucket, so this happens only
+                # if it was pushed off after arriving; drive back and try again.
+                self.pickup_retries += 1
+                bx, by = fleet.bucket_positions[step.bucket]
+                self.steps[robot].appendleft(step)
+                self._start_step(robot, MoveStep(float(bx), float(by)), now)
+        elif isinstance(step, SetdownStep):
+            bucket = self.state.carried_bucket(robot)
+            if not fleet.setdown(robot):
+                raise RuntimeError(f"robot {robot} could not set bucket {bucket} down at rest")
+            self.state.warehouse.storage.store(bucket, step.spot)
+            fleet.hold(robot, self.config.bucket_pickup_setdown_time)
+        else:
+            bucket = self.state.carried_bucket(robot)
+            stations = (
+                self.state.warehouse.word_stations
+                if isinstance(step, WordTransferStep)
+                else self.state.warehouse.letter_stations
+            )
+            bucket_xy = np.array(fleet.bucket_positions[bucket])
+            stations[step.station].request(robot, bucket, step.letter, bucket_xy, now)
+            fleet.hold(robot, math.inf)
+            self._on_station_request()
+
+
+def kernel_event_ends_step(kind: int) -> bool:
+    """Which kernel events finish a task step (the rest are coordination or bookkeeping)."""
+    return kind in (_kernel.ARRIVED, _kernel.COMMAND_DONE)

@@ -1,0 +1,88 @@
+"""The warehouse as task allocators see it: stock, orders, bucket availability and robot positions.
+
+Allocators read this freely and claim work only through the ``claim_*`` methods, which keep the books
+(open requests, offered bundles, storage spots, busy buckets) consistent so that no two robots are ever
+sent for the same bucket, request or bundle.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import numpy.typing as npt
+
+from ei_framework import _kernel
+from ei_framework.sim.tasks import DeliverLetter, FetchBundle, Roam, StoreBucket
+from ei_framework.world.warehouse import Warehouse
+
+
+class WarehouseState:
+    """A warehouse plus the fleet that serves it."""
+
+    def __init__(self, warehouse: Warehouse, fleet: _kernel.Fleet) -> None:
+        self.warehouse = warehouse
+        self.fleet = fleet
+        self.config = warehouse.config
+        # A bucket is busy from the moment a task claims it until it is set down in storage again.
+        self.bucket_busy = np.zeros(warehouse.config.n_buckets, dtype=bool)
+        self.word_station_xy = np.array([s.xy for s in warehouse.word_stations])
+        self.letter_station_xy = np.array([s.xy for s in warehouse.letter_stations])
+
+    # ---- reading
+    @property
+    def robot_positions(self) -> npt.NDArray[np.float64]:
+        """Robot centres now, (N, 2) map units (a read-only view into the kernel)."""
+        return self.fleet.positions
+
+    @property
+    def bucket_positions(self) -> npt.NDArray[np.float64]:
+        """Bucket centres now, (M, 2) map units."""
+        return self.fleet.bucket_positions
+
+    def carried_bucket(self, robot: int) -> int:
+        """The bucket a robot carries, -1 if none."""
+        return int(self.fleet.carrying[robot])
+
+    def idle_stored_buckets(self) -> list[int]:
+        """Buckets resting in storage that no task has claimed, in bucket-array order."""
+        return [int(b) for b in np.flatnonzero(~self.bucket_busy)]
+
+    # ---- claiming
+    def claim_delivery(self, bucket: int, request_index: int) -> DeliverLetter:
+        """Claim an idle stored bucket and an open request for a word-station trip."""
+        self._claim_bucket(bucket)
+        request = self.warehouse.word_manager.take_open_request(request_index)
+        return DeliverLetter(bucket, request)
+
+    def claim_bundle(self, bucket: int, bundle_index: int) -> FetchBundle:
+        """Claim an idle stored bucket and an offered bundle for a letter-station trip."""
+        self._claim_bucket(bucket)
+        bundle = self.warehouse.letter_manager.take_available(bundle_index)
+        return FetchBundle(bucket, bundle)
+
+    def claim_oldest_spot(self, robot: int) -> StoreBucket | None:
+        """Reserve the oldest free storage spot for the robot's bucket (the reference's rule)."""
+        bucket = self.carried_bucket(robot)
+        if bucket < 0:
+            raise ValueError(f"robot {robot} carries no bucket to store")
+        spot = self.warehouse.storage.reserve_oldest()
+        return None if spot is None else StoreBucket(bucket, spot)
+
+    def claim_spot(self, robot: int, spot: int) -> StoreBucket:
+        """Reserve a specific free spot for the robot's bucket (allocators that choose by distance)."""
+        bucket = self.carried_bucket(robot)
+        if bucket < 0:
+            raise ValueError(f"robot {robot} carries no bucket to store")
+        if not self.warehouse.storage.reserve(spot):
+            raise ValueError(f"storage spot {spot} is not free")
+        return StoreBucket(bucket, spot)
+
+    def roam(self, rng: np.random.Generator) -> Roam:
+        """A uniformly random point on the map, to get out of the way."""
+        x = float(rng.uniform(0.0, self.config.map_width))
+        y = float(rng.uniform(0.0, self.config.map_height))
+        return Roam(x, y)
+
+    def _claim_bucket(self, bucket: int) -> None:
+        if self.bucket_busy[bucket]:
+            raise ValueError(f"bucket {bucket} is already claimed by another task")
+        self.bucket_busy[bucket] = True

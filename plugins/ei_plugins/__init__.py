@@ -1,0 +1,9 @@
+"""ei_framework's built-in plugins: registered through the public API, exactly as an outside package.
+
+The ``ei_framework.plugins`` entry point of the ei-framework distribution names this package; importing it
+registers every built-in.
+"""
+
+from ei_plugins import allocators, methods
+
+__all__ = ["allocators", "methods"]

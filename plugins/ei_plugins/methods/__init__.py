@@ -1,0 +1,5 @@
+"""Coordination methods: how a robot handles an impending collision."""
+
+from ei_plugins.methods import original
+
+__all__ = ["original"]
