@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -89,8 +90,12 @@ class Simulation:
         self._window_snapshot: dict[str, Any] | None = None
 
     # ---- the loop
-    def run(self) -> dict[str, Any]:
-        """Simulate ``duration_s`` seconds and return the run's summary (one results.jsonl record)."""
+    def run(self, observer: Callable[[Simulation], None] | None = None) -> dict[str, Any]:
+        """Simulate ``duration_s`` seconds and return the run's summary (one results.jsonl record).
+
+        ``observer``, if given, is called after every event Python handles and every station or window
+        wake-up; tests use it to check invariants at every event. It costs nothing when absent.
+        """
         spec = self.spec
         fleet = self.fleet
         end = spec.duration_s
@@ -122,6 +127,8 @@ class Simulation:
                     step_finished(robot, t)
                 else:
                     on_conflict(Conflict(t, robot, kind, other_kind, other))
+                if observer is not None:
+                    observer(self)
                 continue
             now = fleet.time
             if now >= self._station_wake:
@@ -131,6 +138,8 @@ class Simulation:
                 next_drain += LOG_DRAIN_INTERVAL_S
             if self._window_snapshot is None and now >= window_start:
                 self._open_window(now)
+            if observer is not None:
+                observer(self)
             if now >= end:
                 break
         wall = time.perf_counter() - started
