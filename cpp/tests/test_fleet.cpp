@@ -1,0 +1,622 @@
+// Fleet stepper tests: hand-computed kinematics and event timing, the collision rules of reference
+// section 4, move/evade behaviour of sections 7 and 9, and invariants of long random runs.
+//
+// Kinematics with the reference constants (dt = 1/60 s, a = 100, vmax = 50): from rest the speed after
+// k steps is min(50, a dt k) = min(50, 5k/3), and explicit Euler puts the robot a dt^2 k(k+1)/2 =
+// k(k+1)/72 map units further after k steps while it accelerates.
+#include "fleet.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <random>
+#include <vector>
+
+namespace ei {
+namespace {
+
+constexpr double kDt = 1.0 / 60.0;
+constexpr double kRadius = 4.0;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr std::uint32_t bit(EventKind k) { return 1u << static_cast<unsigned>(k); }
+
+// Distance covered in k Euler steps from rest while still accelerating (k <= 30).
+double accel_distance(int k) { return k * (k + 1) / 72.0; }
+
+Centres to_centres(const std::vector<Vec2>& points) {
+  Centres c(static_cast<Eigen::Index>(points.size()), 2);
+  for (std::size_t i = 0; i < points.size(); ++i) c.row(static_cast<Eigen::Index>(i)) = points[i].transpose();
+  return c;
+}
+
+Fleet make_fleet(const FleetParams& params, const std::vector<Vec2>& robots, const std::vector<Vec2>& buckets = {}) {
+  const Centres rc = to_centres(robots);
+  const Centres bc = to_centres(buckets);
+  const Radii rr = Radii::Constant(rc.rows(), kRadius);
+  const Radii br = Radii::Constant(bc.rows(), kRadius);
+  return Fleet(params, rc, rr, bc, br);
+}
+
+Vec2 pos(const Fleet& f, int i) { return f.positions().row(i).transpose(); }
+Vec2 vel(const Fleet& f, int i) { return f.velocities().row(i).transpose(); }
+
+int count_events(const std::vector<Event>& log, EventKind kind, int robot = -1) {
+  return static_cast<int>(std::count_if(log.begin(), log.end(), [&](const Event& e) {
+    return e.kind == kind && (robot < 0 || e.robot == robot);
+  }));
+}
+
+// ------------------------------------------------------------------ kinematics
+
+TEST(FleetKinematics, DriveFromRestFollowsTheEulerSum) {
+  Fleet f = make_fleet(FleetParams{}, {{20.0, 150.0}});
+  f.drive(0, 0.0, 50.0, 10.0);
+  double x = 20.0;
+  for (int k = 1; k <= 60; ++k) {
+    ASSERT_FALSE(f.advance(k * kDt).has_value());
+    const double v = std::min(50.0, 100.0 * kDt * k);
+    x += v * kDt;
+    EXPECT_NEAR(f.time(), k * kDt, 1e-12);
+    EXPECT_NEAR(vel(f, 0).x(), v, 1e-9) << "step " << k;
+    EXPECT_EQ(vel(f, 0).y(), 0.0);
+    EXPECT_NEAR(pos(f, 0).x(), x, 1e-9) << "step " << k;
+    EXPECT_EQ(pos(f, 0).y(), 150.0);
+    if (k == 29) {
+      EXPECT_LT(vel(f, 0).x(), 50.0 - 1.0);
+    }
+    if (k == 30) {
+      // Full speed after 0.5 s; Euler covers the continuous 12.5 plus half a step at full speed.
+      EXPECT_NEAR(vel(f, 0).x(), 50.0, 1e-9);
+      EXPECT_NEAR(pos(f, 0).x() - 20.0, 465.0 / 36.0, 1e-9);
+      EXPECT_NEAR(pos(f, 0).x() - 20.0, 12.5 + 0.5 * 50.0 * kDt, 1e-9);
+    }
+  }
+  EXPECT_NEAR(pos(f, 0).x(), 20.0 + 465.0 / 36.0 + 25.0, 1e-9);
+  EXPECT_NEAR(f.distance_travelled()[0], 465.0 / 36.0 + 25.0, 1e-9);
+  EXPECT_EQ(f.steps_taken(), 60u);
+}
+
+TEST(FleetKinematics, DriveAlongADiagonalIsRateLimitedAsAVector) {
+  Fleet f = make_fleet(FleetParams{}, {{50.0, 50.0}});
+  const double heading = M_PI / 4.0;
+  f.drive(0, heading, 50.0, 10.0);
+  ASSERT_FALSE(f.advance(1 * kDt).has_value());
+  // |dv| <= a dt applies to the vector, not per component.
+  EXPECT_NEAR(vel(f, 0).norm(), 100.0 * kDt, 1e-9);
+  EXPECT_NEAR(vel(f, 0).x(), vel(f, 0).y(), 1e-12);
+  ASSERT_FALSE(f.advance(40 * kDt).has_value());
+  EXPECT_NEAR(vel(f, 0).norm(), 50.0, 1e-9);
+}
+
+TEST(FleetKinematics, DriveCommandDoneAtItsDurationThenBrakesToRest) {
+  Fleet f = make_fleet(FleetParams{}, {{20.0, 150.0}});
+  f.drive(0, 0.0, 50.0, 0.5);
+  const auto event = f.advance(10.0);
+  ASSERT_TRUE(event.has_value());
+  EXPECT_EQ(event->kind, EventKind::kCommandDone);
+  EXPECT_EQ(event->robot, 0);
+  EXPECT_NEAR(event->time, 0.5, 1e-12);  // first step starting at or after 0.5 s: step 30
+  EXPECT_EQ(f.task_kinds()[0], static_cast<std::int8_t>(TaskKind::kIdle));
+  EXPECT_NEAR(pos(f, 0).x(), 20.0 + accel_distance(30), 1e-9);  // 30 moves made, the 31st not yet
+  // Braking from 50 at 100: 30 steps at 50 - 5k/3, k = 1..30, adding 435/36 map units.
+  EXPECT_FALSE(f.advance(10.0).has_value());
+  EXPECT_EQ(vel(f, 0).norm(), 0.0);
+  EXPECT_NEAR(pos(f, 0).x(), 20.0 + 465.0 / 36.0 + 435.0 / 36.0, 1e-9);
+  EXPECT_EQ(count_events(f.drain_log(), EventKind::kCommandDone), 1);
+}
+
+TEST(FleetKinematics, HoldCommandDoneTimingAndTheNextCommandActsAtOnce) {
+  Fleet f = make_fleet(FleetParams{}, {{20.0, 150.0}});
+  f.hold(0, 0.25);
+  auto event = f.advance(10.0);
+  ASSERT_TRUE(event.has_value());
+  EXPECT_EQ(event->kind, EventKind::kCommandDone);
+  EXPECT_NEAR(event->time, 0.25, 1e-12);
+  EXPECT_EQ(pos(f, 0), Vec2(20.0, 150.0));
+  // A command installed while suspended acts in the same step.
+  f.drive(0, 0.0, 50.0, 0.5);
+  event = f.advance(10.0);
+  ASSERT_TRUE(event.has_value());
+  EXPECT_EQ(event->kind, EventKind::kCommandDone);
+  EXPECT_NEAR(event->time, 0.75, 1e-12);
+  EXPECT_NEAR(pos(f, 0).x(), 20.0 + accel_distance(30), 1e-9);
+
+  Fleet g = make_fleet(FleetParams{}, {{20.0, 150.0}});
+  g.hold(0, 0.0);
+  event = g.advance(1.0);
+  ASSERT_TRUE(event.has_value());
+  EXPECT_EQ(event->time, 0.0);
+  g.hold(0, kInf);
+  EXPECT_FALSE(g.advance(5.0).has_value());
+  EXPECT_EQ(g.task_kinds()[0], static_cast<std::int8_t>(TaskKind::kHold));
+}
+
+TEST(FleetMoveTo, ReachesAGoalInOpenSpaceAndArrivesAtRest) {
+  const Vec2 start(40.0, 60.0), goal(150.0, 240.0);
+  const double straight = (goal - start).norm() / 50.0;
+  for (const bool quirk : {false, true}) {
+    FleetParams params;
+    params.cruise_estimate_quirk = quirk;
+    Fleet f = make_fleet(params, {start});
+    f.move_to(0, goal);
+    double farthest_past = 0.0;  // how far beyond the goal (along the travel direction) the robot got
+    std::optional<Event> event;
+    while (!event && f.time() < 120.0) {
+      event = f.advance(f.time() + kDt);
+      farthest_past = std::max(farthest_past, (pos(f, 0) - goal).dot((goal - start).normalized()));
+    }
+    ASSERT_TRUE(event.has_value());
+    EXPECT_EQ(event->kind, EventKind::kArrived);
+    EXPECT_EQ(event->robot, 0);
+    EXPECT_LT((pos(f, 0) - goal).norm(), 2.5 / 3.0);
+    EXPECT_EQ(vel(f, 0).norm(), 0.0);
+    EXPECT_EQ(f.task_kinds()[0], static_cast<std::int8_t>(TaskKind::kIdle));
+    EXPECT_EQ(f.collisions().sum(), 0);
+    EXPECT_GT(event->time, straight);
+    if (!quirk) {
+      // 211 map units at 50/s plus a stop-turn-go and the braking phases.
+      EXPECT_LT(event->time, straight + 3.0);
+      EXPECT_LT(farthest_past, 2.5 / 3.0);
+    } else {
+      // The quirky estimate puts the braking point at the goal itself when already at full speed, so a lone
+      // robot overshoots by about the braking distance v^2 / 2a = 12.5 and then creeps back (frustration).
+      EXPECT_GT(farthest_past, 10.0);
+      EXPECT_LT(farthest_past, 12.5 + 50.0 * kDt);
+    }
+  }
+}
+
+// ------------------------------------------------------------------ collisions
+
+TEST(FleetCollisions, MoveIntoAWallIsRejectedAndFreezesTheRobot) {
+  Fleet f = make_fleet(FleetParams{}, {{190.0, 150.0}});
+  f.drive(0, 0.0, 50.0, 10.0);
+  // Moves 1..20 keep the disc inside (190 + 420/72 + 4 <= 200); move 21 would reach 196.42 + 4.
+  ASSERT_FALSE(f.advance(20 * kDt).has_value());
+  const Vec2 before = pos(f, 0);
+  EXPECT_NEAR(before.x(), 190.0 + accel_distance(20), 1e-9);
+  ASSERT_FALSE(f.advance(21 * kDt).has_value());
+  EXPECT_EQ(pos(f, 0), before);
+  EXPECT_EQ(vel(f, 0).norm(), 0.0);
+  EXPECT_EQ(f.target_speeds()[0], 0.0);
+  EXPECT_NEAR(f.frozen_until()[0], 20 * kDt + 0.5, 1e-12);
+  EXPECT_EQ(f.collisions()(0, 0), 0);
+  EXPECT_EQ(f.collisions()(0, 1), 0);
+  EXPECT_EQ(f.collisions()(0, 2), 1);
+  const auto log = f.drain_log();
+  ASSERT_EQ(log.size(), 1u);
+  EXPECT_EQ(log[0].kind, EventKind::kCollided);
+  EXPECT_EQ(log[0].other_kind, ObjectKind::kWall);
+  EXPECT_EQ(log[0].other, static_cast<std::int32_t>(Wall::kEast));
+  EXPECT_NEAR(log[0].time, 20 * kDt, 1e-12);
+  // Frozen for the penalty: steps 21..49 are skipped.
+  for (int k = 22; k <= 50; ++k) {
+    ASSERT_FALSE(f.advance(k * kDt).has_value());
+    EXPECT_EQ(pos(f, 0), before) << "step " << k;
+  }
+  // Step 50 starts at 20/60 + 0.5 s: the drive resumes from rest.
+  ASSERT_FALSE(f.advance(51 * kDt).has_value());
+  EXPECT_NEAR(pos(f, 0).x(), before.x() + accel_distance(1), 1e-9);
+}
+
+TEST(FleetCollisions, RobotRobotRejectionCountsOnlyForTheMover) {
+  Fleet f = make_fleet(FleetParams{}, {{100.0, 100.0}, {120.0, 100.0}});
+  f.drive(0, 0.0, 50.0, 10.0);
+  // Touching counts: the 29th move would bring the centres to 120 - 100 - 870/72 < 8.
+  ASSERT_FALSE(f.advance(29 * kDt).has_value());
+  EXPECT_NEAR(pos(f, 0).x(), 100.0 + accel_distance(28), 1e-9);
+  EXPECT_EQ(vel(f, 0).norm(), 0.0);
+  EXPECT_EQ(f.collisions()(0, 0), 1);
+  EXPECT_EQ(f.collisions()(0, 1) + f.collisions()(0, 2), 0);
+  EXPECT_EQ(f.collisions().row(1).sum(), 0);
+  EXPECT_EQ(pos(f, 1), Vec2(120.0, 100.0));  // no push
+  EXPECT_EQ(vel(f, 1).norm(), 0.0);
+  const auto log = f.drain_log();
+  ASSERT_EQ(log.size(), 1u);
+  EXPECT_EQ(log[0].robot, 0);
+  EXPECT_EQ(log[0].other_kind, ObjectKind::kRobot);
+  EXPECT_EQ(log[0].other, 1);
+  EXPECT_NEAR(log[0].time, 28 * kDt, 1e-12);
+}
+
+TEST(FleetCollisions, CarriedBucketIsBlockedByAStoredBucketButBareRobotsDriveUnderBuckets) {
+  // Robot 0 carries bucket 0 towards stored bucket 1; robot 1 carries nothing and drives under bucket 2.
+  Fleet f = make_fleet(FleetParams{}, {{50.0, 50.0}, {50.0, 150.0}}, {{50.0, 50.0}, {70.0, 50.0}, {70.0, 150.0}});
+  ASSERT_TRUE(f.pickup(0, 0, 2.5));
+  f.drive(0, 0.0, 50.0, 1.0);
+  f.drive(1, 0.0, 50.0, 1.0);
+  ASSERT_FALSE(f.advance(29 * kDt).has_value());
+  EXPECT_NEAR(pos(f, 0).x(), 50.0 + accel_distance(28), 1e-9);
+  EXPECT_EQ(f.collisions()(0, 1), 1);
+  EXPECT_EQ(f.collisions()(0, 0) + f.collisions()(0, 2), 0);
+  EXPECT_EQ(f.bucket_positions().row(0), f.positions().row(0));
+  const auto log = f.drain_log();
+  ASSERT_EQ(log.size(), 1u);
+  EXPECT_EQ(log[0].other_kind, ObjectKind::kBucket);
+  EXPECT_EQ(log[0].other, 1);
+
+  ASSERT_EQ(f.advance(10.0)->kind, EventKind::kCommandDone);
+  ASSERT_EQ(f.advance(10.0)->kind, EventKind::kCommandDone);
+  EXPECT_NEAR(pos(f, 1).x(), 50.0 + 465.0 / 36.0 + 25.0, 1e-9);  // straight through x = 70
+  EXPECT_EQ(f.collisions().row(1).sum(), 0);
+  EXPECT_EQ(Vec2(f.bucket_positions().row(2).transpose()), Vec2(70.0, 150.0));
+}
+
+TEST(FleetCollisions, GoThruLetsRobotsPassThroughEachOther) {
+  for (const bool interaction : {false, true}) {
+    FleetParams params;
+    params.robot_interaction = interaction;
+    Fleet f = make_fleet(params, {{100.0, 100.0}, {130.0, 100.0}});
+    f.drive(0, 0.0, 50.0, 10.0);
+    f.drive(1, M_PI, 50.0, 10.0);
+    ASSERT_FALSE(f.advance(60 * kDt).has_value());
+    const double travelled = 465.0 / 36.0 + 25.0;
+    if (!interaction) {
+      EXPECT_NEAR(pos(f, 0).x(), 100.0 + travelled, 1e-9);
+      EXPECT_NEAR(pos(f, 1).x(), 130.0 - travelled, 1e-9);
+      EXPECT_EQ(f.collisions().sum(), 0);
+    } else {
+      EXPECT_GT(f.collisions().col(0).sum(), 0);
+      EXPECT_GT(pos(f, 1).x() - pos(f, 0).x(), 8.0);
+    }
+  }
+}
+
+// ------------------------------------------------------------------ pickup and setdown
+
+TEST(FleetBuckets, PickupAndSetdownRules) {
+  // Bucket 0 at (52, 50); bucket 1 at (100, 50) is picked up later by robot 1.
+  Fleet f = make_fleet(FleetParams{}, {{50.0, 50.0}, {100.0, 52.0}}, {{52.0, 50.0}, {100.0, 50.0}, {150.0, 50.0}});
+  EXPECT_FALSE(f.pickup(0, 2, 2.5));  // out of reach
+  EXPECT_TRUE(f.pickup(0, 0, 2.0));   // exactly at reach (2.0 away)
+  EXPECT_EQ(pos(f, 0), Vec2(52.0, 50.0));  // snapped onto the bucket centre
+  EXPECT_EQ(f.carrying()[0], 0);
+  EXPECT_EQ(f.bucket_carriers()[0], 0);
+  EXPECT_FALSE(f.pickup(0, 1, 100.0));  // already carrying
+  EXPECT_FALSE(f.pickup(1, 0, 100.0));  // bucket already carried
+
+  // Not at exactly zero speed: no pickup, no setdown.
+  f.drive(0, M_PI / 2.0, 50.0, 3 * kDt);
+  f.drive(1, M_PI / 2.0, 50.0, 3 * kDt);
+  ASSERT_FALSE(f.advance(2 * kDt).has_value());
+  EXPECT_GT(vel(f, 1).norm(), 0.0);
+  EXPECT_FALSE(f.pickup(1, 1, 100.0));
+  EXPECT_FALSE(f.setdown(0));
+  // Braking from 5 at 5/3 per step lands on exactly 0.
+  while (f.advance(1.0)) {
+  }
+  EXPECT_EQ(vel(f, 0).norm(), 0.0);
+  EXPECT_EQ(vel(f, 1).norm(), 0.0);
+  const Vec2 carried_at = f.bucket_positions().row(0).transpose();
+  EXPECT_EQ(carried_at, pos(f, 0));
+  EXPECT_TRUE(f.setdown(0));
+  EXPECT_FALSE(f.setdown(0));  // not carrying any more
+  EXPECT_EQ(f.carrying()[0], -1);
+  EXPECT_EQ(f.bucket_carriers()[0], -1);
+  f.drive(0, 0.0, 50.0, 0.5);
+  ASSERT_EQ(f.advance(10.0)->kind, EventKind::kCommandDone);
+  EXPECT_EQ(Vec2(f.bucket_positions().row(0).transpose()), carried_at);  // the bucket stayed
+}
+
+TEST(FleetBuckets, PickupKeepsTheOffsetWhenTheBucketCentreIsNotLegal) {
+  // Robot 1 touches the bucket's centre position (distance 8), so robot 0 cannot snap onto it.
+  Fleet f = make_fleet(FleetParams{}, {{50.0, 50.0}, {60.0, 50.0}}, {{52.0, 50.0}});
+  ASSERT_FALSE(f.is_position_free(0, Vec2(52.0, 50.0)));
+  ASSERT_TRUE(f.pickup(0, 0, 2.5));
+  EXPECT_EQ(pos(f, 0), Vec2(50.0, 50.0));
+  f.drive(0, M_PI / 2.0, 50.0, 0.5);
+  ASSERT_EQ(f.advance(10.0)->kind, EventKind::kCommandDone);
+  EXPECT_NEAR(f.bucket_positions()(0, 0) - f.positions()(0, 0), 2.0, 1e-12);
+  EXPECT_NEAR(f.bucket_positions()(0, 1) - f.positions()(0, 1), 0.0, 1e-12);
+  EXPECT_GT(f.positions()(0, 1), 60.0);
+}
+
+// ------------------------------------------------------------------ conflicts and evade
+
+TEST(FleetConflicts, HeadOnMoveToRaisesAConflictForBothRobots) {
+  Fleet f = make_fleet(FleetParams{}, {{100.0, 100.0}, {100.0, 180.0}});
+  f.move_to(0, Vec2(100.0, 180.0));
+  f.move_to(1, Vec2(100.0, 100.0));
+  double conflict_time[2] = {-1.0, -1.0};
+  for (int events = 0; events < 10 && (conflict_time[0] < 0.0 || conflict_time[1] < 0.0); ++events) {
+    const auto event = f.advance(10.0);
+    ASSERT_TRUE(event.has_value());
+    ASSERT_EQ(event->kind, EventKind::kConflict);  // stop_mask stops on conflicts; the default reflex asks
+    const int me = event->robot, other = 1 - me;
+    EXPECT_EQ(event->other_kind, ObjectKind::kRobot);
+    EXPECT_EQ(event->other, other);
+    // Raised before this robot's move: the other is in the cone, closer than 12, not yet touching.
+    const double gap = (pos(f, 0) - pos(f, 1)).norm();
+    EXPECT_LT(gap, 12.0);
+    EXPECT_GT(gap, 8.0);
+    const Obstacle seen = f.cone_obstacle_of(me);
+    EXPECT_EQ(seen.kind, ObjectKind::kRobot);
+    EXPECT_EQ(seen.index, other);
+    EXPECT_NEAR(seen.distance, gap, 1e-12);
+    EXPECT_EQ(f.last_conflict_time()[me], event->time);
+    if (conflict_time[me] < 0.0) conflict_time[me] = event->time;
+    f.begin_hold(me, 5.0);
+  }
+  ASSERT_GE(conflict_time[0], 0.0);
+  ASSERT_GE(conflict_time[1], 0.0);
+  // Symmetric approach: both cross the 12-unit line within one step of each other (Gauss-Seidel order).
+  EXPECT_LE(std::abs(conflict_time[0] - conflict_time[1]), kDt + 1e-12);
+  EXPECT_EQ(f.collisions().sum(), 0);
+}
+
+TEST(FleetConflicts, EvadeReflexKeepsConflictsInTheKernelButLogsThem) {
+  // Slightly offset so that "straight away from the other" has a sideways part (an exact head-on is a
+  // symmetric livelock under the reference's evade).
+  Fleet f = make_fleet(FleetParams{}, {{100.0, 100.0}, {103.0, 180.0}});
+  f.set_reflex(-1, EventKind::kConflict, Reflex{ReflexKind::kEvade, 0.25});
+  f.set_reflex(-1, EventKind::kBlocked, Reflex{ReflexKind::kEvade, 0.0});
+  const Vec2 goals[2] = {{100.0, 180.0}, {103.0, 100.0}};
+  f.move_to(0, goals[0]);
+  f.move_to(1, goals[1]);
+  int arrived = 0;
+  while (const auto event = f.advance(120.0)) {
+    EXPECT_EQ(event->kind, EventKind::kArrived);
+    ++arrived;
+  }
+  EXPECT_EQ(arrived, 2);
+  for (int i = 0; i < 2; ++i) EXPECT_LT((pos(f, i) - goals[i]).norm(), 2.5 / 3.0);
+  const auto log = f.drain_log();
+  EXPECT_GT(count_events(log, EventKind::kConflict, 0), 0);
+  EXPECT_GT(count_events(log, EventKind::kConflict, 1), 0);
+  EXPECT_GT(count_events(log, EventKind::kManoeuvreDone), 0);
+}
+
+TEST(FleetConflicts, BlockedAfterTheStuckTime) {
+  // A goal beyond the east wall makes the aim leave the map every step, so the robot brakes and stands.
+  for (const int stuck_steps : {3, 10}) {
+    FleetParams params;
+    params.stuck_time = stuck_steps * kDt;
+    Fleet f = make_fleet(params, {{100.0, 100.0}});
+    f.move_to(0, Vec2(250.0, 100.0));
+    const auto event = f.advance(10.0);
+    ASSERT_TRUE(event.has_value());
+    EXPECT_EQ(event->kind, EventKind::kBlocked);
+    // Evaluation k (0-based) has seen speed 0 for k + 1 steps; the first that exceeds the stuck time is
+    // k = stuck_steps.
+    EXPECT_NEAR(event->time, stuck_steps * kDt, 1e-12);
+    EXPECT_EQ(pos(f, 0), Vec2(100.0, 100.0));
+  }
+}
+
+// Mean number of evade evaluations after the commitment, from entering evade to MANOEUVRE_DONE inclusive.
+double mean_evade_steps(double dt, bool target_occupied, int trials) {
+  FleetParams params;
+  params.map = MapRect{4000.0, 4000.0};
+  params.dt = dt;
+  params.seed = 12345;
+  params.stop_mask = bit(EventKind::kManoeuvreDone);
+  const Vec2 centre(2000.0, 2000.0);
+  // Robot 1 stands on robot 0's goal when the target should be occupied, far from robot 0.
+  Fleet f = make_fleet(params, {centre, {3000.0, 3000.0}});
+  f.move_to(0, target_occupied ? Vec2(3000.0, 3000.0) : Vec2(1000.0, 1000.0));
+  f.hold(1, kInf);
+  double total = 0.0;
+  double started = 0.0;
+  for (int trial = 0; trial < trials; ++trial) {
+    // Point back to the centre so that the robot stays far from walls and robot 1.
+    const Vec2 back = centre - pos(f, 0);
+    f.set_heading(0, std::atan2(back.y(), back.x()));
+    f.begin_evade(0, 0.0);
+    const auto event = f.advance(kInf);
+    if (!event || event->kind != EventKind::kManoeuvreDone || event->robot != 0) {
+      ADD_FAILURE() << "expected robot 0's MANOEUVRE_DONE";
+      return 0.0;
+    }
+    total += std::round((event->time - started) / dt) + 1.0;
+    started = event->time;  // the next evade is evaluated in this same step
+  }
+  EXPECT_EQ(f.collisions().sum(), 0);
+  return total / trials;
+}
+
+TEST(FleetEvade, ExitStepsAreGeometricWithTheRescaledProbability) {
+  const int trials = 6000;
+  struct Case {
+    double dt;
+    bool occupied;
+    double p_ref;  // per reference step
+  };
+  // Free target: exit 0.5 per step. Occupied target: wait 0.7, else exit 0.5, so 0.3 * 0.5 per step.
+  for (const Case c : {Case{kDt, false, 0.5}, Case{kDt / 2.0, false, 0.5}, Case{kDt, true, 0.15}}) {
+    double p = c.p_ref;
+    if (c.dt != kDt) p = 1.0 - std::pow(1.0 - c.p_ref, c.dt / kDt);
+    if (c.occupied) p = (1.0 - 0.7) * 0.5;
+    const double expected = 1.0 / p;
+    const double standard_error = std::sqrt((1.0 - p) / (p * p) / trials);
+    const double mean = mean_evade_steps(c.dt, c.occupied, trials);
+    EXPECT_NEAR(mean, expected, 5.0 * standard_error) << "dt " << c.dt << " occupied " << c.occupied;
+  }
+  // The rescaling is visible: at half the step the exit takes 1/(1 - sqrt(0.5)) = 3.41 steps, not 2.
+  EXPECT_GT(mean_evade_steps(kDt / 2.0, false, trials), 3.0);
+}
+
+TEST(FleetEvade, CommitmentDrivesBlindlyAtFullSpeedFirst) {
+  FleetParams params;
+  params.stop_mask = bit(EventKind::kManoeuvreDone);
+  Fleet f = make_fleet(params, {{100.0, 150.0}});
+  f.move_to(0, Vec2(100.0, 250.0));
+  for (int trial = 0; trial < 50; ++trial) {
+    const double start = f.time();
+    f.set_heading(0, trial % 2 ? 0.0 : M_PI);
+    f.begin_evade(0, 0.25);
+    EXPECT_EQ(f.target_speeds()[0], 50.0);
+    const auto event = f.advance(kInf);
+    ASSERT_TRUE(event.has_value());
+    EXPECT_GE(event->time, start + 0.25 - 1e-9);
+  }
+}
+
+// ------------------------------------------------------------------ random runs
+
+struct Scene {
+  std::vector<Vec2> robots, buckets;
+};
+
+// Non-overlapping random discs: rejection sampling against everything placed so far.
+std::vector<Vec2> place_apart(std::mt19937_64& rng, int count, double w, double h, double spacing,
+                              const std::vector<Vec2>& existing = {}) {
+  std::uniform_real_distribution<double> ux(kRadius, w - kRadius), uy(kRadius, h - kRadius);
+  std::vector<Vec2> all = existing, out;
+  while (static_cast<int>(out.size()) < count) {
+    const Vec2 p(ux(rng), uy(rng));
+    bool ok = true;
+    for (const auto& q : all) ok = ok && (p - q).norm() > spacing;
+    if (ok) {
+      out.push_back(p);
+      all.push_back(p);
+    }
+  }
+  return out;
+}
+
+// Robots 0..carriers-1 start on buckets 0..carriers-1 and carry them.
+Scene random_scene(std::uint64_t seed, int robots, int buckets, int carriers, double w, double h) {
+  std::mt19937_64 rng(seed);
+  Scene s;
+  s.buckets = place_apart(rng, buckets, w, h, 2.0 * kRadius + 0.5);
+  s.robots.assign(s.buckets.begin(), s.buckets.begin() + carriers);
+  const auto rest = place_apart(rng, robots - carriers, w, h, 2.0 * kRadius + 0.5, s.robots);
+  s.robots.insert(s.robots.end(), rest.begin(), rest.end());
+  return s;
+}
+
+// Re-issues a random command on every ARRIVED/COMMAND_DONE: mostly move_to, sometimes drive or hold.
+void reissue(Fleet& f, int robot, std::mt19937_64& rng, double w, double h) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double r = u(rng);
+  if (r < 0.85) {
+    f.move_to(robot, Vec2(kRadius + (w - 2 * kRadius) * u(rng), kRadius + (h - 2 * kRadius) * u(rng)));
+  } else if (r < 0.95) {
+    f.drive(robot, 2.0 * M_PI * u(rng), 50.0 * u(rng), 1.5 * u(rng));
+  } else {
+    f.hold(robot, 0.5 * u(rng));
+  }
+}
+
+TEST(FleetRandomRun, InvariantsHoldAfterEveryStep) {
+  const double w = 200.0, h = 300.0;
+  const int n = 60, m = 68, carriers = 15;
+  const Scene s = random_scene(7, n, m, carriers, w, h);
+  FleetParams params;
+  params.seed = 99;
+  params.stop_mask = bit(EventKind::kArrived) | bit(EventKind::kCommandDone) | bit(EventKind::kCollided);
+  Fleet f = make_fleet(params, s.robots, s.buckets);
+  for (int i = 0; i < carriers; ++i) ASSERT_TRUE(f.pickup(i, i, 2.5));
+  f.set_reflex(-1, EventKind::kConflict, Reflex{ReflexKind::kEvade, 0.25});
+  f.set_reflex(-1, EventKind::kBlocked, Reflex{ReflexKind::kEvade, 0.0});
+  std::mt19937_64 rng(3);
+  for (int i = 0; i < n; ++i) reissue(f, i, rng, w, h);
+
+  std::vector<Event> all_events;
+  Centres last_pos = f.positions(), last_vel = f.velocities();
+  Centres offsets(n, 2);
+  for (int i = 0; i < carriers; ++i) offsets.row(i) = f.bucket_positions().row(i) - f.positions().row(i);
+  const Centres stored_start = f.bucket_positions();
+  const double a_dt = params.max_accel * params.dt;
+  const int steps = 4000;
+  long collided_steps = 0, moving_steps = 0;
+  for (int step = 0; step < steps; ++step) {
+    const double until = f.time() + params.dt;
+    const Eigen::VectorXd frozen_before = f.frozen_until();
+    const double step_start = f.time();
+    std::vector<bool> collided(n, false);
+    while (const auto event = f.advance(until)) {
+      if (event->kind == EventKind::kCollided) {
+        collided[static_cast<std::size_t>(event->robot)] = true;
+      } else {
+        reissue(f, event->robot, rng, w, h);
+      }
+    }
+    auto log = f.drain_log();
+    all_events.insert(all_events.end(), log.begin(), log.end());
+    ASSERT_EQ(f.steps_taken(), static_cast<std::uint64_t>(step + 1));
+
+    for (int i = 0; i < n; ++i) {
+      const Vec2 p = pos(f, i), v = vel(f, i);
+      ASSERT_TRUE(disc_inside_map(p, kRadius, params.map)) << "robot " << i << " step " << step;
+      ASSERT_LE(v.norm(), params.max_speed + 1e-9);
+      const Vec2 dv = v - last_vel.row(i).transpose();
+      const Vec2 dp = p - last_pos.row(i).transpose();
+      if (frozen_before[i] > step_start + 1e-9) {
+        ASSERT_EQ(dp.norm(), 0.0) << "frozen robot " << i << " moved at step " << step;
+      } else if (collided[static_cast<std::size_t>(i)]) {
+        ++collided_steps;
+        ASSERT_EQ(dp.norm(), 0.0);
+        ASSERT_EQ(v.norm(), 0.0);
+      } else {
+        ASSERT_LE(dv.norm(), a_dt + 1e-9) << "robot " << i << " step " << step;
+        ASSERT_LE((dp - v * params.dt).norm(), 1e-9);  // explicit Euler with the new velocity
+        if (v.norm() > 0.0) ++moving_steps;
+      }
+      for (int j = i + 1; j < n; ++j) {
+        ASSERT_GT((p - pos(f, j)).squaredNorm(), 4.0 * kRadius * kRadius) << i << " overlaps " << j;
+      }
+    }
+    for (int b = 0; b < m; ++b) {
+      const int carrier = f.bucket_carriers()[b];
+      const Vec2 bp = f.bucket_positions().row(b).transpose();
+      if (carrier < 0) {
+        ASSERT_EQ(bp, Vec2(stored_start.row(b).transpose()));
+        continue;
+      }
+      ASSERT_LE((bp - pos(f, carrier) - offsets.row(carrier).transpose()).norm(), 1e-9);
+      for (int k = 0; k < m; ++k) {
+        if (k == b) continue;
+        ASSERT_GT((bp - Vec2(f.bucket_positions().row(k).transpose())).squaredNorm(), 4.0 * kRadius * kRadius)
+            << "carried bucket " << b << " overlaps bucket " << k << " at step " << step;
+      }
+    }
+    last_pos = f.positions();
+    last_vel = f.velocities();
+  }
+  // Collision counters equal the logged COLLIDED events, cause by cause and robot by robot.
+  Fleet::Counts from_log = Fleet::Counts::Zero(n, 3);
+  for (const auto& e : all_events) {
+    if (e.kind != EventKind::kCollided) continue;
+    const int cause = e.other_kind == ObjectKind::kRobot ? 0 : e.other_kind == ObjectKind::kBucket ? 1 : 2;
+    ASSERT_NE(e.other_kind, ObjectKind::kNone);
+    ++from_log(e.robot, cause);
+  }
+  EXPECT_EQ(from_log, f.collisions());
+  EXPECT_EQ(collided_steps, f.collisions().sum());
+  // The scene must actually be busy for the invariants to mean something.
+  EXPECT_GT(moving_steps, static_cast<long>(steps) * n / 4);
+  EXPECT_GT(count_events(all_events, EventKind::kConflict), 100);
+  EXPECT_GT(count_events(all_events, EventKind::kArrived), 50);
+}
+
+std::vector<Centres> trajectory(std::uint64_t seed, int steps) {
+  const Scene s = random_scene(11, 40, 20, 0, 80.0, 120.0);
+  FleetParams params;
+  params.map = MapRect{80.0, 120.0};
+  params.seed = seed;
+  Fleet f = make_fleet(params, s.robots, s.buckets);
+  f.set_reflex(-1, EventKind::kConflict, Reflex{ReflexKind::kEvade, 0.25});
+  f.set_reflex(-1, EventKind::kBlocked, Reflex{ReflexKind::kEvade, 0.0});
+  std::mt19937_64 rng(5);
+  for (int i = 0; i < f.robot_count(); ++i) reissue(f, i, rng, 80.0, 120.0);
+  std::vector<Centres> out;
+  for (int step = 0; step < steps; ++step) {
+    while (const auto event = f.advance(f.time() + params.dt)) reissue(f, event->robot, rng, 80.0, 120.0);
+    out.push_back(f.positions());
+  }
+  return out;
+}
+
+TEST(FleetRandomRun, SameSeedSameTrajectoryDifferentSeedDiffers) {
+  const auto a = trajectory(1, 600), b = trajectory(1, 600), c = trajectory(2, 600);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) ASSERT_EQ(a[k], b[k]) << "step " << k;
+  EXPECT_NE(a.back(), c.back());
+}
+
+}  // namespace
+}  // namespace ei
