@@ -36,3 +36,7 @@ colour_probabilities: [0.296, 0.148, 0.099, 0.074, 0.059, 0.049, 0.042, 0.037,
 storage_registers_one_empty_cell: true      # reference bug: only one empty storage cell is registered
 normalise_colour_probabilities: false       # true rescales the colour table to sum to exactly 1
 release_robot_on_unservable_request: false  # true reports refused station requests so robots can leave
+
+# Interaction switches (paper section 4.4).
+gothru: false           # robots neither block nor perceive each other; buckets still collide
+no_interaction: false   # nothing interacts (robots and buckets pass through everything but walls)

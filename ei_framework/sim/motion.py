@@ -71,7 +71,7 @@ class MotionConfig:
 
 
 def fleet_params(
-    world: WorldConfig, motion: MotionConfig, *, dt: float, seed: int, gothru: bool, no_interaction: bool
+    world: WorldConfig, motion: MotionConfig, *, dt: float, seed: int
 ) -> _kernel.FleetParams:
     """Kernel parameters for one run; the single place where config names meet kernel names."""
     params = _kernel.FleetParams()
@@ -92,7 +92,7 @@ def fleet_params(
     params.reference_dt = motion.reference_dt_s
     params.stuck_time = motion.stuck_evaluations * motion.reference_dt_s
     params.cruise_estimate_quirk = motion.cruise_estimate_quirk
-    params.robot_interaction = not (gothru or no_interaction)
-    params.bucket_interaction = not no_interaction
+    params.robot_interaction = not (world.gothru or world.no_interaction)
+    params.bucket_interaction = not world.no_interaction
     params.seed = seed
     return params

@@ -27,8 +27,6 @@ class RunSpec:
         duration_s: Simulated seconds.
         window_s: The last ``window_s`` seconds are the measurement window.
         dt_s: Kernel step.
-        gothru: Robots neither block nor perceive each other (paper section 4.4).
-        no_interaction: Nothing interacts (not even carried and stored buckets).
         use_reflexes: Let the kernel apply fixed methods' answers itself (a speed-up; results are equal).
     """
 
@@ -41,7 +39,5 @@ class RunSpec:
     duration_s: float = 600.0
     window_s: float = 300.0
     dt_s: float = 1.0 / 60.0
-    gothru: bool = False
-    no_interaction: bool = False
     use_reflexes: bool = True
     record: dict[str, Any] = field(default_factory=dict)  # the resolved config, echoed into results

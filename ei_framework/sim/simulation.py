@@ -66,8 +66,6 @@ class Simulation:
             spec.motion,
             dt=spec.dt_s,
             seed=kernel_seed,
-            gothru=spec.gothru,
-            no_interaction=spec.no_interaction,
         )
         self.fleet = _kernel.Fleet(
             params,

@@ -65,6 +65,10 @@ class WorldConfig:
         release_robot_on_unservable_request: False reproduces the reference, which silently drops a
             request a station cannot serve and leaves the robot waiting forever. True reports the drop as
             an undelivered transfer so that the robot can be released.
+        gothru: Robots neither block nor perceive each other (paper section 4.4, *GoThru*); carried
+            buckets still collide with other buckets.
+        no_interaction: Nothing interacts: robots and buckets pass through each other; only the map
+            edges still bound the robots.
     """
 
     map_width: float = 200.0
@@ -93,6 +97,8 @@ class WorldConfig:
     storage_registers_one_empty_cell: bool = True
     normalise_colour_probabilities: bool = False
     release_robot_on_unservable_request: bool = False
+    gothru: bool = False
+    no_interaction: bool = False
 
     @classmethod
     def from_mapping(cls, values: Mapping[str, Any]) -> WorldConfig:
