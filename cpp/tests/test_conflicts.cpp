@@ -160,21 +160,26 @@ TEST(NearestInCone, PadCoversMotionSinceTheGridWasBuilt) {
   const MapRect map;
   auto robots = test::random_discs(9, 2000, map, 4.0, 4.0);
   SceneData s{robots.centres, robots.radii, Centres(0, 2), Radii(0), map};
-  NeighbourGrid grid(map, 12.0);
+  // Fine cells make the candidate square tight, so a robot that moved in from outside it is missed unless the
+  // search is widened by the pad.
+  NeighbourGrid grid(map, 3.0);
   grid.rebuild(s.robots);
   Random rng(10);
-  const double pad = 3.0;
-  for (int i = 0; i < s.robots.rows(); ++i) {  // every robot moves by up to 1.5 in each axis
-    s.robots(i, 0) += rng.uniform(-1.5, 1.5);
-    s.robots(i, 1) += rng.uniform(-1.5, 1.5);
+  const double pad = 6.0;  // every robot moves by up to 4 in each axis: at most 5.66
+  for (int i = 0; i < s.robots.rows(); ++i) {
+    s.robots(i, 0) += rng.uniform(-4.0, 4.0);
+    s.robots(i, 1) += rng.uniform(-4.0, 4.0);
   }
-  for (int q = 0; q < 2000; q += 2) {
+  int conflicts = 0;
+  for (int q = 0; q < 2000; ++q) {
     const double heading = rng.uniform(-M_PI, M_PI);
     const Obstacle brute = nearest_in_cone(s.view(), q, heading, -1, ConeRule{}, InteractionMask{});
     const Obstacle fast = nearest_in_cone(s.view(), &grid, nullptr, pad, q, heading, -1, ConeRule{}, InteractionMask{});
     EXPECT_EQ(fast.index, brute.index) << "robot " << q;
     EXPECT_EQ(fast.kind, brute.kind) << "robot " << q;
+    conflicts += brute.kind != ObjectKind::kNone;
   }
+  EXPECT_GT(conflicts, 500);
 }
 
 TEST(TimeToCollision, HeadOn) {
