@@ -141,27 +141,23 @@ std::vector<std::array<std::int32_t, 2>> pairs_within(const CentresRef& centres,
   // Half-stencil sweep: each cell meets itself and its E, NW, N, NE neighbours, so each pair is tested once.
   // The first test is a squared-distance bound padded by a rounding margin; it is written without branches
   // (a candidate is always stored, the count advances only if it passes) because its outcome is unpredictable.
-  std::vector<std::int32_t> cand_a(8 * static_cast<std::size_t>(n)), cand_b(8 * static_cast<std::size_t>(n));
+  // Candidates as (a << 32 | b) in cell-order positions: one buffer, grown geometrically, written without branches.
+  std::vector<std::uint64_t> candidates(4 * static_cast<std::size_t>(n));
   std::size_t count = 0;
   auto test_block = [&](std::int32_t a0, std::int32_t a1, std::int32_t b0, std::int32_t b1, bool same_cell) {
     const std::size_t most = static_cast<std::size_t>(a1 - a0) * static_cast<std::size_t>(b1 - b0);
-    if (count + most > cand_a.size()) {
-      cand_a.resize(2 * (count + most));
-      cand_b.resize(2 * (count + most));
-    }
+    if (count + most > candidates.size()) candidates.resize(2 * (count + most));
     const double* xs = order.x.data();
     const double* ys = order.y.data();
     const double* padded = order.padded.data();
-    std::int32_t* out_a = cand_a.data();
-    std::int32_t* out_b = cand_b.data();
+    std::uint64_t* out = candidates.data();
     for (std::int32_t a = a0; a < a1; ++a) {
       const double xa = xs[a], ya = ys[a], reach_a = padded[a] + gap;
       for (std::int32_t b = same_cell ? a + 1 : b0; b < b1; ++b) {
         const double dx = xa - xs[b], dy = ya - ys[b];
         const double hi = reach_a + padded[b];
         const double hi2 = hi >= 0.0 ? hi * hi : -1.0;
-        out_a[count] = a;
-        out_b[count] = b;
+        out[count] = static_cast<std::uint64_t>(a) << 32 | static_cast<std::uint32_t>(b);
         count += static_cast<std::size_t>(dx * dx + dy * dy <= hi2);
       }
     }
@@ -188,7 +184,8 @@ std::vector<std::array<std::int32_t, 2>> pairs_within(const CentresRef& centres,
   std::vector<std::int32_t> offset(static_cast<std::size_t>(n) + 1, 0);
   std::size_t kept = 0;
   for (std::size_t k = 0; k < count; ++k) {
-    const std::int32_t a = cand_a[k], b = cand_b[k];
+    const auto a = static_cast<std::int32_t>(candidates[k] >> 32);
+    const auto b = static_cast<std::int32_t>(candidates[k] & 0xFFFFFFFFu);
     std::int32_t i = order.index[a], j = order.index[b];
     const double sum = order.r[a] + order.r[b] + gap, lo = sum - 2.0 * slack * (1.0 + std::abs(order.r[a]) + std::abs(order.r[b]));
     const double dx = order.x[a] - order.x[b], dy = order.y[a] - order.y[b];
