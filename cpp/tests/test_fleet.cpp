@@ -389,14 +389,14 @@ TEST(FleetConflicts, BlockedAfterTheStuckTime) {
 // Mean number of evade evaluations after the commitment, from entering evade to MANOEUVRE_DONE inclusive.
 double mean_evade_steps(double dt, bool target_occupied, int trials) {
   FleetParams params;
-  params.map = MapRect{4000.0, 4000.0};
+  params.map = MapRect{1000.0, 1000.0};
   params.dt = dt;
   params.seed = 12345;
   params.stop_mask = bit(EventKind::kManoeuvreDone);
-  const Vec2 centre(2000.0, 2000.0);
+  const Vec2 centre(500.0, 500.0);
   // Robot 1 stands on robot 0's goal when the target should be occupied, far from robot 0.
-  Fleet f = make_fleet(params, {centre, {3000.0, 3000.0}});
-  f.move_to(0, target_occupied ? Vec2(3000.0, 3000.0) : Vec2(1000.0, 1000.0));
+  Fleet f = make_fleet(params, {centre, {800.0, 800.0}});
+  f.move_to(0, target_occupied ? Vec2(800.0, 800.0) : Vec2(200.0, 200.0));
   f.hold(1, kInf);
   double total = 0.0;
   double started = 0.0;
@@ -433,9 +433,11 @@ TEST(FleetEvade, ExitStepsAreGeometricWithTheRescaledProbability) {
     const double standard_error = std::sqrt((1.0 - p) / (p * p) / trials);
     const double mean = mean_evade_steps(c.dt, c.occupied, trials);
     EXPECT_NEAR(mean, expected, 5.0 * standard_error) << "dt " << c.dt << " occupied " << c.occupied;
+    // The rescaling is visible: at half the step the exit takes 1/(1 - sqrt(0.5)) = 3.41 steps, not 2.
+    if (c.dt != kDt) {
+      EXPECT_GT(mean, 3.0);
+    }
   }
-  // The rescaling is visible: at half the step the exit takes 1/(1 - sqrt(0.5)) = 3.41 steps, not 2.
-  EXPECT_GT(mean_evade_steps(kDt / 2.0, false, trials), 3.0);
 }
 
 TEST(FleetEvade, CommitmentDrivesBlindlyAtFullSpeedFirst) {
