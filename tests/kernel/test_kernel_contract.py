@@ -360,3 +360,13 @@ def test_drain_log_returns_event_dtype_arrays_and_empties_the_log():
     done = log[log["kind"] == k.COMMAND_DONE]
     assert done.tolist() == [(0.5, 1, k.COMMAND_DONE, k.NONE, -1)]
     assert fleet.drain_log().shape == (0,)
+
+
+def test_unaligned_input_is_accepted_and_byte_swapped_input_is_rejected():
+    centres = np.array([[1.0, 1.0], [2.0, 2.0], [50.0, 50.0]])
+    unaligned = np.zeros(centres.nbytes + 1, dtype=np.uint8)[1:].view(np.float64).reshape(3, 2)
+    unaligned[:] = centres
+    assert not unaligned.flags.aligned
+    np.testing.assert_array_equal(k.pairs_within(unaligned, np.ones(3), W, H, 1.0), [[0, 1]])
+    with pytest.raises(ValueError, match="centres"):
+        k.pairs_within(centres.astype(">f8"), np.ones(3), W, H, 1.0)
