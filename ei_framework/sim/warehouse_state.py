@@ -59,6 +59,28 @@ class WarehouseState:
         bundle = self.warehouse.letter_manager.take_available(bundle_index)
         return FetchBundle(bucket, bundle)
 
+    def claim_carried_delivery(self, robot: int, request_index: int) -> DeliverLetter | None:
+        """Claim an open request for a trip with the bucket the robot already carries.
+
+        The carried bucket is busy already (it stays so until it is stored again). Its spot was released
+        when its previous station task ended, and the executor releases the bucket's spot again when
+        this one ends; so the bucket first takes the oldest free spot as its home for the trip, exactly
+        as a bucket leaving storage keeps its spot. None (and nothing claimed) if no spot is free.
+        """
+        bucket = self._hold_spot_for_carried(robot)
+        if bucket is None:
+            return None
+        request = self.warehouse.word_manager.take_open_request(request_index)
+        return DeliverLetter(bucket, request)
+
+    def claim_carried_bundle(self, robot: int, bundle_index: int) -> FetchBundle | None:
+        """Claim an offered bundle for a letter-station trip with the carried bucket (see above)."""
+        bucket = self._hold_spot_for_carried(robot)
+        if bucket is None:
+            return None
+        bundle = self.warehouse.letter_manager.take_available(bundle_index)
+        return FetchBundle(bucket, bundle)
+
     def claim_oldest_spot(self, robot: int) -> StoreBucket | None:
         """Reserve the oldest free storage spot for the robot's bucket (the reference's rule)."""
         bucket = self.carried_bucket(robot)
@@ -81,6 +103,20 @@ class WarehouseState:
         x = float(rng.uniform(0.0, self.config.map_width))
         y = float(rng.uniform(0.0, self.config.map_height))
         return Roam(x, y)
+
+    def _hold_spot_for_carried(self, robot: int) -> int | None:
+        bucket = self.carried_bucket(robot)
+        if bucket < 0:
+            raise ValueError(f"robot {robot} carries no bucket")
+        storage = self.warehouse.storage
+        if storage.spot_of(bucket) is not None:
+            raise ValueError(f"carried bucket {bucket} still holds spot {storage.spot_of(bucket)}")
+        spot = storage.reserve_oldest()
+        if spot is None:
+            return None
+        storage.store(bucket, spot)
+        self.bucket_busy[bucket] = True
+        return bucket
 
     def _claim_bucket(self, bucket: int) -> None:
         if self.bucket_busy[bucket]:

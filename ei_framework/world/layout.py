@@ -188,6 +188,18 @@ class StorageSpots:
         """Take the oldest free spot for a returning bucket, or None if no spot is free."""
         return self._free.popleft() if self._free else None
 
+    def reserve(self, spot: int) -> bool:
+        """Take a specific free spot (allocators that store by distance); False if it is not free.
+
+        Removing from the middle of the FIFO costs O(free spots), which stays small because the grid
+        has barely more spots than buckets.
+        """
+        try:
+            self._free.remove(spot)
+        except ValueError:
+            return False
+        return True
+
     def store(self, bucket: int, spot: int) -> None:
         """Record that a bucket now holds a spot reserved for it.
 
