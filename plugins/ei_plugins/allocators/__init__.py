@@ -1,5 +1,5 @@
 """Task allocators: which job an idle robot takes next."""
 
-from ei_plugins.allocators import simple
+from ei_plugins.allocators import greedy, simple
 
-__all__ = ["simple"]
+__all__ = ["greedy", "simple"]
