@@ -54,6 +54,7 @@ REFLEX_DRIVE_BEST_EVADE: Final[int]  # best-evade heading, speed, duration
 REFLEX_HOLD: Final[int]  # stand still for duration
 REFLEX_PROCEED: Final[int]  # keep doing the task with the conflict test off for duration
 
+TIME_SLACK: Final[float]  # seconds; advance(until) may stop this much before until
 EVENT_DTYPE: np.dtype  # fields: time f8, robot i4, kind i1, other_kind i1, other i4
 
 Event = tuple[float, int, int, int, int]

@@ -126,6 +126,7 @@ PYBIND11_MODULE(_kernel, m) {
   m.doc() = "ei_framework's compiled collision kernel; see _kernel.pyi for the documentation.";
   PYBIND11_NUMPY_DTYPE(EventRecord, time, robot, kind, other_kind, other);
   m.attr("EVENT_DTYPE") = py::dtype::of<EventRecord>();
+  m.attr("TIME_SLACK") = ei::kTimeSlack;
 
   m.attr("ARRIVED") = static_cast<int>(ei::EventKind::kArrived);
   m.attr("COMMAND_DONE") = static_cast<int>(ei::EventKind::kCommandDone);
@@ -245,7 +246,14 @@ PYBIND11_MODULE(_kernel, m) {
       .def(
           "advance",
           [](ei::Fleet& f, double until) -> py::object {
-            const auto event = f.advance(until);
+            // Advance in slices of simulated time so that Ctrl-C interrupts even advance(inf).
+            constexpr double kSlice = 60.0;
+            std::optional<ei::Event> event;
+            for (;;) {
+              event = f.advance(std::min(until, f.time() + kSlice));
+              if (event || f.time() >= until - ei::kTimeSlack) break;
+              if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+            }
             if (!event) return py::none();
             return py::make_tuple(event->time, event->robot, static_cast<int>(event->kind),
                                   static_cast<int>(event->other_kind), event->other);

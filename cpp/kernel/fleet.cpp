@@ -10,15 +10,15 @@
 namespace ei {
 namespace {
 
-// Times are compared with a small slack so that durations that are whole multiples of dt end on the step
-// they name rather than one step late because of rounding.
-constexpr double kTimeSlack = 1e-9;
-
 void require(bool ok, const std::string& message) {
   if (!ok) throw std::invalid_argument(message);
 }
 
 bool finite(double x) { return std::isfinite(x); }
+
+// Rebuilding the grids costs about as much as all queries of a step for small fleets; every few steps is
+// enough, paid for by a slightly wider query reach.
+constexpr int kGridRebuildSteps = 4;
 
 // Converts a per-step probability defined at reference_dt into the probability for a step of dt, so that
 // the expected waiting time in seconds does not depend on the step length.
@@ -85,6 +85,8 @@ Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const R
   goal_ = positions_;
   carry_offset_ = Centres::Zero(n, 2);
   headings_ = Eigen::VectorXd::Zero(n);
+  heading_dir_ = Centres::Zero(n, 2);
+  heading_dir_.col(0).setOnes();
   target_speed_ = Eigen::VectorXd::Zero(n);
   frozen_until_ = Eigen::VectorXd::Constant(n, -std::numeric_limits<double>::infinity());
   distance_ = Eigen::VectorXd::Zero(n);
@@ -107,10 +109,15 @@ Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const R
   man_end_ = Eigen::VectorXd::Zero(n);
   reflexes_.assign(static_cast<std::size_t>(n), {});
 
+  wait_probability_ = rescale_probability(params_.evade_wait_probability, params_.dt, params_.reference_dt);
+  exit_probability_ = rescale_probability(params_.evade_exit_probability, params_.dt, params_.reference_dt);
+
   // Every query a controller makes reaches at most the look-ahead, the gap-seeking circle plus a radius, or
   // a collision distance; cells of that size keep queries to a 3 x 3 block.
   const double max_radius = std::max(max_robot_radius_, max_bucket_radius_);
-  pad_ = params_.max_speed * params_.dt * 1.001 + 1e-9;
+  // The grids are rebuilt every kGridRebuildSteps steps (or after a teleport); in between a disc moves at
+  // most that many steps at full speed, and every query widens its reach by that much.
+  pad_ = kGridRebuildSteps * params_.max_speed * params_.dt * 1.001 + 1e-9;
   const double cell = std::max({params_.cone.lookahead, params_.best_evade.radius + max_radius, 2.0 * max_radius}) + pad_;
   robot_grid_ = NeighbourGrid(params_.map, cell);
   bucket_grid_ = NeighbourGrid(params_.map, cell);
@@ -118,14 +125,17 @@ Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const R
 
 // ---------------------------------------------------------------- commands
 
+// The messages are built only on failure: these checks sit on paths the stepper takes every step.
 void Fleet::check_robot(int robot) const {
-  require(robot >= 0 && robot < robot_count(),
-          "robot index " + std::to_string(robot) + " out of range [0, " + std::to_string(robot_count()) + ")");
+  if (robot >= 0 && robot < robot_count()) return;
+  throw std::invalid_argument("robot index " + std::to_string(robot) + " out of range [0, " +
+                              std::to_string(robot_count()) + ")");
 }
 
 void Fleet::check_bucket(int bucket) const {
-  require(bucket >= 0 && bucket < bucket_count(),
-          "bucket index " + std::to_string(bucket) + " out of range [0, " + std::to_string(bucket_count()) + ")");
+  if (bucket >= 0 && bucket < bucket_count()) return;
+  throw std::invalid_argument("bucket index " + std::to_string(bucket) + " out of range [0, " +
+                              std::to_string(bucket_count()) + ")");
 }
 
 void Fleet::move_to(int robot, const Vec2& goal, bool detect_conflicts) {
@@ -175,7 +185,7 @@ void Fleet::begin_evade(int robot, double commit) {
   clear_manoeuvre_state(robot);
   if (commit > 0.0) {
     // Reference section 7 step 3: turn to the best gap, full speed, drive blindly for the commitment.
-    headings_[robot] = best_evade_heading_of(robot);
+    point(robot, best_evade_heading_of(robot));
     target_speed_[robot] = params_.max_speed;
     cruise_until_[robot] = time_ + commit;
     frustration_[robot] = 0.0;
@@ -192,7 +202,7 @@ void Fleet::begin_drive(int robot, double heading, double speed, double duration
   man_heading_[robot] = heading;
   man_speed_[robot] = speed;
   man_end_[robot] = time_ + duration;
-  headings_[robot] = heading;
+  point(robot, heading);
   target_speed_[robot] = speed;
 }
 
@@ -237,10 +247,19 @@ void Fleet::set_reflex(int robot, EventKind trigger, const Reflex& reflex) {
   reflexes_[static_cast<std::size_t>(robot)][slot] = reflex;
 }
 
+// Headings change rarely compared with how often they are read (every step, twice), so the unit vector is
+// computed here once instead of a sincos per read.
+void Fleet::point(int robot, double heading) {
+  if (headings_[robot] == heading) return;
+  headings_[robot] = heading;
+  heading_dir_(robot, 0) = std::cos(heading);
+  heading_dir_(robot, 1) = std::sin(heading);
+}
+
 void Fleet::set_heading(int robot, double heading) {
   check_robot(robot);
   require(finite(heading), "heading must be finite");
-  headings_[robot] = heading;
+  point(robot, heading);
 }
 
 bool Fleet::pickup(int robot, int bucket, double reach) {
@@ -292,7 +311,7 @@ std::optional<Event> Fleet::advance(double until) {
       if (time_ >= until - kTimeSlack) return std::nullopt;
       step_open_ = true;
       cursor_ = 0;
-      grids_valid_ = false;
+      if (++steps_since_rebuild_ >= kGridRebuildSteps) grids_valid_ = false;
     }
     ensure_grids();
     while (cursor_ < n) {
@@ -324,6 +343,7 @@ std::vector<Event> Fleet::drain_log() {
 
 void Fleet::ensure_grids() const {
   if (grids_valid_) return;
+  steps_since_rebuild_ = 0;
   robot_grid_.rebuild(positions_);
   bucket_grid_.rebuild(bucket_positions_);
   grids_valid_ = true;
@@ -349,7 +369,7 @@ Fleet::Outcome Fleet::run_controller(int robot) {
       return controller_evade(robot);
     case ManoeuvreKind::kDrive:
       if (time_ >= man_end_[robot] - kTimeSlack) return finish_manoeuvre(robot);
-      headings_[robot] = man_heading_[robot];
+      point(robot, man_heading_[robot]);
       target_speed_[robot] = man_speed_[robot];
       return Outcome::kContinue;
     case ManoeuvreKind::kHold:
@@ -384,7 +404,7 @@ Fleet::Outcome Fleet::run_task(int robot, bool suppress_conflicts) {
         target_speed_[robot] = 0.0;
         return raise(robot, EventKind::kCommandDone, ObjectKind::kNone, -1);
       }
-      headings_[robot] = task_heading_[robot];
+      point(robot, task_heading_[robot]);
       target_speed_[robot] = task_speed_[robot];
       return Outcome::kContinue;
     case TaskKind::kHold:
@@ -449,12 +469,12 @@ Fleet::Outcome Fleet::controller_move_to(int robot, bool suppress_conflicts) {
   }
 
   // 6: aiming -- stop, turn, go.
-  const Vec2 heading_vec(std::cos(headings_[robot]), std::sin(headings_[robot]));
+  const Vec2 heading_vec = heading_dir_.row(robot).transpose();
   const Vec2 aim = p + distance * heading_vec;
   const bool aim_on_map =
       aim.x() >= 0.0 && aim.x() <= params_.map.width && aim.y() >= 0.0 && aim.y() <= params_.map.height;
   if ((aim - goal).norm() >= params_.arrival_tolerance || !aim_on_map) {
-    if (distance > 0.0) headings_[robot] = std::atan2(to_goal.y(), to_goal.x());
+    if (distance > 0.0) point(robot, std::atan2(to_goal.y(), to_goal.x()));
     target_speed_[robot] = 0.0;
     cruise_until_[robot] = t;
     return Outcome::kContinue;
@@ -522,23 +542,15 @@ void Fleet::apply_reflex(int robot, const Reflex& reflex) {
   }
 }
 
-double Fleet::wait_probability() const {
-  return rescale_probability(params_.evade_wait_probability, params_.dt, params_.reference_dt);
-}
-
-double Fleet::exit_probability() const {
-  return rescale_probability(params_.evade_exit_probability, params_.dt, params_.reference_dt);
-}
-
 // Reference section 9, evaluated every unblocked step.
 Fleet::Outcome Fleet::controller_evade(int robot) {
   if (time_ < cruise_until_[robot] - kTimeSlack) return Outcome::kContinue;
   const bool moving_to = task_kind_[robot] == static_cast<std::int8_t>(TaskKind::kMoveTo);
   const bool target_free = !moving_to || is_position_free(robot, goal_.row(robot).transpose());
-  if (!target_free && random_.bernoulli(wait_probability())) return Outcome::kContinue;
+  if (!target_free && random_.bernoulli(wait_probability_)) return Outcome::kContinue;
   target_speed_[robot] = params_.max_speed;
-  headings_[robot] = best_evade_heading_of(robot);
-  if (random_.bernoulli(exit_probability())) return finish_manoeuvre(robot);
+  point(robot, best_evade_heading_of(robot));
+  if (random_.bernoulli(exit_probability_)) return finish_manoeuvre(robot);
   return Outcome::kContinue;
 }
 
@@ -588,7 +600,7 @@ ObjectKind Fleet::move_blocker(int robot, const Vec2& centre, std::int32_t* othe
 // Reference section 4: the velocity follows the target within the limits; an illegal move is rejected.
 Fleet::Outcome Fleet::integrate(int robot) {
   const double dt = params_.dt;
-  Vec2 target = target_speed_[robot] * Vec2(std::cos(headings_[robot]), std::sin(headings_[robot]));
+  Vec2 target = target_speed_[robot] * heading_dir_.row(robot).transpose();
   const double target_norm = target.norm();
   if (target_norm > params_.max_speed) target *= params_.max_speed / target_norm;
   Vec2 velocity = velocities_.row(robot).transpose();
@@ -654,26 +666,41 @@ bool Fleet::is_position_free(int robot, const Vec2& p) const {
   return !blocked;
 }
 
+namespace {
+
+// True if any disc of the set (other than `skip`) intersects the disc (p, radius). A cruising robot's
+// look-ahead can span the whole map, so when the square of cells to scan holds more cells than there are
+// discs, a plain scan of the discs is cheaper; both stop at the first hit.
+bool any_disc_within(const NeighbourGrid& grid, const Centres& centres, const Eigen::VectorXd& radii, double max_radius,
+                     double pad, const Vec2& p, double radius, std::int32_t skip) {
+  auto hit = [&](std::int32_t j) {
+    if (j == skip) return false;
+    const double reach = radius + radii[j];
+    return (centres.row(j).transpose() - p).squaredNorm() < reach * reach;
+  };
+  const double reach = radius + max_radius + pad;
+  const double cells_per_side = 2.0 * reach / grid.cell_size() + 1.0;
+  const auto n = static_cast<std::int32_t>(centres.rows());
+  if (cells_per_side * cells_per_side > static_cast<double>(n)) {
+    for (std::int32_t j = 0; j < n; ++j) {
+      if (hit(j)) return true;
+    }
+    return false;
+  }
+  return grid.any_candidate(p, reach, hit);
+}
+
+}  // namespace
+
 bool Fleet::anything_visible(int robot, double radius) const {
   const Vec2 p = positions_.row(robot).transpose();
-  bool seen = false;
-  if (params_.robot_interaction) {
-    robot_grid_.for_each_candidate(p, radius + max_robot_radius_ + pad_, [&](std::int32_t j) {
-      if (seen || j == robot) return;
-      const double reach = radius + robot_radii_[j];
-      if ((positions_.row(j).transpose() - p).squaredNorm() < reach * reach) seen = true;
-    });
-    if (seen) return true;
+  if (params_.robot_interaction &&
+      any_disc_within(robot_grid_, positions_, robot_radii_, max_robot_radius_, pad_, p, radius, robot)) {
+    return true;
   }
   const int own = carrying_[robot];
-  if (own >= 0 && params_.bucket_interaction) {
-    bucket_grid_.for_each_candidate(p, radius + max_bucket_radius_ + pad_, [&](std::int32_t k) {
-      if (seen || k == own) return;
-      const double reach = radius + bucket_radii_[k];
-      if ((bucket_positions_.row(k).transpose() - p).squaredNorm() < reach * reach) seen = true;
-    });
-  }
-  return seen;
+  return own >= 0 && params_.bucket_interaction &&
+         any_disc_within(bucket_grid_, bucket_positions_, bucket_radii_, max_bucket_radius_, pad_, p, radius, own);
 }
 
 double Fleet::best_evade_heading_of(int robot) const {
@@ -683,7 +710,10 @@ double Fleet::best_evade_heading_of(int robot) const {
   const double radius = params_.best_evade.radius;
   // Neighbours are collected in index order (robots, then buckets) so the gap seeking sees a
   // deterministic obstacle list.
-  std::vector<std::int32_t> robots, buckets;
+  std::vector<std::int32_t>& robots = scratch_robots_;
+  std::vector<std::int32_t>& buckets = scratch_buckets_;
+  robots.clear();
+  buckets.clear();
   if (params_.robot_interaction) {
     robot_grid_.for_each_candidate(p, radius + max_robot_radius_ + pad_, [&](std::int32_t j) {
       if (j == robot) return;

@@ -40,6 +40,10 @@ enum class EventKind : std::int8_t {
 };
 constexpr int kEventKinds = 6;
 
+/// Times within this many seconds count as equal, so that durations that are whole multiples of dt end on
+/// the step they name despite rounding; advance(until) may return at a time up to this much before until.
+constexpr double kTimeSlack = 1e-9;
+
 struct Event {
   double time;           ///< seconds; the start time of the step in which it happened
   std::int32_t robot;
@@ -187,8 +191,7 @@ class Fleet {
   void check_robot(int robot) const;
   void check_bucket(int bucket) const;
   void clear_manoeuvre_state(int robot);
-  double wait_probability() const;
-  double exit_probability() const;
+  void point(int robot, double heading);
   bool anything_visible(int robot, double radius) const;
   Scene scene() const;
 
@@ -203,11 +206,14 @@ class Fleet {
   Event pending_{};
   std::vector<Event> log_;
   double pad_ = 0.0;  // map units a disc may have moved since the grids were built
+  double wait_probability_ = 0.0, exit_probability_ = 0.0;  // per step of dt
+  mutable int steps_since_rebuild_ = 0;
 
   Eigen::VectorXd robot_radii_, bucket_radii_;
   double max_robot_radius_ = 0.0, max_bucket_radius_ = 0.0;
   Centres positions_, velocities_, goal_, bucket_positions_;
   Centres carry_offset_;  // bucket centre minus robot centre while carrying
+  Centres heading_dir_;  // (cos, sin) of headings_, kept in step by point()
   Eigen::VectorXd headings_, target_speed_, frozen_until_, distance_, last_conflict_, last_resume_;
   Counts collisions_;
   Int32Vector carrying_, bucket_carrier_;
@@ -223,6 +229,7 @@ class Fleet {
   mutable bool grids_valid_ = false;
   mutable Centres scratch_centres_;
   mutable Eigen::VectorXd scratch_radii_;
+  mutable std::vector<std::int32_t> scratch_robots_, scratch_buckets_;
 };
 
 }  // namespace ei

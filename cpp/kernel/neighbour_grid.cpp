@@ -16,13 +16,6 @@ int cells_along(double extent, double cell_size) {
 
 // Clamps a (possibly non-finite) cell coordinate to [0, count); NaN goes to cell 0. Truncation equals floor
 // on the non-negative values that reach it, and avoids a libm call on targets without a rounding instruction.
-int clamp_cell(double coordinate, double cell_size, int count) {
-  const double cell = coordinate / cell_size;
-  if (!(cell >= 0.0)) return 0;
-  if (cell >= count - 1) return count - 1;
-  return static_cast<int>(cell);
-}
-
 // The single definition of "surfaces at most `gap` apart", written exactly as the header states it so that
 // a brute-force double loop using the same expression agrees bit for bit.
 inline bool surfaces_within(double dx, double dy, double ri, double rj, double gap) {
@@ -61,7 +54,8 @@ constexpr std::int64_t kBruteForceBelow = 48;
 
 }  // namespace
 
-NeighbourGrid::NeighbourGrid(const MapRect& map, double cell_size) : map_(map), cell_size_(cell_size) {
+NeighbourGrid::NeighbourGrid(const MapRect& map, double cell_size)
+    : map_(map), cell_size_(cell_size), inverse_cell_size_(1.0 / cell_size) {
   if (!(cell_size > 0.0) || !std::isfinite(cell_size)) throw std::invalid_argument("NeighbourGrid: cell_size must be > 0");
   if (std::ceil(std::max(map.width, 0.0) / cell_size) * std::ceil(std::max(map.height, 0.0) / cell_size) > kMaxCells)
     throw std::length_error("NeighbourGrid: cell_size too small for the map");
@@ -69,9 +63,6 @@ NeighbourGrid::NeighbourGrid(const MapRect& map, double cell_size) : map_(map), 
   rows_ = cells_along(map.height, cell_size);
   cell_start_.assign(static_cast<std::size_t>(columns_) * rows_ + 1, 0);
 }
-
-int NeighbourGrid::cell_x(double x) const { return clamp_cell(x, cell_size_, columns_); }
-int NeighbourGrid::cell_y(double y) const { return clamp_cell(y, cell_size_, rows_); }
 
 void NeighbourGrid::rebuild(const CentresRef& centres) {
   const auto n = static_cast<std::int32_t>(centres.rows());

@@ -35,16 +35,40 @@ class NeighbourGrid {
     }
   }
 
+  /// True as soon as pred(index) is true for a candidate (same candidates as for_each_candidate).
+  template <class Predicate>
+  bool any_candidate(const Vec2& p, double reach, Predicate&& pred) const {
+    const int cx0 = cell_x(p.x() - reach), cx1 = cell_x(p.x() + reach);
+    const int cy0 = cell_y(p.y() - reach), cy1 = cell_y(p.y() + reach);
+    for (int cy = cy0; cy <= cy1; ++cy) {
+      for (int cx = cx0; cx <= cx1; ++cx) {
+        const int cell = cy * columns_ + cx;
+        for (std::int32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
+          if (pred(sorted_[k])) return true;
+        }
+      }
+    }
+    return false;
+  }
+
   double cell_size() const { return cell_size_; }
   int columns() const { return columns_; }
   int rows() const { return rows_; }
 
  private:
-  int cell_x(double x) const;
-  int cell_y(double y) const;
+  // Inline: every query and every rebuild maps coordinates to cells.
+  static int clamp_cell(double coordinate, double inverse_cell_size, int count) {
+    const double cell = coordinate * inverse_cell_size;
+    if (!(cell >= 0.0)) return 0;
+    if (cell >= count - 1) return count - 1;
+    return static_cast<int>(cell);
+  }
+  int cell_x(double x) const { return clamp_cell(x, inverse_cell_size_, columns_); }
+  int cell_y(double y) const { return clamp_cell(y, inverse_cell_size_, rows_); }
 
   MapRect map_;
   double cell_size_;
+  double inverse_cell_size_;
   int columns_;
   int rows_;
   std::vector<std::int32_t> cell_of_;     // per disc

@@ -129,16 +129,18 @@ class Simulation:
                     observer(self)
                 continue
             now = fleet.time
-            if now >= self._station_wake:
-                self._serve_stations(now)
-            if now >= next_drain:
+            # The kernel may stop up to TIME_SLACK before the time asked for; that moment counts as reached.
+            reached = now + _kernel.TIME_SLACK
+            if reached >= self._station_wake:
+                self._serve_stations(now, reached)
+            if reached >= next_drain:
                 self.intervals.record(fleet.drain_log())
                 next_drain += LOG_DRAIN_INTERVAL_S
-            if self._window_snapshot is None and now >= window_start:
+            if self._window_snapshot is None and reached >= window_start:
                 self._open_window(now)
             if observer is not None:
                 observer(self)
-            if now >= end:
+            if reached >= end:
                 break
         wall = time.perf_counter() - started
         self.intervals.record(fleet.drain_log())
@@ -151,10 +153,10 @@ class Simulation:
     def _stations_touched(self) -> None:
         self._stations_dirty = True
 
-    def _serve_stations(self, now: float) -> None:
+    def _serve_stations(self, now: float, reached: float) -> None:
         for station in self._all_stations():
-            if station.next_event_time() <= now:
-                for transfer in station.advance(now):
+            if station.next_event_time() <= reached:
+                for transfer in station.advance(reached):
                     self.executor.transfer_finished(transfer.robot, now)
         self.warehouse.settle()
         self._stations_dirty = True
