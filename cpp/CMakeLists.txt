@@ -48,6 +48,8 @@ if(EI_BUILD_PYTHON)
   pybind11_add_module(_kernel MODULE ${EI_BINDING_SOURCES})
   target_link_libraries(_kernel PRIVATE ei_kernel)
   install(TARGETS _kernel LIBRARY DESTINATION ei_framework)
+  # The Hydra configs travel inside the package so that an installed ei-run finds them.
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/conf/ DESTINATION ei_framework/conf)
 endif()
 
 if(EI_BUILD_TESTS)

@@ -1,0 +1,2 @@
+# The reference's allocator (BucketbotManagerExample): first workable (letter, bucket) pair, no costs.
+name: simple

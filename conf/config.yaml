@@ -1,0 +1,27 @@
+# ei-run: one Hydra job = one point of an experiment (a config), run for `replications` seeds.
+defaults:
+  - world: alphabet_soup
+  - motion: reference
+  - allocator: simple
+  - method: original
+  - _self_
+
+robots: 20            # fleet size
+seed: 0               # first seed; replication k uses seed + k
+replications: 1       # seeds per job (they share one Hydra start-up)
+jobs: 1               # processes for the replications of this job (1 = in process)
+duration: 600.0       # simulated seconds per replication
+window: 300.0         # the last `window` seconds are the measurement window
+dt: 0.016666666666666666  # kernel step, seconds (the reference's minimum step, 1/60 s)
+use_reflexes: true    # let the kernel apply fixed methods' answers itself (identical results, faster)
+render: none          # none | png | gif: a picture of the first replication
+results_file: results.jsonl
+
+hydra:
+  job:
+    chdir: true
+  run:
+    dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S}
+  sweep:
+    dir: multirun/${now:%Y-%m-%d}/${now:%H-%M-%S}
+    subdir: ${hydra.job.num}
