@@ -116,7 +116,8 @@ class FrameRecorder:
     frame time: spacing is ``interval_s`` to within the gap between events (a fraction of a second with a
     busy fleet). If the run jumps past several frame times at once, one frame stands for them all, so the
     frames always show distinct moments. Recording stops after ``max_frames`` frames, which bounds both
-    memory and the time to write an animation.
+    memory and the time to write an animation. The first event comes a second or so into a run; call the
+    recorder once before ``run`` to have a frame of the start positions.
 
     Args:
         interval_s: Simulated seconds between frames, > 0.
