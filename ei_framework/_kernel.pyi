@@ -178,6 +178,10 @@ class Fleet:
     def bucket_positions(self) -> npt.NDArray[np.float64]: ...  # (M, 2)
     @property
     def bucket_carriers(self) -> npt.NDArray[np.int32]: ...  # (M,), robot index or -1
+    @property
+    def robot_radii(self) -> npt.NDArray[np.float64]: ...  # (N,), map units
+    @property
+    def bucket_radii(self) -> npt.NDArray[np.float64]: ...  # (M,), map units
 
 def pairs_within(
     centres: npt.NDArray[np.float64], radii: npt.NDArray[np.float64], width: float, height: float, gap: float

@@ -294,7 +294,10 @@ PYBIND11_MODULE(_kernel, m) {
       .def_property_readonly("bucket_positions",
                              view([](const ei::Fleet& f) -> const auto& { return f.bucket_positions(); }))
       .def_property_readonly("bucket_carriers",
-                             view([](const ei::Fleet& f) -> const auto& { return f.bucket_carriers(); }));
+                             view([](const ei::Fleet& f) -> const auto& { return f.bucket_carriers(); }))
+      .def_property_readonly("robot_radii", view([](const ei::Fleet& f) -> const auto& { return f.robot_radii(); }))
+      .def_property_readonly("bucket_radii",
+                             view([](const ei::Fleet& f) -> const auto& { return f.bucket_radii(); }));
 
   m.def(
       "pairs_within",
