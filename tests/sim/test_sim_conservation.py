@@ -111,7 +111,7 @@ def _away(sim: Simulation, bucket: int) -> bool:
     ids=["20", "60", "gothru-20", "gothru-60", "no-interaction-20"],
 )
 def test_conservation_at_every_event(robots, flags):
-    spec = make_spec(world=WorldConfig(**flags), robots=robots, duration_s=40.0, window_s=20.0, seed=3)
+    spec = make_spec(world=WorldConfig(**flags), robots=robots, duration_s=90.0, window_s=45.0, seed=3)
     sim = Simulation(spec)
     check = InvariantChecker()
     summary = sim.run(observer=check)

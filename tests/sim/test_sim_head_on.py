@@ -27,7 +27,7 @@ def test_head_on_robots_both_raise_a_robot_conflict_naming_each_other():
     while len(first_conflict) < 2:
         event = fleet.advance(10.0)
         assert event is not None, "the robots never conflicted"
-        t, robot, kind, other_kind, other = event
+        _, robot, kind, other_kind, other = event
         assert kind == _kernel.CONFLICT, f"unexpected event {event} before both conflicts"
         if robot not in first_conflict:
             first_conflict[robot] = (other_kind, other)
