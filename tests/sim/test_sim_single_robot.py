@@ -1,0 +1,136 @@
+"""One robot, one bucket, one word station: the first letter's time from the kinematics by hand.
+
+World: a dictionary of the single word "a" and a single colour, so the bucket's whole stock (10 bundles of
+'a') is requested and the first task is a delivery. One bucket means a 1 x 1 storage grid: the bucket sits
+at the centre of the usable area, (100, 150); the word station is at (195, 150). The trip is
+
+    start -> bucket (d1), pickup 0.5 s, bucket -> approach (195, 159) (d2), approach -> centre (9 units),
+    transfer 2 s; the letter is placed when the transfer ends.
+
+Each drive from rest is bang-bang with a = 100, v = 50: t(d) = d / v + v / a if d >= v^2 / a = 25, else
+2 sqrt(d / a). The cruise-estimate quirk is switched off here: with it, an unobstructed robot commits to
+full speed until it reaches the goal and overshoots by 12.5 (that is the reference's behaviour, but not
+a kinematics check). Per leg the discrete stepper deviates from t(d) by (dt = 1/60 s):
+  +1 step   the aiming rule turns a robot at rest without moving it (when not already facing the goal);
+  +1 step   arrival is seen by the evaluation after the one that brought the speed to 0;
+  +-1 step  braking starts at the first step where v^2 / 2a exceeds the distance (quantised onset);
+  -1/2 step velocity-first Euler is a*dt^2/2 per step ahead of the exact motion (0.42 units at 50);
+  + creep   discrete braking stops up to v*dt short of where v^2/2a says; by then every braking step has
+            set frustration f = (f + 1) / 2, so f ~ 1 and the robot finishes at vmax/128 = 0.39 units/s,
+            and it is not at rest, so it creeps on until the aiming rule stops it tolerance/6 past the
+            goal: at most (tolerance/3 + tolerance/6) / (vmax/128) = 3.2 s.
+Hence each leg lies in [t(d) - 2 dt, t(d) + 3 dt + 3.2 s]. The station parts are exact: the pickup holds
+0.5 s, and the letter is placed exactly bucket_to_letter_time = 2 s after arrival at the station centre.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from simkit import make_spec
+
+import ei_framework.world.warehouse as warehouse_module
+from ei_framework import _kernel
+from ei_framework.sim.motion import MotionConfig, fleet_params
+from ei_framework.sim.simulation import Simulation
+from ei_framework.world.config import WorldConfig
+from ei_framework.world.dictionary import parse_words
+
+DT = 1.0 / 60.0
+V, A = 50.0, 100.0
+TOLERANCE = 2.5
+CREEP_MAX_S = (TOLERANCE / 3 + TOLERANCE / 6) / (V / 128)
+RESIDUAL_VELOCITY_BUG = (
+    "kernel: braking to rest leaves |v| ~ 1e-14 (the clamp |dv| <= a*dt scales a change that exceeds the "
+    "limit by rounding only), so 'at rest' (arrival, pickup) is missed; with frustration ~1 the robot "
+    "then creeps at vmax/128 until it is ~tolerance/3 off the goal, ~2 s per braked leg"
+)
+
+
+def bang_bang_time(d: float) -> float:
+    return d / V + V / A if d >= V * V / A else 2.0 * math.sqrt(d / A)
+
+
+@pytest.fixture
+def one_letter_world(monkeypatch):
+    monkeypatch.setattr(warehouse_module, "load_dictionary", lambda: parse_words(b"a\n"))
+    return WorldConfig(n_buckets=1, n_word_stations=1, n_letter_stations=1, colour_probabilities=(1.0,))
+
+
+def run_until_first_letter(world: WorldConfig, seed: int, duration: float):
+    spec = make_spec(
+        world=world,
+        motion=MotionConfig(cruise_estimate_quirk=False),
+        robots=1,
+        duration_s=duration,
+        window_s=duration / 2,
+        seed=seed,
+    )
+    sim = Simulation(spec)
+    start = np.array(sim.fleet.positions[0])
+    first: list[float] = []
+    sim.step_times = {}  # type: ignore[attr-defined]
+    previous = ["Move"]
+
+    def observer(s: Simulation) -> None:
+        if not first and s.warehouse.letters_placed:
+            first.append(s.fleet.time)
+        current = type(s.executor.current[0]).__name__.removesuffix("Step")
+        if current != previous[0]:
+            s.step_times.setdefault(f"{previous[0]}->{current}", s.fleet.time)  # type: ignore[attr-defined]
+            previous[0] = current
+
+    summary = sim.run(observer=observer)
+    return sim, start, first[0] if first else None, summary
+
+
+def test_the_scene_is_the_one_computed_by_hand(one_letter_world):
+    sim = Simulation(make_spec(world=one_letter_world, robots=1, duration_s=1.0, window_s=0.5))
+    np.testing.assert_allclose(sim.fleet.bucket_positions[0], (100.0, 150.0))
+    np.testing.assert_allclose(sim.warehouse.word_stations[0].xy, (195.0, 150.0))
+    assert sim.warehouse.inventory.total_letters() == 40  # floor(0.8 * 52 / 4 + 0.5) = 10 bundles
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_first_letter_time_from_kinematics(one_letter_world, seed):
+    probe = Simulation(
+        make_spec(
+            world=one_letter_world,
+            motion=MotionConfig(cruise_estimate_quirk=False),
+            robots=1,
+            duration_s=1.0,
+            window_s=0.5,
+            seed=seed,
+        )
+    )
+    start = np.array(probe.fleet.positions[0])
+    d1 = float(np.hypot(*(np.array([100.0, 150.0]) - start)))
+    legs = [d1, float(np.hypot(195.0 - 100.0, 159.0 - 150.0)), 9.0]
+    fastest = sum(bang_bang_time(d) for d in legs) + 0.5 + 2.0
+    # Word completion then blocks the station 5 s, so a run ending 1 s after the latest possible first
+    # letter holds exactly one.
+    latest = fastest + len(legs) * (3 * DT + CREEP_MAX_S)
+    sim, _, first, summary = run_until_first_letter(one_letter_world, seed, latest + 1.0)
+    assert first is not None, "no letter was placed"
+    assert fastest - 2 * len(legs) * DT <= first <= latest
+    assert summary["letters_placed"] == 1 and summary["words_completed"] == 1
+    assert sum(summary["collisions"].values()) == 0
+    assert sim.executor.pickup_retries == 0
+    times = sim.step_times  # type: ignore[attr-defined]
+    assert times["Move->Pickup"] + 0.5 == pytest.approx(times["Pickup->Move"], abs=1e-9)
+    assert times["Move->WordTransfer"] + 2.0 == pytest.approx(first, abs=1e-9)
+
+
+@pytest.mark.xfail(reason=RESIDUAL_VELOCITY_BUG, strict=True)
+def test_a_braked_leg_arrives_at_rest_on_time():
+    """The root cause in isolation: 100 units facing the goal take exactly t(100) = 2.5 s plus one step."""
+    motion = MotionConfig(cruise_estimate_quirk=False)
+    params = fleet_params(WorldConfig(no_interaction=True), motion, dt=DT, seed=1)
+    fleet = _kernel.Fleet(params, np.array([[50.0, 150.0]]), np.array([4.0]), np.zeros((0, 2)), np.zeros(0))
+    fleet.move_to(0, 150.0, 150.0)
+    event = fleet.advance(10.0)
+    assert event is not None and event[2] == _kernel.ARRIVED
+    assert bang_bang_time(100.0) - 2 * DT <= event[0] <= bang_bang_time(100.0) + 3 * DT
+    assert abs(fleet.positions[0, 0] - 150.0) < 0.5
