@@ -1,0 +1,48 @@
+"""*Repel* (Rosenfeld et al., paper section 2): back away from the impending collision for a fixed time.
+
+"Repel with a parameter 200 milliseconds, given a conflict, will go back for 200 milliseconds" (paper
+section 4.1.2). Back means opposite to the current heading, which at a conflict points roughly at the
+obstacle (it lies inside the forward cone). A blocked robot has no obstacle but still a heading, so it
+backs away the same way: it was driving along that heading when it got stuck.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ei_framework import _kernel
+from ei_framework.api import Conflict, CoordinationMethod, Reflex, register_method
+from ei_plugins.methods._timed import check_duration_ms, drive_relative, ms_label
+
+
+@register_method("repel")
+class Repel(CoordinationMethod):
+    """Drive backwards (heading + pi) at full speed for ``duration_ms``, on conflicts and when blocked."""
+
+    @dataclass(frozen=True)
+    class Params:
+        """Attributes: duration_ms: how long to back away, milliseconds."""
+
+        duration_ms: float = 200.0
+
+        def validate(self) -> None:
+            """Reject durations the kernel cannot run."""
+            check_duration_ms(self.duration_ms)
+
+    def reflex(self, trigger: int) -> Reflex | None:
+        """The answer depends only on the robot's heading, which the kernel knows."""
+        return Reflex(
+            _kernel.REFLEX_DRIVE_RELATIVE,
+            duration_s=self.params.duration_ms / 1000.0,
+            speed=self.fleet.params.max_speed,
+            angle_rad=math.pi,
+        )
+
+    def respond(self, conflict: Conflict) -> None:
+        """Back away along the reverse of the current heading."""
+        drive_relative(self.fleet, conflict.robot, math.pi, self.params.duration_ms / 1000.0)
+
+    def describe(self) -> str:
+        """E.g. ``repel(200ms)``."""
+        return f"repel({ms_label(self.params.duration_ms)})"
