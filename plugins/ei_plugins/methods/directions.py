@@ -1,0 +1,139 @@
+"""Fixed-direction methods (paper section 4.3): on a conflict, drive one way for a fixed time.
+
+Absolute directions (*north*, *east*, *south*, *west*) ignore the robot's heading: north is +y, east +x.
+Relative directions (*left*, *right*, *forward*, *back*) turn the current heading: left is +90 degrees
+(counter-clockwise, as headings grow), back is +180. The paper fixes their parameter at 500 ms. A blocked
+robot drives the same way as on a conflict: the direction needs no obstacle, and a blocked robot still
+has the heading it got stuck on.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import ClassVar
+
+from ei_framework import _kernel
+from ei_framework.api import Conflict, CoordinationMethod, Reflex, register_method
+from ei_plugins.methods._timed import DEFAULT_DIRECTION_MS, check_duration_ms, drive_relative, ms_label
+
+
+@dataclass(frozen=True)
+class DirectionParams:
+    """Attributes: duration_ms: how long to drive the direction, milliseconds (paper: 500)."""
+
+    duration_ms: float = DEFAULT_DIRECTION_MS
+
+    def validate(self) -> None:
+        """Reject durations the kernel cannot run."""
+        check_duration_ms(self.duration_ms)
+
+
+class _Direction(CoordinationMethod):
+    """Shared label and duration; subclasses say which way."""
+
+    Params = DirectionParams
+
+    @property
+    def duration_s(self) -> float:
+        """The kernel works in seconds, the paper in milliseconds."""
+        return self.params.duration_ms / 1000.0
+
+    def describe(self) -> str:
+        """E.g. ``north(500ms)``."""
+        return f"{self.plugin_name}({ms_label(self.params.duration_ms)})"
+
+
+class AbsoluteDirection(_Direction):
+    """Drive along the map bearing ``heading_rad`` at full speed."""
+
+    heading_rad: ClassVar[float]
+
+    def reflex(self, trigger: int) -> Reflex | None:
+        """A fixed bearing needs nothing from Python."""
+        return Reflex(
+            _kernel.REFLEX_DRIVE_ABSOLUTE,
+            duration_s=self.duration_s,
+            speed=self.fleet.params.max_speed,
+            angle_rad=self.heading_rad,
+        )
+
+    def respond(self, conflict: Conflict) -> None:
+        """Drive the fixed bearing."""
+        fleet = self.fleet
+        fleet.begin_drive(conflict.robot, self.heading_rad, fleet.params.max_speed, self.duration_s)
+
+
+class RelativeDirection(_Direction):
+    """Drive along the current heading turned by ``turn_rad`` at full speed."""
+
+    turn_rad: ClassVar[float]
+
+    def reflex(self, trigger: int) -> Reflex | None:
+        """The turn is relative to the heading, which the kernel knows."""
+        return Reflex(
+            _kernel.REFLEX_DRIVE_RELATIVE,
+            duration_s=self.duration_s,
+            speed=self.fleet.params.max_speed,
+            angle_rad=self.turn_rad,
+        )
+
+    def respond(self, conflict: Conflict) -> None:
+        """Turn and drive."""
+        drive_relative(self.fleet, conflict.robot, self.turn_rad, self.duration_s)
+
+
+@register_method("north")
+class North(AbsoluteDirection):
+    """+y."""
+
+    heading_rad = math.pi / 2
+
+
+@register_method("east")
+class East(AbsoluteDirection):
+    """+x."""
+
+    heading_rad = 0.0
+
+
+@register_method("south")
+class South(AbsoluteDirection):
+    """-y."""
+
+    heading_rad = -math.pi / 2
+
+
+@register_method("west")
+class West(AbsoluteDirection):
+    """-x."""
+
+    heading_rad = math.pi
+
+
+@register_method("left")
+class Left(RelativeDirection):
+    """Heading + 90 degrees."""
+
+    turn_rad = math.pi / 2
+
+
+@register_method("right")
+class Right(RelativeDirection):
+    """Heading - 90 degrees."""
+
+    turn_rad = -math.pi / 2
+
+
+@register_method("forward")
+class Forward(RelativeDirection):
+    """The current heading, at full speed: pushes on for the duration."""
+
+    turn_rad = 0.0
+
+
+@register_method("back")
+class Back(RelativeDirection):
+    """Heading + 180 degrees; *repel* with the paper's 500 ms default of the direction methods."""
+
+    turn_rad = math.pi
