@@ -4,8 +4,12 @@ defaults:
   - motion: reference
   - allocator: simple
   - method: original
+  - learner: fixed
+  - actions: none
+  - reward: ei
   - _self_
 
+state: []            # state features of multistate_q: any of position, heading, task (or {name: ..., params})
 robots: 20            # fleet size
 seed: 0               # first seed; replication k uses seed + k
 replications: 1       # seeds per job (they share one Hydra start-up)

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import abc
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import Any, ClassVar, NamedTuple
 
 import numpy as np
 
@@ -31,9 +31,8 @@ class Reflex:
     spread_rad: float = 0.0
 
 
-@dataclass(frozen=True)
-class Conflict:
-    """One coordination decision point, as the kernel reported it."""
+class Conflict(NamedTuple):
+    """One coordination decision point, as the kernel reported it (a tuple: made once per conflict)."""
 
     time_s: float
     robot: int

@@ -9,7 +9,16 @@ import dataclasses
 import math
 from typing import Any
 
-from ei_framework.api import ALLOCATORS, METHODS, ConfigError, Registry, build_params
+from ei_framework.api import (
+    ALLOCATORS,
+    LEARNERS,
+    METHODS,
+    REWARDS,
+    STATE_FEATURES,
+    ConfigError,
+    Registry,
+    build_params,
+)
 from ei_framework.sim.motion import MotionConfig
 from ei_framework.sim.run_spec import PluginChoice, RunSpec
 from ei_framework.world.config import WorldConfig
@@ -20,6 +29,10 @@ TOP_LEVEL_KEYS = frozenset(
         "motion",
         "allocator",
         "method",
+        "learner",
+        "actions",
+        "reward",
+        "state",
         "robots",
         "seed",
         "replications",
@@ -38,18 +51,68 @@ HEX_PACKING_DENSITY = math.pi / (2 * math.sqrt(3))
 
 def _number(cfg: dict[str, Any], key: str, kind: type) -> Any:
     value = cfg[key]
-    if isinstance(value, bool) or not isinstance(value, int | float) or (kind is int and not isinstance(value, int)):
-        raise ConfigError(f"{key}={value!r} is invalid: must be {'an integer' if kind is int else 'a number'}")
+    if (
+        isinstance(value, bool)
+        or not isinstance(value, int | float)
+        or (kind is int and not isinstance(value, int))
+    ):
+        raise ConfigError(
+            f"{key}={value!r} is invalid: must be {'an integer' if kind is int else 'a number'}"
+        )
     return kind(value)
 
 
 def _plugin(cfg: dict[str, Any], group: str, registry: Registry) -> PluginChoice:
-    values = dict(cfg.get(group) or {})
+    return _choice(dict(cfg.get(group) or {}), group, registry)
+
+
+def _choice(values: dict[str, Any], key: str, registry: Registry) -> PluginChoice:
     if "name" not in values:
-        raise ConfigError(f"{group}.name is missing; allowed: {', '.join(registry.names())}")
+        raise ConfigError(f"{key}.name is missing; allowed: {', '.join(registry.names())}")
     name = values.pop("name")
-    cls = registry.get(name)
-    return PluginChoice(name, build_params(cls, group, values))
+    try:
+        cls = registry.get(name)
+    except ConfigError as error:
+        raise ConfigError(f"{key}.name: {error}") from None
+    return PluginChoice(name, build_params(cls, key, values))
+
+
+def _actions(cfg: dict[str, Any]) -> tuple[str, tuple[PluginChoice, ...]]:
+    """The action set: an explicit ``methods`` list, or a ``sweep`` of methods over duration values."""
+    group = dict(cfg.get("actions") or {})
+    name = str(group.pop("name", "none"))
+    methods = list(group.pop("methods", None) or [])
+    sweep = group.pop("sweep", None)
+    if group:
+        raise ConfigError(f"actions.{sorted(group)[0]}: unknown key; allowed: name, methods, sweep")
+    if sweep is not None:
+        sweep = dict(sweep)
+        unknown = sorted(set(sweep) - {"methods", "duration_ms"})
+        if unknown or "methods" not in sweep or "duration_ms" not in sweep:
+            raise ConfigError("actions.sweep must have exactly the keys methods and duration_ms")
+        methods += [{"name": m, "duration_ms": d} for m in sweep["methods"] for d in sweep["duration_ms"]]
+    choices = []
+    for k, entry in enumerate(methods):
+        if not isinstance(entry, dict):
+            raise ConfigError(
+                f"actions.methods[{k}] must be a mapping like {{name: repel, duration_ms: 200}}"
+            )
+        choices.append(_choice(dict(entry), f"actions.methods[{k}]", METHODS))
+    return name, tuple(choices)
+
+
+def _state(cfg: dict[str, Any]) -> tuple[PluginChoice, ...]:
+    entries = cfg.get("state") or []
+    if not isinstance(entries, list):
+        raise ConfigError(f"state={entries!r} is invalid: must be a list such as [position, heading]")
+    choices = []
+    for k, entry in enumerate(entries):
+        values = {"name": entry} if isinstance(entry, str) else dict(entry)
+        choices.append(_choice(values, f"state[{k}]", STATE_FEATURES))
+    names = [c.name for c in choices]
+    if len(set(names)) != len(names):
+        raise ConfigError(f"state={names} is invalid: a feature may appear only once")
+    return tuple(choices)
 
 
 def _world(values: dict[str, Any]) -> WorldConfig:
@@ -63,11 +126,23 @@ def specs_from_config(cfg: dict[str, Any]) -> list[RunSpec]:
     """One RunSpec per replication of the job described by ``cfg`` (a plain, resolved mapping)."""
     unknown = sorted(set(cfg) - TOP_LEVEL_KEYS)
     if unknown:
-        raise ConfigError(f"{unknown[0]}: unknown key; allowed top-level keys: {', '.join(sorted(TOP_LEVEL_KEYS))}")
+        raise ConfigError(
+            f"{unknown[0]}: unknown key; allowed top-level keys: {', '.join(sorted(TOP_LEVEL_KEYS))}"
+        )
     world = _world(dict(cfg["world"]))
     motion = MotionConfig.from_mapping(dict(cfg["motion"]))
     allocator = _plugin(cfg, "allocator", ALLOCATORS)
     method = _plugin(cfg, "method", METHODS)
+    learner = _plugin(cfg, "learner", LEARNERS)
+    reward = _plugin(cfg, "reward", REWARDS)
+    actions_name, actions = _actions(cfg)
+    state = _state(cfg)
+    # A state given to a learner that ignores it would be silently dropped: refuse it instead.
+    if state and not LEARNERS.get(learner.name).uses_state:
+        raise ConfigError(
+            f"state={[c.name for c in state]} has no effect with learner={learner.name}; "
+            "state features need a multi-state learner such as multistate_q"
+        )
 
     robots = _number(cfg, "robots", int)
     seed = _number(cfg, "seed", int)
@@ -109,6 +184,11 @@ def specs_from_config(cfg: dict[str, Any]) -> list[RunSpec]:
         motion=motion,
         allocator=allocator,
         method=method,
+        learner=learner,
+        reward=reward,
+        actions=actions,
+        actions_name=actions_name,
+        state=state,
         robots=robots,
         seed=seed,
         duration_s=duration,

@@ -29,6 +29,10 @@ class IntervalBook:
         self.blocked = np.zeros(n_robots, dtype=np.int64)
         self.conflicts_by_kind = np.zeros(4, dtype=np.int64)  # indexed by other_kind (NONE..WALL)
         self.total_decisions = 0  # conflicts + blocked over the whole run, never restarted
+        # Every decision point and manoeuvre end of the run, kept for per-conflict telemetry.
+        self._robot: list[npt.NDArray[np.int32]] = []
+        self._time: list[npt.NDArray[np.float64]] = []
+        self._is_start: list[npt.NDArray[np.bool_]] = []
 
     def record(self, log: npt.NDArray[np.void]) -> None:
         """Account a chunk of drained log (events in time order)."""
@@ -53,9 +57,36 @@ class IntervalBook:
             )
         self.in_manoeuvre = balance == 1
         self.total_decisions += int(np.count_nonzero(starts))
+        keep = starts | ends
+        self._robot.append(robot[keep])
+        self._time.append(time[keep])
+        self._is_start.append(starts[keep])
         self.conflicts += np.bincount(robot[kind == _kernel.CONFLICT], minlength=n)
         self.blocked += np.bincount(robot[kind == _kernel.BLOCKED], minlength=n)
         self.conflicts_by_kind += np.bincount(log["other_kind"][starts].astype(np.int64), minlength=4)
+
+    def episodes(
+        self,
+    ) -> tuple[
+        npt.NDArray[np.int64], npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]
+    ]:
+        """Every conflict followed by a next one: (robot, conflict time, active s, passive s), by robot.
+
+        A conflict's passive interval ends at the robot's next conflict, so the last conflict of each robot
+        is censored and left out (its cost is never known, exactly as an online learner never sees it).
+        """
+        if not self._robot:
+            empty = np.zeros(0)
+            return np.zeros(0, dtype=np.int64), empty, empty, empty
+        robot = np.concatenate(self._robot).astype(np.int64)
+        time = np.concatenate(self._time)
+        start = np.concatenate(self._is_start)
+        order = np.argsort(robot, kind="stable")
+        robot, time, start = robot[order], time[order], start[order]
+        i = np.flatnonzero(start[:-2] & ~start[1:-1] & start[2:])
+        same = (robot[i] == robot[i + 1]) & (robot[i] == robot[i + 2])
+        i = i[same]
+        return robot[i], time[i], time[i + 1] - time[i], time[i + 2] - time[i + 1]
 
     def active_seconds(self, now: float) -> npt.NDArray[np.float64]:
         """Per-robot active seconds, counting open manoeuvres up to ``now``."""

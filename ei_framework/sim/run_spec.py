@@ -28,12 +28,18 @@ class RunSpec:
         window_s: The last ``window_s`` seconds are the measurement window.
         dt_s: Kernel step.
         use_reflexes: Let the kernel apply fixed methods' answers itself (a speed-up; results are equal).
+        learner, reward, actions, state: What robots learn with; an empty ``actions`` means ``(method,)``.
     """
 
     world: WorldConfig
     motion: MotionConfig
     allocator: PluginChoice
     method: PluginChoice
+    learner: PluginChoice = PluginChoice("fixed", None)
+    reward: PluginChoice = PluginChoice("ei", None)
+    actions: tuple[PluginChoice, ...] = ()  # empty: the single action is `method`
+    actions_name: str = "none"
+    state: tuple[PluginChoice, ...] = ()
     robots: int = 20
     seed: int = 0
     duration_s: float = 600.0

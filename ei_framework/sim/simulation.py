@@ -15,14 +15,16 @@ from typing import Any
 import numpy as np
 
 from ei_framework import _kernel
-from ei_framework.api import ALLOCATORS, METHODS
+from ei_framework.api import ALLOCATORS, LEARNERS, METHODS, REWARDS, STATE_FEATURES
 from ei_framework.api.coordination import Conflict
-from ei_framework.sim.coordinator import FixedMethodCoordinator
+from ei_framework.sim.action_set import action_set
+from ei_framework.sim.coordinator import Coordinator
 from ei_framework.sim.intervals import IntervalBook
 from ei_framework.sim.motion import fleet_params
 from ei_framework.sim.placement import place_robots
-from ei_framework.sim.run_spec import RunSpec
+from ei_framework.sim.run_spec import PluginChoice, RunSpec
 from ei_framework.sim.task_executor import TaskExecutor
+from ei_framework.sim.telemetry import learning_telemetry
 from ei_framework.sim.time_shares import TimeShares
 from ei_framework.sim.warehouse_state import WarehouseState
 from ei_framework.world.warehouse import build_warehouse
@@ -31,14 +33,21 @@ LOG_DRAIN_INTERVAL_S = 30.0
 """Simulated seconds between bulk reads of the kernel log; bounds its memory, costs nothing measurable."""
 
 
+def _params(cls: type, choice: PluginChoice) -> Any:
+    """A choice's parameters; None (a RunSpec built in code with a default) means the plugin's defaults."""
+    return choice.params if choice.params is not None else cls.Params()
+
+
 class Simulation:
     """A warehouse, its fleet and its plugins, ready to run once."""
 
     def __init__(self, spec: RunSpec) -> None:
         self.spec = spec
         world = spec.world
-        streams = np.random.SeedSequence(spec.seed).spawn(4)
-        world_rng, place_rng, allocator_rng, method_rng = (np.random.default_rng(s) for s in streams)
+        streams = np.random.SeedSequence(spec.seed).spawn(5)
+        world_rng, place_rng, allocator_rng, method_rng, learner_rng = (
+            np.random.default_rng(s) for s in streams
+        )
         kernel_seed = int(np.random.SeedSequence(spec.seed).generate_state(2, dtype=np.uint64)[1])
 
         self.warehouse = build_warehouse(world, world_rng)
@@ -76,12 +85,23 @@ class Simulation:
         )
         self.state = WarehouseState(self.warehouse, self.fleet)
         self.allocator = ALLOCATORS.get(spec.allocator.name)(spec.allocator.params, self.state, allocator_rng)
-        method = METHODS.get(spec.method.name)(spec.method.params, self.fleet, method_rng)
-        self.coordinator = FixedMethodCoordinator(method, self.fleet, use_reflexes=spec.use_reflexes)
         self.shares = TimeShares(spec.robots)
         self.intervals = IntervalBook(spec.robots)
         self.executor = TaskExecutor(
             self.state, self.allocator.next_task, self._stations_touched, self.shares
+        )
+        choices = spec.actions or (spec.method,)
+        methods = [METHODS.get(c.name)(c.params, self.fleet, method_rng) for c in choices]
+        features = [STATE_FEATURES.get(c.name)(c.params, world) for c in spec.state]
+        n_states = int(np.prod([f.size for f in features])) if features else 1
+        learner_cls = LEARNERS.get(spec.learner.name)
+        learner = learner_cls(
+            _params(learner_cls, spec.learner), action_set(methods), spec.robots, n_states, learner_rng
+        )
+        reward_cls = REWARDS.get(spec.reward.name)
+        reward = reward_cls(_params(reward_cls, spec.reward))
+        self.coordinator = Coordinator(
+            methods, learner, reward, features, self, self.fleet, use_reflexes=spec.use_reflexes
         )
         self._station_wake = math.inf
         self._stations_dirty = True
@@ -174,6 +194,16 @@ class Simulation:
         }
 
     # ---- results
+    def _label(self) -> str:
+        """``original`` for a fixed single method; ``stateless_q(paper_base)`` when learning."""
+        coordinator = self.coordinator
+        if coordinator.learner.constant_action is not None:
+            return coordinator.actions[coordinator.learner.constant_action].describe()
+        label = f"{coordinator.learner.plugin_name}({self.spec.actions_name})"
+        if self.spec.state:
+            label += "[" + ",".join(c.name for c in self.spec.state) + "]"
+        return label
+
     def _summary(self, wall_seconds: float) -> dict[str, Any]:
         spec = self.spec
         fleet = self.fleet
@@ -187,7 +217,7 @@ class Simulation:
         return {
             "seed": spec.seed,
             "robots": spec.robots,
-            "method": self.coordinator.method.describe(),
+            "method": self._label(),
             "allocator": spec.allocator.name,
             "letters_placed": self.warehouse.letters_placed,
             "letters_placed_window": self.warehouse.letters_placed - snap.get("letters_placed", 0),
@@ -210,6 +240,9 @@ class Simulation:
             "time_shares_window": self.shares.shares(),
             "dropped_requests": int(sum(s.dropped_requests for s in self._all_stations())),
             "python_decisions": self.coordinator.decisions,
+            "learning": learning_telemetry(
+                self.coordinator, self.intervals, spec.duration_s - spec.window_s, now
+            ),
             "sim_seconds": now,
             "window_seconds": now - snap.get("time", 0.0),
             "wall_seconds": wall_seconds,

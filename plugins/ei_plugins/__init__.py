@@ -4,6 +4,6 @@ The ``ei_framework.plugins`` entry point of the ei-framework distribution names 
 registers every built-in.
 """
 
-from ei_plugins import allocators, methods
+from ei_plugins import allocators, learners, methods, rewards, state_features
 
-__all__ = ["allocators", "methods"]
+__all__ = ["allocators", "learners", "methods", "rewards", "state_features"]

@@ -1,0 +1,110 @@
+"""The learning plugin interfaces: learners, rewards and state features (paper sections 3 and 4).
+
+Vocabulary. An *action* is one configured coordination method (say ``repel`` at 200 ms); an *action set*
+is the list a learner chooses from, grouped into *classes* by method name (the hierarchical learner
+chooses a class, then a member). A *reward* turns the robot's own active and passive intervals into a
+number; the Effectiveness Index is a cost (lower is better), so every learner here *minimises* it:
+``choose`` prefers the smallest Q value and the multi-state bootstrap uses the smallest next-state Q.
+
+Learners are independent per robot -- no robot sees another's table -- but one learner object serves the
+whole fleet with per-robot arrays, because Python objects per robot would cost more than the learning.
+"""
+
+from __future__ import annotations
+
+import abc
+import random
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class ActionSet:
+    """Labels of the actions and their grouping into method classes (in first-appearance order)."""
+
+    labels: tuple[str, ...]
+    class_of: tuple[int, ...]  # per action: index into classes
+    classes: tuple[str, ...]
+
+    @property
+    def size(self) -> int:
+        """Number of actions."""
+        return len(self.labels)
+
+    def members(self, cls: int) -> list[int]:
+        """Action indices of one class, in set order."""
+        return [a for a, c in enumerate(self.class_of) if c == cls]
+
+
+class Learner(abc.ABC):
+    """Chooses an action per conflict and learns from the reward of the previous one (per robot)."""
+
+    Params: ClassVar[type]
+    plugin_name: ClassVar[str]
+    #: Whether choose/update look at the state; stateless learners let the core skip computing it.
+    uses_state: ClassVar[bool] = False
+
+    def __init__(
+        self, params: Any, actions: ActionSet, n_robots: int, n_states: int, rng: np.random.Generator
+    ) -> None:
+        self.params = params
+        self.actions = actions
+        self.n_robots = n_robots
+        self.n_states = n_states
+        self.rng = rng
+        # Per-conflict draws are cheaper from the standard library generator; it is seeded from ``rng``
+        # so the run stays reproducible from its seed.
+        self.random = random.Random(int(rng.integers(2**63)))
+
+    @property
+    def constant_action(self) -> int | None:
+        """The action this learner always picks, if it never varies (then the kernel may act alone)."""
+        return None
+
+    @abc.abstractmethod
+    def choose(self, robot: int, state: int) -> int:
+        """The action robot ``robot`` takes at a conflict observed in ``state``."""
+
+    @abc.abstractmethod
+    def update(self, robot: int, action: int, cost: float, state: int, next_state: int) -> None:
+        """Learn that ``action`` taken in ``state`` cost ``cost``; the robot is now in ``next_state``."""
+
+    def greedy_action(self, robot: int, state: int) -> int:
+        """The action the robot would take without exploring (for telemetry)."""
+        return self.choose(robot, state)
+
+
+class Reward(abc.ABC):
+    """Turns one conflict's intervals into the cost a learner minimises."""
+
+    Params: ClassVar[type]
+    plugin_name: ClassVar[str]
+
+    def __init__(self, params: Any) -> None:
+        self.params = params
+
+    @abc.abstractmethod
+    def cost(self, active_s: float, passive_s: float) -> float:
+        """Cost of the method used at a conflict: ``active_s`` coordinating, then ``passive_s`` on task."""
+
+
+class StateFeature(abc.ABC):
+    """One discrete factor of a learner's state (position cell, heading bin, task...)."""
+
+    Params: ClassVar[type]
+    plugin_name: ClassVar[str]
+
+    def __init__(self, params: Any, world: Any) -> None:
+        self.params = params
+        self.world = world
+
+    @property
+    @abc.abstractmethod
+    def size(self) -> int:
+        """Number of values the feature takes (0 .. size-1)."""
+
+    @abc.abstractmethod
+    def observe(self, robot: int, view: Any) -> int:
+        """The feature's value for ``robot`` now; ``view`` is the simulation's :class:`StateView`."""

@@ -1,0 +1,80 @@
+"""What learning did: per action, how often it was chosen and what it cost, overall and over time.
+
+Costs are recomputed from the kernel's event log with the run's reward, so the numbers are the same
+whether a conflict was decided in Python or by a kernel reflex.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from ei_framework.sim.coordinator import Coordinator
+from ei_framework.sim.intervals import IntervalBook
+
+TIMELINE_BIN_S = 60.0
+
+
+def _table(labels: tuple[str, ...], actions: np.ndarray, costs: np.ndarray) -> dict[str, dict[str, float]]:
+    out: dict[str, dict[str, float]] = {}
+    for a, label in enumerate(labels):
+        mask = actions == a
+        n = int(mask.sum())
+        if n:
+            out[label] = {"chosen": n, "mean_cost": float(costs[mask].mean())}
+    return out
+
+
+def learning_telemetry(
+    coordinator: Coordinator, intervals: IntervalBook, window_start_s: float, end_s: float
+) -> dict[str, Any]:
+    """The ``learning`` object of a results record."""
+    labels = coordinator.learner.actions.labels
+    robot, time, active, passive = intervals.episodes()
+    costs = np.array([coordinator.reward.cost(a, p) for a, p in zip(active, passive, strict=True)])
+    if coordinator.reflex_action is not None:
+        actions = np.full(len(robot), coordinator.reflex_action, dtype=np.int64)
+    else:
+        # Every conflict of a robot passed through Python in time order; match them up by (robot, time).
+        decided = np.array(coordinator.decision_robots, dtype=np.int64)
+        decided_t = np.array(coordinator.decision_times)
+        order = np.lexsort((decided_t, decided))
+        keys = {
+            (int(r), float(t)): int(a)
+            for r, t, a in zip(
+                decided[order], decided_t[order], np.array(coordinator.decision_actions)[order], strict=True
+            )
+        }
+        actions = np.array(
+            [keys[(int(r), float(t))] for r, t in zip(robot, time, strict=True)], dtype=np.int64
+        )
+    in_window = time >= window_start_s
+    timeline = []
+    for t0 in np.arange(0.0, end_s, TIMELINE_BIN_S):
+        mask = (time >= t0) & (time < t0 + TIMELINE_BIN_S)
+        timeline.append({"t0_s": float(t0), "actions": _table(labels, actions[mask], costs[mask])})
+    learner = coordinator.learner
+    state = [coordinator.state_of(r) if learner.uses_state else 0 for r in range(learner.n_robots)]
+    greedy = [learner.greedy_action(r, state[r]) for r in range(learner.n_robots)]
+    final_greedy = {labels[a]: greedy.count(a) for a in sorted(set(greedy))}
+    record: dict[str, Any] = {
+        "learner": learner.plugin_name,
+        "reward": coordinator.reward.plugin_name,
+        "actions": list(labels),
+        "mean_cost_window": float(costs[in_window].mean()) if in_window.any() else None,
+        "per_action_window": _table(labels, actions[in_window], costs[in_window]),
+        "timeline_bin_s": TIMELINE_BIN_S,
+        "timeline": timeline,
+        "final_greedy": final_greedy,
+    }
+    greedy_member = getattr(learner, "greedy_member", None)
+    if callable(greedy_member):
+        # The paper fixes each method's parameter at what learning converged to: the most common greedy
+        # member of each class across robots.
+        chosen: dict[str, str] = {}
+        for c, name in enumerate(learner.actions.classes):
+            members = [greedy_member(r, c) for r in range(learner.n_robots)]
+            chosen[name] = labels[max(set(members), key=members.count)]
+        record["final_parameter"] = chosen
+    return record

@@ -1,0 +1,60 @@
+"""``multistate_q``: Q-learning over states (paper section 4.3).
+
+Q(s,a) <- Q(s,a) + rho (R + gamma min_a' Q(s',a') - Q(s,a)), epsilon-greedy on the smallest Q. The state is
+the combination of the configured state features (``state=[position,heading]``); s is the state at the
+previous conflict and s' the state at the current one.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ei_framework.api import Learner, register_learner
+from ei_plugins.learners.epsilon_greedy import epsilon_greedy_min, greedy_min
+
+
+@register_learner("multistate_q")
+class MultiStateQ(Learner):
+    """A Q table per robot over (state, action)."""
+
+    @dataclass(frozen=True)
+    class Params:
+        """Attributes: rho: learning rate; epsilon: exploration; gamma: discount (paper: 0.5, 0.1, 0.7)."""
+
+        rho: float = 0.5
+        epsilon: float = 0.1
+        gamma: float = 0.7
+
+        def validate(self) -> None:
+            """All three are rates in [0, 1]."""
+            for key in ("rho", "epsilon", "gamma"):
+                value = getattr(self, key)
+                if not 0.0 <= value <= 1.0:
+                    raise ValueError(f"{key}={value} is invalid: must be in [0, 1]")
+
+    def __init__(self, *args: object, **kwargs: object) -> None:
+        super().__init__(*args, **kwargs)  # type: ignore[arg-type]
+        # Rows are created on first visit: most (state, robot) pairs of a large state space never occur.
+        self.q: list[dict[int, list[float]]] = [{} for _ in range(self.n_robots)]
+
+    def _row(self, robot: int, state: int) -> list[float]:
+        row = self.q[robot].get(state)
+        if row is None:
+            row = self.q[robot][state] = [0.0] * self.actions.size
+        return row
+
+    uses_state = True  # the state selects the table row
+
+    def choose(self, robot: int, state: int) -> int:
+        """Epsilon-greedy on the smallest Q of the current state."""
+        return epsilon_greedy_min(self._row(robot, state), self.params.epsilon, self.random)
+
+    def update(self, robot: int, action: int, cost: float, state: int, next_state: int) -> None:
+        """One Q-learning backup with the smallest next-state Q (costs are minimised)."""
+        row = self._row(robot, state)
+        target = cost + self.params.gamma * min(self._row(robot, next_state))
+        row[action] += self.params.rho * (target - row[action])
+
+    def greedy_action(self, robot: int, state: int) -> int:
+        """The smallest Q of the state (first on ties)."""
+        return greedy_min(self._row(robot, state))

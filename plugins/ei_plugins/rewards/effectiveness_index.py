@@ -1,0 +1,32 @@
+"""The Effectiveness Index (paper eq. 1): EI = I_a / (I_a + I_p), from the robot's own intervals only.
+
+I_a is the time spent coordinating (from the conflict until the manoeuvre ended and the task resumed),
+I_p the time on task afterwards, until the next conflict. A method that resolves quickly but lands the
+robot in the next conflict at once scores badly; one that takes long but buys a long undisturbed stretch
+scores well. It is a cost: lower is better.
+
+Edge cases: when both intervals are zero (an instant answer followed by an instant new conflict) the
+method bought no task time at all, so EI = 1, the worst value; EI is 0 only when I_a = 0 and I_p > 0.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ei_framework.api import Reward, register_reward
+
+
+@register_reward("ei")
+class EffectivenessIndex(Reward):
+    """EI = I_a / (I_a + I_p), in [0, 1]."""
+
+    @dataclass(frozen=True)
+    class Params:
+        """EI has no parameters."""
+
+    def cost(self, active_s: float, passive_s: float) -> float:
+        """Paper eq. 1, with EI = 1 when both intervals are empty."""
+        if active_s < 0 or passive_s < 0:
+            raise ValueError(f"intervals must be >= 0, got active {active_s} s and passive {passive_s} s")
+        total = active_s + passive_s
+        return 1.0 if total == 0 else active_s / total

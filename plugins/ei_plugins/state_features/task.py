@@ -1,0 +1,29 @@
+"""``task``: what the robot is doing for the warehouse (deliver, replenish, store, roam)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ei_framework.api import StateFeature, register_state_feature
+from ei_framework.sim.tasks import TaskKind
+
+_KINDS = list(TaskKind)
+
+
+@register_state_feature("task")
+class Task(StateFeature):
+    """The kind of the robot's current task ("taking a bucket to be processed", "back to storage", ...)."""
+
+    @dataclass(frozen=True)
+    class Params:
+        """The task feature has no parameters."""
+
+    @property
+    def size(self) -> int:
+        """Number of task kinds."""
+        return len(_KINDS)
+
+    def observe(self, robot: int, view: object) -> int:
+        """Index of the current task's kind (roam while between tasks)."""
+        task = view.executor.tasks[robot]  # type: ignore[attr-defined]
+        return _KINDS.index(task.kind) if task is not None else _KINDS.index(TaskKind.ROAM)
