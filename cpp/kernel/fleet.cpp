@@ -480,10 +480,11 @@ Fleet::Outcome Fleet::controller_move_to(int robot, bool suppress_conflicts) {
     return Outcome::kContinue;
   }
 
-  // 7: braking.
+  // 7: braking. Frustration grows when the robot decides to brake, not on every step it keeps braking:
+  // otherwise each approach would end with frustration near 1 and a crawl at 1/128 of top speed.
   if (speed * speed / (2.0 * a) > distance) {
+    if (target_speed_[robot] > 0.0) frustration_[robot] = (frustration_[robot] + 1.0) / 2.0;
     target_speed_[robot] = 0.0;
-    frustration_[robot] = (frustration_[robot] + 1.0) / 2.0;
     cruise_until_[robot] = t;
     return Outcome::kContinue;
   }
@@ -506,6 +507,10 @@ Fleet::Outcome Fleet::controller_move_to(int robot, bool suppress_conflicts) {
 }
 
 Fleet::Outcome Fleet::decide(int robot, EventKind trigger, const Obstacle& obstacle) {
+  // Only a proceed manoeuvre runs the task controller, so only it can get here while active: its stuck rule
+  // still fires. That proceed is over; ending it first (kManoeuvreDone) keeps every decision the start of a
+  // fresh active interval, as the interval books require.
+  if (manoeuvre_kind_[robot] != static_cast<std::int8_t>(ManoeuvreKind::kNone)) end_manoeuvre(robot);
   last_conflict_[robot] = time_;
   const Reflex& reflex = reflexes_[static_cast<std::size_t>(robot)][trigger == EventKind::kConflict ? 0 : 1];
   if (reflex.kind == ReflexKind::kAsk) return raise(robot, trigger, obstacle.kind, obstacle.index);
@@ -607,8 +612,13 @@ Fleet::Outcome Fleet::integrate(int robot) {
   Vec2 change = target - velocity;
   const double change_norm = change.norm();
   const double change_limit = params_.max_accel * dt;
-  if (change_norm > change_limit) change *= change_limit / change_norm;
-  velocity += change;
+  // A change over the limit by rounding alone reaches the target exactly: braking must end at speed 0
+  // exactly, because arrival and pickup test for it.
+  if (change_norm > change_limit * (1.0 + 1e-9)) {
+    velocity += change * (change_limit / change_norm);
+  } else {
+    velocity = target;
+  }
   if (velocity.isZero(0.0)) {
     velocities_.row(robot).setZero();
     return Outcome::kContinue;

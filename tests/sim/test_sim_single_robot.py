@@ -42,11 +42,6 @@ DT = 1.0 / 60.0
 V, A = 50.0, 100.0
 TOLERANCE = 2.5
 CREEP_MAX_S = (TOLERANCE / 3 + TOLERANCE / 6) / (V / 128)
-RESIDUAL_VELOCITY_BUG = (
-    "kernel: braking to rest leaves |v| ~ 1e-14 (the clamp |dv| <= a*dt scales a change that exceeds the "
-    "limit by rounding only), so 'at rest' (arrival, pickup) is missed; with frustration ~1 the robot "
-    "then creeps at vmax/128 until it is ~tolerance/3 off the goal, ~2 s per braked leg"
-)
 
 
 def bang_bang_time(d: float) -> float:
@@ -123,7 +118,6 @@ def test_first_letter_time_from_kinematics(one_letter_world, seed):
     assert times["Move->WordTransfer"] + 2.0 == pytest.approx(first, abs=1e-9)
 
 
-@pytest.mark.xfail(reason=RESIDUAL_VELOCITY_BUG, strict=True)
 def test_a_braked_leg_arrives_at_rest_on_time():
     """The root cause in isolation: 100 units facing the goal take exactly t(100) = 2.5 s plus one step."""
     motion = MotionConfig(cruise_estimate_quirk=False)
