@@ -12,8 +12,6 @@ come from the kernel's event log, with the same formulas.
 
 from __future__ import annotations
 
-import numpy as np
-
 from ei_framework import _kernel
 from ei_framework.api.coordination import Conflict, CoordinationMethod
 from ei_framework.api.learning import Learner, Reward, StateFeature
