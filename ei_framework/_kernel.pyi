@@ -52,7 +52,7 @@ REFLEX_DRIVE_RELATIVE: Final[int]  # heading + angle (+ uniform noise within +-s
 REFLEX_DRIVE_ABSOLUTE: Final[int]  # absolute heading angle, speed, duration
 REFLEX_DRIVE_BEST_EVADE: Final[int]  # best-evade heading, speed, duration
 REFLEX_HOLD: Final[int]  # stand still for duration
-REFLEX_PROCEED: Final[int]  # keep doing the task with the conflict test off for duration
+REFLEX_PROCEED: Final[int]  # keep doing the task with the conflict test off (stuck rule kept) for duration
 
 TIME_SLACK: Final[float]  # seconds; advance(until) may stop this much before until
 EVENT_DTYPE: np.dtype  # fields: time f8, robot i4, kind i1, other_kind i1, other i4
@@ -112,7 +112,8 @@ class Fleet:
     def begin_evade(self, robot: int, commit: float) -> None: ...
     def begin_drive(self, robot: int, heading: float, speed: float, duration: float) -> None: ...
     def begin_hold(self, robot: int, duration: float) -> None: ...
-    def begin_proceed(self, robot: int, duration: float) -> None: ...
+    def begin_proceed(self, robot: int, duration: float) -> None:
+        """Task continues, conflict test off; a BLOCKED meanwhile ends the proceed (MANOEUVRE_DONE) first."""
     def end_manoeuvre(self, robot: int) -> None: ...
     def set_reflex(
         self,

@@ -66,7 +66,7 @@ enum class ReflexKind : std::int8_t {
   kDriveAbsolute = 3, ///< drive at `speed` along absolute heading `angle` for `duration`
   kDriveBestEvade = 4,///< drive at `speed` along the best-evade heading for `duration`
   kHold = 5,          ///< stand still for `duration`
-  kProceed = 6,       ///< keep doing the task, conflict test suppressed, for `duration`
+  kProceed = 6,       ///< keep doing the task, conflict test suppressed (stuck rule kept), for `duration`
 };
 struct Reflex {
   ReflexKind kind = ReflexKind::kAsk;
@@ -119,6 +119,8 @@ class Fleet {
   void begin_evade(int robot, double commit);
   void begin_drive(int robot, double heading, double speed, double duration);
   void begin_hold(int robot, double duration);
+  /// The task runs with its conflict test off; its stuck rule still fires, ending the proceed (kManoeuvreDone)
+  /// before the kBlocked decision.
   void begin_proceed(int robot, double duration);
   void end_manoeuvre(int robot);  ///< logs kManoeuvreDone if one was active
 
