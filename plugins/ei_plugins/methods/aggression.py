@@ -6,7 +6,8 @@ kept as its most recent draw). The robot whose conflict it is then
 
 * proceeds -- its task continues with the conflict test off for ``duration_ms`` -- if its value is
   higher, or equal and its index is lower (the tie rule: one of the two must yield, and robot indices
-  give both robots the same answer);
+  give both robots the same answer). The stuck rule stays on: a proceeding robot that gets stuck ends
+  its proceed and decides again;
 * otherwise backs away, opposite to its heading at full speed for ``duration_ms`` (as *repel*).
 
 Buckets and walls have no aggression, so against them, and when blocked (no obstacle), the robot backs
