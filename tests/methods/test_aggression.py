@@ -1,0 +1,113 @@
+"""Aggression between two robots: who proceeds, who backs away, the tie rule and which draws are compared."""
+
+import math
+
+import pytest
+from methodkit import CENTRE, DT, angle_between, conflict, fleet_of, make_method
+
+from ei_framework import _kernel as k
+
+
+class Draws:
+    """A stand-in generator that returns the given values in order, so the expected winner is known."""
+
+    def __init__(self, *values: float) -> None:
+        self.values = list(values)
+
+    def random(self) -> float:
+        return self.values.pop(0)
+
+
+def head_on(*draws: float):
+    """Robots 0 and 1 facing each other 10 units apart, both heading for the other's side."""
+    x, y = CENTRE
+    fleet = fleet_of([(x, y), (x + 10, y)], heading=0.0)
+    fleet.set_heading(1, math.pi)
+    fleet.move_to(0, x + 60, y)
+    fleet.move_to(1, x - 60, y)
+    return fleet, make_method("aggression", fleet, rng=Draws(*draws), duration_ms=300)
+
+
+def meets(method, robot: int) -> None:
+    method.respond(conflict(robot, other_kind=k.ROBOT, other=1 - robot))
+
+
+def backs_away(fleet, robot: int, heading_before: float) -> bool:
+    return fleet.manoeuvre_kinds[robot] == k.MANOEUVRE_DRIVE and (
+        angle_between(float(fleet.headings[robot]), heading_before + math.pi) < 1e-12
+    )
+
+
+def test_higher_value_proceeds_and_the_other_backs_away():
+    fleet, method = head_on(0.9, 0.2, 0.1)
+    meets(method, 0)  # robot 0 draws 0.9; robot 1 never drew, so it draws 0.2 now: 0 proceeds
+    assert fleet.manoeuvre_kinds[0] == k.MANOEUVRE_PROCEED
+    meets(method, 1)  # robot 1 draws 0.1 afresh against 0's latest 0.9: it backs away
+    assert backs_away(fleet, 1, math.pi)
+    assert method.aggression.tolist() == [0.9, 0.1]
+
+
+def test_lower_value_backs_away():
+    fleet, method = head_on(0.2, 0.9)
+    meets(method, 0)
+    assert backs_away(fleet, 0, 0.0)
+
+
+def test_the_other_robots_value_is_its_most_recent_draw():
+    fleet, method = head_on(0.3, 0.6, 0.1, 0.2)
+    meets(method, 0)  # 0.3 vs 0.6 (drawn for robot 1): robot 0 backs away
+    assert backs_away(fleet, 0, 0.0)
+    meets(method, 1)  # robot 1 draws 0.1 vs 0.3: backs away; robot 1's latest is now 0.1, not 0.6
+    assert backs_away(fleet, 1, math.pi)
+    fleet.set_heading(0, 0.0)
+    meets(method, 0)  # robot 0 draws 0.2 vs 0.1: proceeds (against the stale 0.6 it would have backed away)
+    assert fleet.manoeuvre_kinds[0] == k.MANOEUVRE_PROCEED
+
+
+def test_tie_goes_to_the_lower_robot_index_from_either_side():
+    fleet, method = head_on(0.5, 0.5, 0.5)
+    meets(method, 0)
+    assert fleet.manoeuvre_kinds[0] == k.MANOEUVRE_PROCEED
+    meets(method, 1)  # 0.5 vs 0.5 again: robot 1 is the higher index and yields
+    assert backs_away(fleet, 1, math.pi)
+
+
+@pytest.mark.parametrize(
+    ("trigger", "other_kind", "other"),
+    [(k.CONFLICT, k.BUCKET, 0), (k.CONFLICT, k.WALL, k.NORTH), (k.BLOCKED, k.NONE, -1)],
+    ids=["bucket", "wall", "blocked"],
+)
+def test_backs_away_from_anything_but_a_robot_without_drawing(trigger, other_kind, other):
+    fleet, method = head_on()  # no draws available: drawing would raise IndexError
+    method.respond(conflict(0, trigger, other_kind, other))
+    assert backs_away(fleet, 0, 0.0)
+
+
+def test_proceed_keeps_the_task_going_for_the_duration_with_the_conflict_test_off():
+    fleet, method = head_on(0.9, 0.2)
+    meets(method, 0)
+    fleet.set_reflex(1, k.CONFLICT, k.REFLEX_HOLD, 10.0)  # robot 1 stands aside, still in the way
+    fleet.set_reflex(1, k.BLOCKED, k.REFLEX_HOLD, 10.0)
+    event = fleet.advance(0.3 - DT / 2)
+    # Robot 0 drives on into robot 1 (no conflict raised) until the proceed ends at 0.3 s.
+    assert event is None or event[1] != 0
+    assert fleet.positions[0, 0] > CENTRE[0]
+    log = fleet.drain_log()
+    assert not ((log["robot"] == 0) & (log["kind"] == k.CONFLICT)).any()
+
+
+def test_getting_stuck_while_proceeding_ends_the_proceed_before_the_new_decision():
+    x, y = CENTRE
+    # Robot 1 stands in robot 0's way, 0.5 units apart; no collision penalty, so robot 0 keeps retrying.
+    fleet = fleet_of([(x, y), (x + 8.5, y)], heading=0.0, collision_penalty=0.0)
+    fleet.move_to(0, x + 60, y)
+    method = make_method("aggression", fleet, rng=Draws(0.9, 0.2), duration_ms=2000)
+    meets(method, 0)
+    event = fleet.advance(2.0)
+    # Robot 0 bumps into robot 1 and stands: the stuck rule fires long before the 2-s proceed ends.
+    assert event is not None and event[1:3] == (0, k.BLOCKED) and event[0] < 0.5
+    log = fleet.drain_log()
+    mine = log[log["robot"] == 0]
+    assert mine["kind"][-2:].tolist() == [k.MANOEUVRE_DONE, k.BLOCKED]
+    assert mine["time"][-2] == mine["time"][-1] == event[0]
+    assert fleet.manoeuvre_kinds[0] == k.MANOEUVRE_NONE
