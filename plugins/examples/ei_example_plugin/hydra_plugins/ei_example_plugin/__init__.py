@@ -1,0 +1,1 @@
+"""Hydra side of the example plugin package: a search-path plugin for its configs."""

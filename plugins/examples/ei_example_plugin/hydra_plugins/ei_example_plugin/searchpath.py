@@ -1,0 +1,16 @@
+"""Adds the example package's configs to Hydra's search path, so ``ei-run method=zigzag`` resolves.
+
+Hydra imports every module under the ``hydra_plugins`` namespace package at start-up and calls each
+search-path plugin it finds; this module must stay cheap to import, since every Hydra app pays for it.
+"""
+
+from hydra.core.config_search_path import ConfigSearchPath
+from hydra.plugins.search_path_plugin import SearchPathPlugin
+
+
+class EiExamplePluginSearchPath(SearchPathPlugin):
+    """Appends ``pkg://ei_example_plugin.conf``: its groups merge with ei-run's (method, learner, actions)."""
+
+    def manipulate_search_path(self, search_path: ConfigSearchPath) -> None:
+        """Append after ei-run's own configs, so a built-in config of the same name wins."""
+        search_path.append(provider="ei-example-plugin", path="pkg://ei_example_plugin.conf")
