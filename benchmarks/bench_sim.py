@@ -234,6 +234,7 @@ def main() -> int:
         parser.error("--seeds must be >= 1")
 
     started = time.perf_counter()
+    load_before = os.getloadavg()[0]
     header = [
         "robots",
         "map, simulated",
@@ -268,7 +269,11 @@ def main() -> int:
         "robots and buckets, random move_to goals, evade reflexes. ei-run is not timed for the "
         "1000-robot row (its map needs five world.* overrides and the loop alone is timed above)."
     )
-    print(f"Benchmark wall time: {time.perf_counter() - started:.0f} s")
+    # Timings on a shared 2-core machine roughly double when other jobs run; the load says how busy it was.
+    print(
+        f"Benchmark wall time: {time.perf_counter() - started:.0f} s; 1-minute load average "
+        f"{load_before:.2f} at start, {os.getloadavg()[0]:.2f} at end ({os.cpu_count()} CPUs)."
+    )
     return 0
 
 
