@@ -42,8 +42,8 @@ class Registry(Generic[T]):
             existing = self._classes.get(name)
             if existing is not None and existing is not cls:
                 raise PluginError(
-                    f"{self.kind} plugin name {name!r} is already registered by "
-                    f"{existing.__module__}.{existing.__qualname__}; choose another name"
+                    f"{self.kind} plugin name {name!r} of {cls.__module__}.{cls.__qualname__} is already "
+                    f"registered by {existing.__module__}.{existing.__qualname__}; choose another name"
                 )
             params = getattr(cls, "Params", None)
             if params is None or not dataclasses.is_dataclass(params):
