@@ -10,6 +10,12 @@ import numpy as np
 from ei_framework import _kernel as k
 from ei_framework.api import METHODS, Conflict, CoordinationMethod, build_params
 
+BUILTIN = [
+    "original", "best_evade", "repel", "noise", "aggression", "dynamic_window",
+    "north", "east", "south", "west", "left", "right", "forward", "back",
+]  # fmt: skip
+"""The methods of ei_plugins; outside packages may register more, which these tests leave alone."""
+
 R = 4.0
 DT = 1 / 60
 CENTRE = (100.0, 150.0)  # of the default 200 x 300 map: walls are far from every manoeuvre below

@@ -6,14 +6,13 @@ from typing import Any
 
 import pytest
 from hydra import compose, initialize_config_dir
+from methodkit import BUILTIN
 from omegaconf import OmegaConf
 
-from ei_framework.api import METHODS
 from ei_framework.cli.conf_dir import conf_dir
 from ei_framework.cli.run_config import specs_from_config
 from ei_framework.sim.simulation import Simulation
 
-ALL = METHODS.names()
 REFLEX = [
     "original",
     "best_evade",
@@ -48,13 +47,13 @@ def comparable(result: dict[str, Any]) -> dict[str, Any]:
 
 
 def test_every_method_has_a_config_naming_it():
-    for name in ALL:
+    for name in BUILTIN:
         with initialize_config_dir(config_dir=str(conf_dir()), version_base=None):
             cfg = compose("config", overrides=[f"method={name}"])
         assert cfg.method.name == name
 
 
-@pytest.mark.parametrize("name", ALL)
+@pytest.mark.parametrize("name", BUILTIN)
 def test_a_minute_of_warehouse_completes(name):
     result = summary(name)
     assert result["sim_seconds"] == pytest.approx(60.0, abs=1e-6)

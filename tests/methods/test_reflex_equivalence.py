@@ -6,7 +6,7 @@ Any difference -- a heading off in the last bit, a different draw -- would make 
 
 import numpy as np
 import pytest
-from methodkit import R, make_method
+from methodkit import BUILTIN, R, make_method
 
 from ei_framework import _kernel as k
 from ei_framework.api import METHODS, Conflict
@@ -84,8 +84,9 @@ def test_reflex_and_respond_give_identical_runs(name, params):
 
 def test_reflex_capable_set_is_as_documented():
     fleet = busy_fleet()
-    for name in METHODS.names():
+    for name in BUILTIN:
         method = make_method(name, fleet)
         has = [method.reflex(t) is not None for t in (k.CONFLICT, k.BLOCKED)]
         assert has == ([True, True] if name in REFLEX_METHODS else [False, False]), name
-    assert set(REFLEX_METHODS) | set(PYTHON_ONLY) == set(METHODS.names())
+    assert sorted(REFLEX_METHODS + PYTHON_ONLY) == sorted(BUILTIN)
+    assert set(BUILTIN) <= set(METHODS.names())
