@@ -36,12 +36,24 @@ std::array<WallView, 4> walls_seen_from(const Vec2& p, const MapRect& map) {
 // Applies the cone rule to one object and keeps it if it beats the best so far.
 class ConeSearch {
  public:
-  ConeSearch(const Vec2& p, double heading, const ConeRule& rule) : p_(p), heading_(heading), rule_(rule) {}
+  ConeSearch(const Vec2& p, double heading, const ConeRule& rule)
+      : p_(p), heading_(heading), rule_(rule), lookahead_squared_(rule.lookahead * rule.lookahead) {}
 
+  // Called for every candidate of every moving robot each step, so it avoids sqrt and trigonometry until an
+  // object is near enough (most searches meet none): |bearing| <= half_angle is d.h >= |d| cos(half_angle).
   void offer_disc(ObjectKind kind, std::int32_t index, const Vec2& centre) {
-    const double distance = (centre - p_).norm();
-    if (!(distance < rule_.lookahead)) return;
-    if (std::abs(relative_bearing(p_, heading_, centre)) > rule_.half_angle) return;
+    const Vec2 d = centre - p_;
+    const double squared = d.squaredNorm();
+    if (!(squared < lookahead_squared_)) return;
+    if (!trig_ready_) {
+      direction_ = Vec2(std::cos(heading_), std::sin(heading_));
+      cos_half_angle_ = std::cos(rule_.half_angle);
+      trig_ready_ = true;
+    }
+    const double distance = std::sqrt(squared);
+    // A coincident centre has bearing atan2(0, 0) = 0, as in the reference: in the cone iff the heading is.
+    const double along = distance > 0.0 ? d.dot(direction_) : direction_.x();
+    if (along < (distance > 0.0 ? distance : 1.0) * cos_half_angle_) return;
     offer({kind, index, distance});
   }
 
@@ -63,6 +75,10 @@ class ConeSearch {
   Vec2 p_;
   double heading_;
   ConeRule rule_;
+  double lookahead_squared_;
+  bool trig_ready_ = false;
+  Vec2 direction_ = Vec2::Zero();
+  double cos_half_angle_ = 1.0;
   Obstacle best_;
 };
 

@@ -576,24 +576,26 @@ ObjectKind Fleet::move_blocker(int robot, const Vec2& centre, std::int32_t* othe
     *other = wall;
     return ObjectKind::kWall;
   }
+  // The first overlap found ends the test; the grid's visiting order is fixed, so which disc is reported
+  // is deterministic.
   std::int32_t hit = -1;
-  if (params_.robot_interaction) {
-    robot_grid_.for_each_candidate(centre, radius + max_robot_radius_ + pad_, [&](std::int32_t j) {
-      if (j == robot || (hit >= 0 && j > hit)) return;
-      if (discs_overlap(centre, radius, positions_.row(j).transpose(), robot_radii_[j])) hit = j;
-    });
-    if (hit >= 0) {
-      *other = hit;
-      return ObjectKind::kRobot;
-    }
+  if (params_.robot_interaction &&
+      robot_grid_.any_candidate(centre, radius + max_robot_radius_ + pad_, [&](std::int32_t j) {
+        if (j == robot || !discs_overlap(centre, radius, positions_.row(j).transpose(), robot_radii_[j])) return false;
+        hit = j;
+        return true;
+      })) {
+    *other = hit;
+    return ObjectKind::kRobot;
   }
   if (bucket >= 0 && params_.bucket_interaction) {
     const double br = bucket_radii_[bucket];
-    bucket_grid_.for_each_candidate(bucket_centre, br + max_bucket_radius_ + pad_, [&](std::int32_t k) {
-      if (k == bucket || (hit >= 0 && k > hit)) return;
-      if (discs_overlap(bucket_centre, br, bucket_positions_.row(k).transpose(), bucket_radii_[k])) hit = k;
-    });
-    if (hit >= 0) {
+    if (bucket_grid_.any_candidate(bucket_centre, br + max_bucket_radius_ + pad_, [&](std::int32_t k) {
+          if (k == bucket || !discs_overlap(bucket_centre, br, bucket_positions_.row(k).transpose(), bucket_radii_[k]))
+            return false;
+          hit = k;
+          return true;
+        })) {
       *other = hit;
       return ObjectKind::kBucket;
     }
