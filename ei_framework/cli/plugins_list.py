@@ -73,7 +73,8 @@ def _jsonable(value: Any) -> Any:
     return repr(value)
 
 
-def _parameters(params_cls: type) -> list[dict[str, Any]]:
+def parameters_of(params_cls: type) -> list[dict[str, Any]]:
+    """Name, type, default and whether it is required, per field of a ``Params`` dataclass, in order."""
     rows = []
     for field in dataclasses.fields(params_cls):
         if field.default is not dataclasses.MISSING:
@@ -128,7 +129,7 @@ def describe_plugins(kinds: list[str] | None = None) -> dict[str, list[dict[str,
                     "distribution": dist,
                     "version": version,
                     "params_doc": _params_doc(cls.Params),
-                    "params": _parameters(cls.Params),
+                    "params": parameters_of(cls.Params),
                 }
             )
         listing[kind] = entries
