@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ei_framework.api import Learner, register_learner
+from ei_framework.api import ConfigError, Learner, register_learner
 
 
 @register_learner("fixed")
@@ -25,8 +25,9 @@ class Fixed(Learner):
     def __init__(self, *args: object, **kwargs: object) -> None:
         super().__init__(*args, **kwargs)  # type: ignore[arg-type]
         if self.params.action >= self.actions.size:
-            raise ValueError(
-                f"action={self.params.action} is invalid: the action set has {self.actions.size} "
+            # Only here is the action set known; a ConfigError still reaches ei-run as a config mistake.
+            raise ConfigError(
+                f"learner.action={self.params.action} is invalid: the action set has {self.actions.size} "
                 f"action(s) ({', '.join(self.actions.labels)}), so it must be < {self.actions.size}"
             )
 
