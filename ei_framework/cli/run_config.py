@@ -97,7 +97,14 @@ def _actions(cfg: dict[str, Any]) -> tuple[str, tuple[PluginChoice, ...]]:
             raise ConfigError(
                 f"actions.methods[{k}] must be a mapping like {{name: repel, duration_ms: 200}}"
             )
-        choices.append(_choice(dict(entry), f"actions.methods[{k}]", METHODS))
+        choice = _choice(dict(entry), f"actions.methods[{k}]", METHODS)
+        if choice in choices:
+            # Two equal actions would share one label and split one method's statistics between them.
+            raise ConfigError(
+                f"actions.methods[{k}] repeats actions.methods[{choices.index(choice)}] ({choice.name} with "
+                "the same parameters); every action of a set must differ"
+            )
+        choices.append(choice)
     return name, tuple(choices)
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from ei_framework.api.coordination import CoordinationMethod
+from ei_framework.api.errors import ConfigError
 from ei_framework.api.learning import ActionSet
 
 
@@ -17,5 +18,5 @@ def action_set(methods: list[CoordinationMethod]) -> ActionSet:
     labels = tuple(m.describe() for m in methods)
     if len(set(labels)) != len(labels):
         duplicates = sorted({label for label in labels if labels.count(label) > 1})
-        raise ValueError(f"actions: the action set lists {', '.join(duplicates)} more than once")
+        raise ConfigError(f"actions: the action set lists {', '.join(duplicates)} more than once")
     return ActionSet(labels, tuple(class_of), tuple(classes))
