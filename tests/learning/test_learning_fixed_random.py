@@ -22,7 +22,7 @@ def test_fixed_always_chooses_the_configured_index(index):
 
 
 def test_fixed_index_beyond_the_action_set_names_the_key_and_the_size():
-    with pytest.raises(ValueError, match=r"action=3 .*the action set has 3 action") as raised:
+    with pytest.raises(ConfigError, match=r"learner\.action=3 .*the action set has 3 action") as raised:
         learner("fixed", THREE, action=3)
     message = str(raised.value)
     assert "repel(200ms), noise(500ms), best_evade(200ms)" in message
