@@ -49,6 +49,9 @@ from ei_framework.sim.simulation import LOG_DRAIN_INTERVAL_S, Simulation
 from ei_framework.world.config import WorldConfig
 from ei_framework.world.layout import scaled
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from learning_overhead import learning_table
+
 REFERENCE_ROBOTS = 20  # the density of the scaled map: 20 robots per reference map
 TARGETS = {20: 10_000.0, 100: 2_000.0, 1000: 100.0}  # robots -> loop sim-s per wall-s
 EI_RUN_SIZES = {20, 100}  # plus every reference-map size in a full run
@@ -229,6 +232,7 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true", help="fewer sizes, shorter runs")
     parser.add_argument("--seeds", type=int, default=1, help="median over this many seeds (default 1)")
+    parser.add_argument("--learning-only", action="store_true", help="print only the learning-overhead table")
     args = parser.parse_args()
     if args.seeds < 1:
         parser.error("--seeds must be >= 1")
@@ -252,6 +256,14 @@ def main() -> int:
         "PASS/FAIL",
     ]
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    learning_duration = 120.0 if args.quick else 600.0
+    learning_base = run_spec(Case(100, WorldConfig(), "reference", learning_duration, False), 0)
+    learning_lines = learning_table(learning_base)
+    print("  learning rows done", file=sys.stderr)
+    if args.learning_only:
+        print(f"Learning overhead: 100 robots, reference map, {learning_duration:g} s, seed 0.\n")
+        print("\n".join(learning_lines))
+        return 0
     for case in cases(args.quick):
         lines.append(row(case, measure(case, args.seeds)))
         print(f"  {case.robots} robots done ({time.perf_counter() - started:.0f} s)", file=sys.stderr)
@@ -269,6 +281,10 @@ def main() -> int:
         "robots and buckets, random move_to goals, evade reflexes. ei-run is not timed for the "
         "1000-robot row (its map needs five world.* overrides and the loop alone is timed above)."
     )
+    print()
+    print(f"Learning overhead: 100 robots, reference map, {learning_duration:g} s, seed 0.")
+    print()
+    print("\n".join(learning_lines))
     # Timings on a shared 2-core machine roughly double when other jobs run; the load says how busy it was.
     print(
         f"Benchmark wall time: {time.perf_counter() - started:.0f} s; 1-minute load average "

@@ -26,6 +26,11 @@ def _table(labels: tuple[str, ...], actions: np.ndarray, costs: np.ndarray) -> d
     return out
 
 
+def learner_robots(coordinator: Coordinator) -> int:
+    """Fleet size, as the learner knows it."""
+    return coordinator.learner.n_robots
+
+
 def learning_telemetry(
     coordinator: Coordinator, intervals: IntervalBook, window_start_s: float, end_s: float
 ) -> dict[str, Any]:
@@ -36,19 +41,15 @@ def learning_telemetry(
     if coordinator.reflex_action is not None:
         actions = np.full(len(robot), coordinator.reflex_action, dtype=np.int64)
     else:
-        # Every conflict of a robot passed through Python in time order; match them up by (robot, time).
+        # Every conflict passed through Python, and a robot's k-th episode is its k-th conflict (only the
+        # last conflict of each robot has no episode), so decisions and episodes align by (robot, rank).
         decided = np.array(coordinator.decision_robots, dtype=np.int64)
-        decided_t = np.array(coordinator.decision_times)
-        order = np.lexsort((decided_t, decided))
-        keys = {
-            (int(r), float(t)): int(a)
-            for r, t, a in zip(
-                decided[order], decided_t[order], np.array(coordinator.decision_actions)[order], strict=True
-            )
-        }
-        actions = np.array(
-            [keys[(int(r), float(t))] for r, t in zip(robot, time, strict=True)], dtype=np.int64
-        )
+        order = np.lexsort((np.array(coordinator.decision_times), decided))
+        decided_actions = np.array(coordinator.decision_actions, dtype=np.int64)[order]
+        first_decision = np.searchsorted(decided[order], np.arange(learner_robots(coordinator)))
+        first_episode = np.searchsorted(robot, robot)  # episodes are sorted by robot, then time
+        rank = np.arange(len(robot)) - first_episode
+        actions = decided_actions[first_decision[robot] + rank]
     in_window = time >= window_start_s
     timeline = []
     for t0 in np.arange(0.0, end_s, TIMELINE_BIN_S):

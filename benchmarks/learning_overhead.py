@@ -1,0 +1,111 @@
+"""The learning rows of bench_sim: what learning costs over the fixed ``original`` method at 100 robots.
+
+Rows, all 100 robots on the reference map, 600 s, dt 1/60 s, same seed:
+
+* ``fixed original (kernel reflex)``: the baseline, measured in the same run; conflicts never reach Python;
+* ``fixed original (Python decisions)``: the same method decided in Python at every conflict: identical
+  trajectories, so the difference is the pure cost of the decision path;
+* ``stateless_q over [original]``: learning over a one-action set: still identical trajectories, so the
+  difference is the cost of a learning decision (reward, update, epsilon-greedy choice);
+* ``stateless_q over paper_base`` and ``multistate_q over paper_base, state [position]``: the paper's
+  configurations; these change the robots' behaviour, hence the number of conflicts, so their time is
+  compared per simulated second and per decision.
+
+Cost per decision = (loop wall - baseline loop wall) / decisions, for the rows with the baseline's
+trajectories; for the others it is reported per simulated second only.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+from ei_framework.api import LEARNERS, METHODS, STATE_FEATURES, build_params
+from ei_framework.sim.run_spec import PluginChoice, RunSpec
+from ei_framework.sim.simulation import Simulation
+
+LEARNING_TARGET = 1.30  # learning may cost at most 30 % over fixed original (issue target)
+
+PAPER_BASE = [
+    ("original", {}),
+    ("best_evade", {"duration_ms": 20}),
+    ("repel", {"duration_ms": 20}),
+    ("noise", {"duration_ms": 20}),
+    ("aggression", {"duration_ms": 20}),
+]
+
+
+def _choice(registry: Any, name: str, kind: str, values: dict[str, Any] | None = None) -> PluginChoice:
+    return PluginChoice(name, build_params(registry.get(name), kind, dict(values or {})))
+
+
+def learning_specs(base: RunSpec) -> list[tuple[str, RunSpec, bool]]:
+    """(label, spec, same trajectories as the baseline) per row; the first row is the baseline."""
+    paper_base = tuple(_choice(METHODS, n, "method", v) for n, v in PAPER_BASE)
+    stateless = _choice(LEARNERS, "stateless_q", "learner")
+    multistate = _choice(LEARNERS, "multistate_q", "learner")
+    position = (_choice(STATE_FEATURES, "position", "state"),)
+    return [
+        ("fixed original (kernel reflex)", base, True),
+        ("fixed original (Python decisions)", dataclasses.replace(base, use_reflexes=False), True),
+        ("stateless_q over [original]", dataclasses.replace(base, learner=stateless), True),
+        (
+            "stateless_q over paper_base",
+            dataclasses.replace(base, learner=stateless, actions=paper_base, actions_name="paper_base"),
+            False,
+        ),
+        (
+            "multistate_q over paper_base, state [position]",
+            dataclasses.replace(
+                base, learner=multistate, actions=paper_base, actions_name="paper_base", state=position
+            ),
+            False,
+        ),
+    ]
+
+
+def learning_table(base: RunSpec) -> list[str]:
+    """Markdown rows of the learning-overhead table."""
+    header = [
+        "configuration",
+        "letters placed (window)",
+        "conflicts",
+        "Python decisions",
+        "loop wall s",
+        "sim-s / wall-s",
+        "ratio to baseline",
+        "cost per decision (us)",
+        "target",
+        "PASS/FAIL",
+    ]
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    baseline_wall = None
+    for label, spec, same in learning_specs(base):
+        record = Simulation(spec).run()
+        wall = record["wall_seconds"]
+        if baseline_wall is None:
+            baseline_wall = wall
+        ratio = wall / baseline_wall
+        decisions = record["python_decisions"]
+        per_decision = (wall - baseline_wall) / decisions * 1e6 if same and decisions else None
+        learning = label.startswith(("stateless_q", "multistate_q"))
+        verdict = ("PASS" if ratio <= LEARNING_TARGET else "FAIL") if learning else ""
+        lines.append(
+            "| "
+            + " | ".join(
+                [
+                    label,
+                    str(record["letters_placed_window"]),
+                    f"{record['conflicts']:,}",
+                    f"{decisions:,}",
+                    f"{wall:.3f}",
+                    f"{record['sim_seconds'] / wall:,.0f}",
+                    f"{ratio:.2f}",
+                    f"{per_decision:.1f}" if per_decision is not None else "n/a (other trajectories)",
+                    f"<= {LEARNING_TARGET:.2f}" if learning else "baseline" if ratio == 1 else "",
+                    verdict,
+                ]
+            )
+            + " |"
+        )
+    return lines
