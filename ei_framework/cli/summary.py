@@ -25,11 +25,15 @@ def format_summary(records: Sequence[dict[str, Any]]) -> str:
         f"   total: {_mean_sd([r['letters_placed'] for r in records])}",
         f"  words completed (total): {_mean_sd([r['words_completed'] for r in records])}",
         "  collisions (total): "
-        + ", ".join(f"{k} {_mean_sd([r['collisions'][k] for r in records])}" for k in ("robot", "bucket", "wall")),
+        + ", ".join(
+            f"{k} {_mean_sd([r['collisions'][k] for r in records])}" for k in ("robot", "bucket", "wall")
+        ),
         f"  conflicts (total): {_mean_sd([r['conflicts'] for r in records])}"
         f"   active share (window): {_mean_sd([round(r['active_share_window'], 3) for r in records])}",
     ]
     sim = sum(r["sim_seconds"] for r in records)
     wall = sum(r["wall_seconds"] for r in records)
-    lines.append(f"  speed: {sim / max(wall, 1e-9):,.0f} simulated s per wall s (loop only, {wall:.2f} s wall)")
+    lines.append(
+        f"  speed: {sim / max(wall, 1e-9):,.0f} simulated s per wall s (loop only, {wall:.2f} s wall)"
+    )
     return "\n".join(lines)

@@ -70,9 +70,7 @@ class MotionConfig:
                 raise ConfigError(f"motion.{key}={getattr(self, key)!r} is invalid: must be {allowed}")
 
 
-def fleet_params(
-    world: WorldConfig, motion: MotionConfig, *, dt: float, seed: int
-) -> _kernel.FleetParams:
+def fleet_params(world: WorldConfig, motion: MotionConfig, *, dt: float, seed: int) -> _kernel.FleetParams:
     """Kernel parameters for one run; the single place where config names meet kernel names."""
     params = _kernel.FleetParams()
     params.width = world.map_width

@@ -15,18 +15,18 @@ from typing import Any
 import numpy as np
 
 from ei_framework import _kernel
-from ei_framework.api import ALLOCATORS, LEARNERS, METHODS, REWARDS, STATE_FEATURES
+from ei_framework.api import ALLOCATORS, LEARNERS, METHODS, REWARDS, STATE_FEATURES, ConfigError
 from ei_framework.api.coordination import Conflict
 from ei_framework.sim.action_set import action_set
 from ei_framework.sim.coordinator import Coordinator
 from ei_framework.sim.intervals import IntervalBook
 from ei_framework.sim.motion import fleet_params
-from ei_framework.sim.placement import place_robots
 from ei_framework.sim.run_spec import PluginChoice, RunSpec
 from ei_framework.sim.task_executor import TaskExecutor
 from ei_framework.sim.telemetry import learning_telemetry
 from ei_framework.sim.time_shares import TimeShares
 from ei_framework.sim.warehouse_state import WarehouseState
+from ei_framework.world.layout import initial_robot_positions
 from ei_framework.world.warehouse import build_warehouse
 
 LOG_DRAIN_INTERVAL_S = 30.0
@@ -51,25 +51,10 @@ class Simulation:
         kernel_seed = int(np.random.SeedSequence(spec.seed).generate_state(2, dtype=np.uint64)[1])
 
         self.warehouse = build_warehouse(world, world_rng)
-        stations = np.vstack(
-            [[s.xy for s in self.warehouse.word_stations], [s.xy for s in self.warehouse.letter_stations]]
-        )
-        obstacles = np.vstack([stations, self.warehouse.bucket_positions])
-        obstacle_radii = np.concatenate(
-            [
-                np.full(len(stations), world.station_radius),
-                np.full(len(self.warehouse.bucket_positions), world.bucket_radius),
-            ]
-        )
-        robots = place_robots(
-            spec.robots,
-            world.robot_radius,
-            world.map_width,
-            world.map_height,
-            obstacles,
-            obstacle_radii,
-            place_rng,
-        )
+        try:
+            robots = initial_robot_positions(world, spec.robots, place_rng)
+        except ValueError as error:
+            raise ConfigError(f"robots={spec.robots}: the map has no room for them ({error})") from None
         params = fleet_params(
             world,
             spec.motion,
