@@ -98,10 +98,14 @@ class WarehouseState:
             raise ValueError(f"storage spot {spot} is not free")
         return StoreBucket(bucket, spot)
 
-    def roam(self, rng: np.random.Generator) -> Roam:
-        """A uniformly random point on the map, to get out of the way."""
-        x = float(rng.uniform(0.0, self.config.map_width))
-        y = float(rng.uniform(0.0, self.config.map_height))
+    def roam(self, rng: np.random.Generator, margin: float = 0.0) -> Roam:
+        """A uniformly random point at least ``margin`` map units inside the map, to get out of the way.
+
+        With margin 0 (the reference) about 6.6 % of the points lie within a robot radius of a wall, where
+        no robot centre can ever arrive: such a robot presses on the wall until the end of the run.
+        """
+        x = float(rng.uniform(margin, self.config.map_width - margin))
+        y = float(rng.uniform(margin, self.config.map_height - margin))
         return Roam(x, y)
 
     def _hold_spot_for_carried(self, robot: int) -> int | None:

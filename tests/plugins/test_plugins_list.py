@@ -54,9 +54,9 @@ def test_stateless_q_with_rho_and_epsilon_defaults(capsys):
 
 
 def test_a_plugin_without_parameters_lists_none(capsys):
-    simple = entry(listing(capsys, "--kind", "allocator"), "allocator", "simple")
-    assert simple["params"] == []
-    assert "(no parameters)" in _text(capsys, "--kind", "allocator")
+    ei = entry(listing(capsys, "--kind", "reward"), "reward", "ei")
+    assert ei["params"] == []
+    assert "(no parameters)" in _text(capsys, "--kind", "reward")
 
 
 def _text(capsys, *argv: str) -> str:

@@ -18,7 +18,19 @@ class SimpleAllocator(TaskAllocator):
 
     @dataclass(frozen=True)
     class Params:
-        """The reference allocator has no parameters."""
+        """Parameters of the reference allocator.
+
+        Attributes:
+            reachable_roam_goals: Draw roam points only where a robot centre can arrive (at least a robot
+                radius from every wall). False reproduces the reference, whose uniform points near the
+                walls strand the robots sent there.
+        """
+
+        reachable_roam_goals: bool = False
+
+    def _roam(self) -> Task:
+        margin = self.warehouse.config.robot_radius if self.params.reachable_roam_goals else 0.0
+        return self.warehouse.roam(self.rng, margin)
 
     def next_task(self, robot: int) -> Task:
         """Try the reference's four options in order."""
@@ -27,7 +39,7 @@ class SimpleAllocator(TaskAllocator):
             store = state.claim_oldest_spot(robot)
             # With one more spot than buckets a free spot always exists; roaming keeps the robot busy
             # (and the bucket with it) in a world configured otherwise.
-            return store if store is not None else state.roam(self.rng)
+            return store if store is not None else self._roam()
         words = state.warehouse.word_manager
         inventory = state.warehouse.inventory
         idle = state.idle_stored_buckets()
@@ -41,4 +53,4 @@ class SimpleAllocator(TaskAllocator):
             for bucket in idle:
                 if inventory.has_room_for(bucket, bundle_letters):
                     return state.claim_bundle(bucket, 0)
-        return state.roam(self.rng)
+        return self._roam()
