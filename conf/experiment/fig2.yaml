@@ -1,0 +1,27 @@
+# @package _global_
+# Paper Figure 2: initial results using EI (base methods at an arbitrary 20 ms; 60 runs per point).
+# Run the whole figure with: ei-run +experiment=fig2   (then: ei-report multirun/fig2)
+defaults:
+  - _self_
+  - /line: original   # each job's line, set by the sweep below; listed after _self_ so a line may override
+
+duration: 600.0      # simulated seconds per run (paper: 10 minutes)
+window: 300.0        # measured over the latter 5 minutes
+replications: 60     # seeds per point (the paper's count)
+
+hydra:
+  mode: MULTIRUN
+  sweep:
+    dir: multirun/fig2
+    subdir: ${hydra.job.override_dirname}   # one stable folder per point, so a rerun resumes it
+  job:
+    config:
+      override_dirname:
+        exclude_keys: [experiment, replications, jobs]
+  callbacks:
+    progress:
+      _target_: ei_framework.report.progress.SweepProgress
+  sweeper:
+    params:
+      robots: 10,20,30,40,50,60,70,80,90,100
+      line: original,best_evade_20,repel_20,noise_20,aggression_20,random_paper_base,stateless_q_paper_base

@@ -1,0 +1,1 @@
+"""Experiment reporting: results tables, figures, area-under-curve and learned-parameter summaries."""
