@@ -1,6 +1,6 @@
 """``ei-run``: one Hydra job = one configuration, simulated for ``replications`` seeds.
 
-Examples: ``ei-run``, ``ei-run robots=60 seed=3``, ``ei-run world.gothru=true``, ``ei-run -m robots=10,20,40``.
+Examples: ``ei-run``, ``ei-run robots=60 seed=3``, ``ei-run world.gothru=true``, ``ei-run -m robots=10,20``.
 Each job writes ``results.jsonl`` (one record per replication, rewritten atomically after each one) in its
 Hydra output directory and prints a short summary.
 """
@@ -12,21 +12,24 @@ import os
 # One simulation per core: BLAS threads only spin against the other replications.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import sys  # noqa: E402
-from collections.abc import Iterator  # noqa: E402
-from concurrent.futures import ProcessPoolExecutor  # noqa: E402
-from pathlib import Path  # noqa: E402
-from typing import Any  # noqa: E402
+import sys
+from collections.abc import Iterator
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+from typing import Any
 
-import hydra  # noqa: E402
-from omegaconf import DictConfig, OmegaConf  # noqa: E402
+import hydra
+from hydra.core.hydra_config import HydraConfig
+from hydra.types import RunMode
+from omegaconf import DictConfig, OmegaConf
 
-from ei_framework.api import ConfigError, PluginError  # noqa: E402
-from ei_framework.cli.conf_dir import conf_dir  # noqa: E402
-from ei_framework.cli.run_config import specs_from_config  # noqa: E402
-from ei_framework.cli.summary import format_summary  # noqa: E402
-from ei_framework.results_file import write_jsonl_atomically  # noqa: E402
-from ei_framework.sim.run_spec import RunSpec  # noqa: E402
+from ei_framework.api import ConfigError, PluginError
+from ei_framework.cli.conf_dir import conf_dir
+from ei_framework.cli.resume import finished_records, write_error
+from ei_framework.cli.run_config import specs_from_config
+from ei_framework.cli.summary import format_summary
+from ei_framework.results_file import write_jsonl_atomically
+from ei_framework.sim.run_spec import RunSpec
 
 
 def run_one(spec: RunSpec) -> dict[str, Any]:
@@ -62,12 +65,23 @@ def _results(specs: list[RunSpec], jobs: int, render: str) -> Iterator[dict[str,
 
 
 def run_job(cfg: dict[str, Any]) -> list[dict[str, Any]]:
-    """Validate, simulate every replication, write results after each one, print the summary."""
+    """Validate, simulate the replications not yet in the results file, write after each one, summarise.
+
+    Replications already in ``results_file`` for the same config (see ``resume``) are kept, not re-run.
+    """
     specs = specs_from_config(cfg)
     path = Path(cfg["results_file"])
-    records: list[dict[str, Any]] = []
-    for record in _results(specs, cfg["jobs"], cfg["render"]):
+    records = finished_records(path, cfg, [spec.seed for spec in specs])
+    done = {record["seed"] for record in records}
+    todo = [spec for spec in specs if spec.seed not in done]
+    if not todo:
+        print(f"ei-run: already done: {len(records)} replications in {path.resolve()}")
+    elif records:
+        print(f"ei-run: resuming: {len(records)} replications done, running {len(todo)} more")
+    render = cfg["render"] if todo and todo[0] is specs[0] else "none"
+    for record in _results(todo, cfg["jobs"], render):
         records.append(record)
+        records.sort(key=lambda r: r["seed"])
         write_jsonl_atomically(path, records)
     print(format_summary(records))
     print(f"  results: {path.resolve()}")
@@ -78,11 +92,22 @@ def run_job(cfg: dict[str, Any]) -> list[dict[str, Any]]:
 def _hydra_main(cfg: DictConfig) -> None:
     plain = OmegaConf.to_container(cfg, resolve=True)
     assert isinstance(plain, dict)
+    config = {str(k): v for k, v in plain.items()}
+    sweeping = HydraConfig.get().mode == RunMode.MULTIRUN
     try:
-        run_job({str(k): v for k, v in plain.items()})
+        run_job(config)
+        Path("error.json").unlink(missing_ok=True)  # a re-run that succeeds clears an earlier failure
     except (ConfigError, PluginError) as error:
         print(f"ei-run: configuration error: {error}", file=sys.stderr)
-        sys.exit(2)
+        if not sweeping:
+            sys.exit(2)
+        write_error(Path("error.json"), config, list(HydraConfig.get().overrides.task), error)
+    except Exception as error:
+        if not sweeping:
+            raise
+        # In a sweep one failed job must not stop the others: report it beside its results and go on.
+        write_error(Path("error.json"), config, list(HydraConfig.get().overrides.task), error)
+        print(f"ei-run: job failed ({error}); details in {Path('error.json').resolve()}", file=sys.stderr)
 
 
 def main() -> None:
