@@ -1,0 +1,146 @@
+"""One tidy table of every run under a folder: one row per replication, every config value a column."""
+
+from __future__ import annotations
+
+import csv
+import json
+import statistics
+from collections import defaultdict
+from pathlib import Path
+from typing import Any
+
+from ei_framework.results_file import read_jsonl
+
+RESULTS_NAME = "results.jsonl"
+# Columns shown first in the CSV; the rest follow alphabetically.
+LEADING = (
+    "label",
+    "robots",
+    "seed",
+    "letters_placed_window",
+    "letters_placed",
+    "method",
+    "learner.name",
+    "actions.name",
+    "method.name",
+    "method.duration_ms",
+    "world.gothru",
+    "job",
+)
+# Record entries too large or too nested for a table cell: the learning telemetry keeps only two values.
+LEARNING_COLUMNS = ("mean_cost_window", "final_parameter")
+
+
+def flatten(values: dict[str, Any], prefix: str = "") -> dict[str, Any]:
+    """``{"world": {"gothru": True}}`` -> ``{"world.gothru": True}``; lists become JSON text."""
+    flat: dict[str, Any] = {}
+    for key, value in values.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, dict):
+            flat.update(flatten(value, name + "."))
+        elif isinstance(value, list):
+            flat[name] = json.dumps(value, sort_keys=True)
+        else:
+            flat[name] = value
+    return flat
+
+
+def line_label(record: dict[str, Any]) -> str:
+    """The figure's line: the record's method label, marked when robots pass through each other."""
+    world = record.get("config", {}).get("world", {})
+    label = str(record["method"])
+    if world.get("no_interaction"):
+        return label + " no-interaction"
+    return label + " GoThru" if world.get("gothru") else label
+
+
+def row_of(record: dict[str, Any], job: str) -> dict[str, Any]:
+    """The table row of one record: its config flattened, then its results (the replication's seed wins)."""
+    row = flatten(record.get("config", {}))
+    results = {k: v for k, v in record.items() if k not in ("config", "learning")}
+    row.update(flatten(results))
+    learning = record.get("learning") or {}
+    for key in LEARNING_COLUMNS:
+        if key in learning:
+            value = learning[key]
+            row[f"learning.{key}"] = json.dumps(value, sort_keys=True) if isinstance(value, dict) else value
+    row["label"] = line_label(record)
+    row["job"] = job
+    return row
+
+
+def load_records(root: Path) -> list[tuple[str, dict[str, Any]]]:
+    """Every record of every ``results.jsonl`` under ``root``, with its job folder relative to ``root``."""
+    root = Path(root)
+    found = []
+    for path in sorted(root.rglob(RESULTS_NAME)):
+        job = str(path.parent.relative_to(root))
+        found.extend((job, record) for record in read_jsonl(path))
+    return found
+
+
+def load_rows(root: Path) -> list[dict[str, Any]]:
+    """The tidy table of ``root``: one row per run."""
+    return [row_of(record, job) for job, record in load_records(root)]
+
+
+def columns(rows: list[dict[str, Any]]) -> list[str]:
+    """Every column any row has, the leading ones first."""
+    present = set().union(*(row.keys() for row in rows)) if rows else set()
+    return [c for c in LEADING if c in present] + sorted(present - set(LEADING))
+
+
+def write_csv(rows: list[dict[str, Any]], path: Path) -> None:
+    """The table as CSV (missing cells empty)."""
+    with Path(path).open("w", newline="", encoding="utf-8") as out:
+        writer = csv.DictWriter(out, fieldnames=columns(rows), restval="")
+        writer.writeheader()
+        writer.writerows(rows)
+
+
+def write_parquet(rows: list[dict[str, Any]], path: Path) -> bool:
+    """The table as Parquet; False (nothing written) when pyarrow is not installed."""
+    try:
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+    except ImportError:
+        return False
+    names = columns(rows)
+    table = pa.Table.from_pylist([{c: row.get(c) for c in names} for row in rows])
+    pq.write_table(table, path)
+    return True
+
+
+def mean_sd(values: list[float]) -> tuple[float, float]:
+    """Mean and sample standard deviation (0 for a single value)."""
+    return statistics.fmean(values), statistics.stdev(values) if len(values) > 1 else 0.0
+
+
+def by_line(
+    rows: list[dict[str, Any]], metric: str = "letters_placed_window"
+) -> dict[str, dict[int, list[float]]]:
+    """``{label: {robots: [metric of each run]}}``, labels in order of first appearance."""
+    lines: dict[str, dict[int, list[float]]] = defaultdict(lambda: defaultdict(list))
+    for row in rows:
+        lines[row["label"]][int(row["robots"])].append(float(row[metric]))
+    return {label: dict(sorted(points.items())) for label, points in lines.items()}
+
+
+def markdown_table(rows: list[dict[str, Any]], metric: str = "letters_placed_window") -> str:
+    """Mean ± sd (n runs) of ``metric`` per line (rows) and robot count (columns)."""
+    lines = by_line(rows, metric)
+    robots = sorted({r for points in lines.values() for r in points})
+    out = [
+        f"| line \\ robots ({metric}) | " + " | ".join(str(r) for r in robots) + " |",
+        "| --- |" + " ---: |" * len(robots),
+    ]
+    for label, points in lines.items():
+        cells = []
+        for r in robots:
+            if r in points:
+                mean, sd = mean_sd(points[r])
+                cells.append(f"{mean:.1f} ± {sd:.1f} ({len(points[r])})")
+            else:
+                cells.append("")
+        out.append(f"| {label} | " + " | ".join(cells) + " |")
+    return "\n".join(out)
