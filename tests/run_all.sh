@@ -34,10 +34,8 @@ ruff check . || failed+=(ruff)
 echo "== pytest"
 pytest
 status=$?
-if [[ $status -eq 5 ]]; then
-  echo "run_all.sh: WARNING: pytest collected no tests"
-elif [[ $status -ne 0 ]]; then
-  failed+=(pytest)
+if [[ $status -ne 0 ]]; then
+  failed+=(pytest)  # includes exit 5: a suite that collects no tests is a failure
 fi
 
 echo "== ctest"
@@ -45,7 +43,7 @@ if have_gtest || install_gtest; then
   if cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release \
       -DEI_BUILD_TESTS=ON -DEI_BUILD_PYTHON=OFF -DEI_WERROR=ON &&
     cmake --build "$build_dir" -j2; then
-    ctest --test-dir "$build_dir" --output-on-failure -j2 || failed+=(ctest)
+    ctest --test-dir "$build_dir" --output-on-failure --no-tests=error -j2 || failed+=(ctest)
   else
     failed+=(cmake-build)
   fi
