@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 from ei_framework.api import Learner, register_learner
 from ei_plugins.learners.epsilon_greedy import epsilon_greedy_min, greedy_min
+from ei_plugins.learners.stateless_q import QParams
 
 
 @register_learner("multistate_q")
@@ -18,19 +19,16 @@ class MultiStateQ(Learner):
     """A Q table per robot over (state, action)."""
 
     @dataclass(frozen=True)
-    class Params:
-        """Attributes: rho: learning rate; epsilon: exploration; gamma: discount (paper: 0.5, 0.1, 0.7)."""
+    class Params(QParams):
+        """Attributes: rho, epsilon as for stateless_q; gamma: discount (paper: 0.5, 0.1, 0.7)."""
 
-        rho: float = 0.5
-        epsilon: float = 0.1
         gamma: float = 0.7
 
         def validate(self) -> None:
             """All three are rates in [0, 1]."""
-            for key in ("rho", "epsilon", "gamma"):
-                value = getattr(self, key)
-                if not 0.0 <= value <= 1.0:
-                    raise ValueError(f"{key}={value} is invalid: must be in [0, 1]")
+            super().validate()
+            if not 0.0 <= self.gamma <= 1.0:
+                raise ValueError(f"gamma={self.gamma} is invalid: must be in [0, 1]")
 
     def __init__(self, *args: object, **kwargs: object) -> None:
         super().__init__(*args, **kwargs)  # type: ignore[arg-type]

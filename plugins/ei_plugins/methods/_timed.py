@@ -7,11 +7,23 @@ The paper's methods other than *original* "act for a limited time interval" give
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 from ei_framework import _kernel
 
 DEFAULT_DIRECTION_MS = 500.0
 """The paper's arbitrary choice for the absolute and relative direction methods (section 4.3)."""
+
+
+@dataclass(frozen=True)
+class DurationParams:
+    """Attributes: duration_ms: how long the manoeuvre lasts, milliseconds."""
+
+    duration_ms: float = 200.0
+
+    def validate(self) -> None:
+        """Reject durations the kernel cannot run."""
+        check_duration_ms(self.duration_ms)
 
 
 def check_duration_ms(duration_ms: float) -> None:

@@ -21,29 +21,20 @@ There is no kernel reflex: the answer depends on the aggression values, which li
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from ei_framework import _kernel
 from ei_framework.api import Conflict, CoordinationMethod, register_method
-from ei_plugins.methods._timed import check_duration_ms, drive_relative, ms_label
+from ei_plugins.methods._timed import DurationParams, drive_relative, ms_label
 
 
 @register_method("aggression")
 class Aggression(CoordinationMethod):
     """Proceed against a less aggressive robot, back away from anything else."""
 
-    @dataclass(frozen=True)
-    class Params:
-        """Attributes: duration_ms: how long to proceed or back away, milliseconds."""
-
-        duration_ms: float = 200.0
-
-        def validate(self) -> None:
-            """Reject durations the kernel cannot run."""
-            check_duration_ms(self.duration_ms)
+    Params = DurationParams  # duration_ms: how long to proceed or back away, milliseconds.
 
     def __init__(self, params: Any, fleet: _kernel.Fleet, rng: np.random.Generator) -> None:
         super().__init__(params, fleet, rng)

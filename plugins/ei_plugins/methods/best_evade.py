@@ -9,26 +9,16 @@ its current heading, as the reference does).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 from ei_framework import _kernel
 from ei_framework.api import Conflict, CoordinationMethod, Reflex, register_method
-from ei_plugins.methods._timed import check_duration_ms, ms_label
+from ei_plugins.methods._timed import DurationParams, ms_label
 
 
 @register_method("best_evade")
 class BestEvade(CoordinationMethod):
     """Drive along ``fleet.best_evade_heading`` at full speed for ``duration_ms``."""
 
-    @dataclass(frozen=True)
-    class Params:
-        """Attributes: duration_ms: how long to drive the gap direction, milliseconds."""
-
-        duration_ms: float = 200.0
-
-        def validate(self) -> None:
-            """Reject durations the kernel cannot run."""
-            check_duration_ms(self.duration_ms)
+    Params = DurationParams  # duration_ms: how long to drive the gap direction, milliseconds.
 
     def reflex(self, trigger: int) -> Reflex | None:
         """The kernel computes the same gap direction itself, so no Python state is involved."""

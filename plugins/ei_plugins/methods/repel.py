@@ -9,26 +9,17 @@ backs away the same way: it was driving along that heading when it got stuck.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 from ei_framework import _kernel
 from ei_framework.api import Conflict, CoordinationMethod, Reflex, register_method
-from ei_plugins.methods._timed import check_duration_ms, drive_relative, ms_label
+from ei_plugins.methods._timed import DurationParams, drive_relative, ms_label
 
 
 @register_method("repel")
 class Repel(CoordinationMethod):
     """Drive backwards (heading + pi) at full speed for ``duration_ms``, on conflicts and when blocked."""
 
-    @dataclass(frozen=True)
-    class Params:
-        """Attributes: duration_ms: how long to back away, milliseconds."""
-
-        duration_ms: float = 200.0
-
-        def validate(self) -> None:
-            """Reject durations the kernel cannot run."""
-            check_duration_ms(self.duration_ms)
+    Params = DurationParams  # duration_ms: how long to back away, milliseconds.
 
     def reflex(self, trigger: int) -> Reflex | None:
         """The answer depends only on the robot's heading, which the kernel knows."""
