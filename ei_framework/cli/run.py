@@ -40,15 +40,18 @@ def run_one(spec: RunSpec) -> dict[str, Any]:
 
 
 def _render(spec: RunSpec, kind: str) -> dict[str, Any]:
-    from ei_framework.render import record_gif, render_png  # imported only when asked: matplotlib is slow
+    """Run the first replication with pictures: the final state (png) or an animation of the run (gif)."""
+    from ei_framework.render import FrameRecorder, render_gif, render_png  # matplotlib only when asked
     from ei_framework.sim.simulation import Simulation
 
     sim = Simulation(spec)
     if kind == "gif":
-        record = record_gif(sim, Path("run.gif"))
+        recorder = FrameRecorder.spread_over(spec.duration_s, max_frames=120)
+        record = sim.run(observer=recorder)
+        render_gif(recorder.frames, Path("run.gif"))
     else:
         record = sim.run()
-        render_png(sim, Path("final.png"))
+    render_png(sim, Path("final.png"))
     return record
 
 
