@@ -1,0 +1,83 @@
+"""ei-report's pieces on hand-made records: flattening, area under curve, learned parameters, resume rules."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from ei_framework.cli.resume import finished_records
+from ei_framework.report.auc import areas, format_areas, trapezoid
+from ei_framework.report.learned import format_learned, learned_parameters
+from ei_framework.report.progress import format_duration
+from ei_framework.report.table import flatten, line_label, row_of
+from ei_framework.results_file import read_jsonl, write_jsonl_atomically
+
+
+def _record(
+    robots, seed, letters, method="repel", duration_ms=200, learner="fixed", gothru=False, final=None
+):
+    config = {
+        "robots": robots,
+        "seed": 0,
+        "replications": 2,
+        "learner": {"name": learner},
+        "method": {"name": method, "duration_ms": duration_ms},
+        "world": {"gothru": gothru, "colour_probabilities": [0.5, 0.5]},
+    }
+    learning = {"final_parameter": final} if final else {}
+    label = f"{method}({duration_ms}ms)" if learner == "fixed" else f"{learner}(paper_sweep)"
+    return {
+        "robots": robots,
+        "seed": seed,
+        "method": label,
+        "letters_placed_window": letters,
+        "collisions": {"robot": 1},
+        "learning": learning,
+        "config": config,
+    }
+
+
+def test_flatten_and_rows():
+    assert flatten({"a": {"b": 1, "c": [1, 2]}, "d": "x"}) == {"a.b": 1, "a.c": "[1, 2]", "d": "x"}
+    row = row_of(_record(10, 1, 7), "job")
+    assert row["seed"] == 1  # the replication's seed, not the job's first seed
+    assert row["method.duration_ms"] == 200 and row["collisions.robot"] == 1 and row["job"] == "job"
+    assert line_label(_record(10, 0, 1, method="original", gothru=True)) == "original(200ms) GoThru"
+
+
+def test_trapezoid_and_best_parameter():
+    assert trapezoid([10, 20, 40], [1, 3, 3]) == pytest.approx(20 + 60)
+    rows = [
+        row_of(_record(r, s, letters, duration_ms=d), "j")
+        for d, scale in ((200, 1), (500, 2))
+        for r in (10, 20)
+        for s, letters in ((0, scale * r), (1, scale * r + 2))
+    ]
+    result = areas(rows)
+    assert result["repel"][200][0] == pytest.approx(trapezoid([10, 20], [11, 21]))
+    assert result["repel"][500][0] == pytest.approx(trapezoid([10, 20], [21, 41]))
+    assert "repel: best parameter 500 ms" in format_areas(rows)
+
+
+def test_learned_parameters_counts_runs():
+    finals = [{"repel": "repel(700ms)"}, {"repel": "repel(700ms)"}, {"repel": "repel(20ms)"}]
+    rows = [row_of(_record(10, k, 1, learner="hierarchical_q", final=f), "j") for k, f in enumerate(finals)]
+    assert learned_parameters(rows)["repel"].most_common(1) == [("repel(700ms)", 2)]
+    assert format_learned(rows).startswith("repel: repel(700ms) (2/3 runs)")
+
+
+def test_finished_records_keep_matching_seeds_and_set_others_aside(tmp_path):
+    path = tmp_path / "results.jsonl"
+    mine = _record(10, 0, 5)
+    other = _record(10, 1, 5)
+    other["config"] = dict(other["config"], robots=20)  # another config in the same file
+    write_jsonl_atomically(path, [mine, other])
+    config = dict(mine["config"], replications=5, jobs=2)  # volatile keys do not matter
+    assert finished_records(path, config, [0, 1]) == [json.loads(json.dumps(mine))]
+    assert read_jsonl(path) == [mine]
+    assert len(read_jsonl(tmp_path / "results.jsonl.old")) == 2
+
+
+def test_format_duration():
+    assert [format_duration(s) for s in (5, 200, 3725)] == ["5s", "3m20s", "1h02m"]
