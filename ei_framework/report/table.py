@@ -27,8 +27,8 @@ LEADING = (
     "world.gothru",
     "job",
 )
-# Record entries too large or too nested for a table cell: the learning telemetry keeps only two values.
-LEARNING_COLUMNS = ("mean_cost_window", "final_parameter")
+# The learning telemetry is too nested for the table: it keeps these entries (dicts as JSON text).
+LEARNING_COLUMNS = ("mean_cost_window", "final_parameter", "per_action_window")
 
 
 def flatten(values: dict[str, Any], prefix: str = "") -> dict[str, Any]:

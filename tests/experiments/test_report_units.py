@@ -81,3 +81,20 @@ def test_finished_records_keep_matching_seeds_and_set_others_aside(tmp_path):
 
 def test_format_duration():
     assert [format_duration(s) for s in (5, 200, 3725)] == ["5s", "3m20s", "1h02m"]
+
+
+def test_window_choices_sum_choices_and_weight_costs_over_runs():
+    from ei_framework.report.learned import window_choices
+
+    rows = []
+    for chosen, cost in ((3, 0.5), (1, 0.9)):
+        record = _record(10, 0, 1, learner="hierarchical_q", final={"repel": "repel(20ms)"})
+        record["learning"]["per_action_window"] = {
+            "repel(20ms)": {"chosen": chosen, "mean_cost": cost},
+            "repel(700ms)": {"chosen": 0, "mean_cost": None},
+        }
+        rows.append(row_of(record, "j"))
+    n, cost = window_choices(rows)["repel"]["repel(20ms)"]
+    assert n == 4 and cost == pytest.approx((3 * 0.5 + 1 * 0.9) / 4)
+    assert "repel(700ms)" not in window_choices(rows)["repel"]
+    assert "repel: repel(20ms) 4 x, EI 0.600" in format_learned(rows)
