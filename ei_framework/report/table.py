@@ -106,7 +106,12 @@ def write_parquet(rows: list[dict[str, Any]], path: Path) -> bool:
     except ImportError:
         return False
     names = columns(rows)
-    table = pa.Table.from_pylist([{c: row.get(c) for c in names} for row in rows])
+    data = {c: [row.get(c) for row in rows] for c in names}
+    for name, values in data.items():
+        kinds = {type(v) for v in values if v is not None}
+        if len(kinds) > 1 and not kinds <= {int, float}:  # a column Parquet can't type: keep it as text
+            data[name] = [None if v is None else str(v) for v in values]
+    table = pa.table(data)
     pq.write_table(table, path)
     return True
 

@@ -98,3 +98,16 @@ def test_window_choices_sum_choices_and_weight_costs_over_runs():
     assert n == 4 and cost == pytest.approx((3 * 0.5 + 1 * 0.9) / 4)
     assert "repel(700ms)" not in window_choices(rows)["repel"]
     assert "repel: repel(20ms) 4 x, EI 0.600" in format_learned(rows)
+
+
+def test_parquet_holds_one_row_per_run(tmp_path):
+    pq = pytest.importorskip("pyarrow.parquet")
+    from ei_framework.report.table import write_parquet
+
+    rows = [row_of(_record(r, s, r + s), "j") for r in (10, 20) for s in (0, 1, 2)]
+    rows[0]["mixed"], rows[1]["mixed"] = 1, "x"  # a column of mixed types is written as text
+    assert write_parquet(rows, tmp_path / "results.parquet")
+    table = pq.read_table(tmp_path / "results.parquet")
+    assert table.num_rows == 6
+    assert table.column("letters_placed_window").to_pylist() == [r["letters_placed_window"] for r in rows]
+    assert table.column("mixed").to_pylist()[:3] == ["1", "x", None]
