@@ -17,6 +17,7 @@ from typing import Any
 
 from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.experimental.callback import Callback
+from hydra.types import RunMode
 from omegaconf import DictConfig
 
 PROGRESS_FILE = ".progress.jsonl"
@@ -58,7 +59,7 @@ class SweepProgress(Callback):
         """Count this job and print the progress line."""
         # The job has changed into its own folder by now; the sweep folder is relative to the start folder.
         path = Path(config.hydra.runtime.cwd) / config.hydra.sweep.dir / PROGRESS_FILE
-        if not path.is_file():  # a single run, not a sweep
+        if config.hydra.mode != RunMode.MULTIRUN or not path.is_file():  # a single run, not a sweep
             return
         # One short O_APPEND write per job: atomic, so concurrent workers never interleave lines.
         fd = os.open(path, os.O_WRONLY | os.O_APPEND)
