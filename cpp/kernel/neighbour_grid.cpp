@@ -105,9 +105,11 @@ std::vector<std::array<std::int32_t, 2>> pairs_within(const CentresRef& centres,
   const double reach = gap + 2.0 * max_radius;  // the largest centre distance any pair can have
   if (!(reach >= 0.0)) return pairs;
   // A cell no smaller than the reach puts every pair in the same or adjacent cells; the lower bound keeps the
-  // cell count near the disc count when the reach is tiny, so the build stays O(N).
+  // cell count at about half the disc count when the reach is tiny, so the build stays O(N). Per-cell work
+  // (filing, the stencil) costs more than a branch-free candidate test, so two discs per cell measured
+  // fastest at 1 000 to 100 000 discs of the reference density (against one per cell or one per two cells).
   const double area = std::max(map.width, 0.0) * std::max(map.height, 0.0);
-  const double cell_size = std::max({reach, std::sqrt(area / (2.0 * n)),
+  const double cell_size = std::max({reach, std::sqrt(area / (0.5 * n)),
                                      1e-6 * (std::abs(map.width) + std::abs(map.height)), 1e-12});
   NeighbourGrid grid(map, cell_size);
   grid.rebuild(centres);
