@@ -126,6 +126,16 @@ class Fleet:
         spread: float = 0.0,
     ) -> None:
         """Install the manoeuvre to apply by itself on trigger (CONFLICT or BLOCKED); robot -1 = all."""
+    def apply_reflex(
+        self,
+        robot: int,
+        kind: int,
+        duration: float = 0.0,
+        speed: float = 0.0,
+        angle: float = 0.0,
+        spread: float = 0.0,
+    ) -> None:
+        """Install a reflex's manoeuvre now, with the kernel's own random draws (respond == reflex)."""
     def set_heading(self, robot: int, heading: float) -> None: ...
     def pickup(self, robot: int, bucket: int, reach: float) -> bool:
         """Reference pickup rule; True if the robot now carries the bucket."""

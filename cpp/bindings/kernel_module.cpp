@@ -237,6 +237,17 @@ PYBIND11_MODULE(_kernel, m) {
           },
           py::arg("robot"), py::arg("trigger"), py::arg("kind"), py::arg("duration") = 0.0, py::arg("speed") = 0.0,
           py::arg("angle") = 0.0, py::arg("spread") = 0.0)
+      .def(
+          "apply_reflex",
+          [](ei::Fleet& f, int robot, int kind, double duration, double speed, double angle, double spread) {
+            if (kind <= static_cast<int>(ei::ReflexKind::kAsk) || kind > static_cast<int>(ei::ReflexKind::kProceed)) {
+              bad("kind must be one of the REFLEX_* manoeuvre constants (1.." +
+                  std::to_string(static_cast<int>(ei::ReflexKind::kProceed)) + "), got " + std::to_string(kind));
+            }
+            f.apply_reflex_now(robot, ei::Reflex{static_cast<ei::ReflexKind>(kind), duration, speed, angle, spread});
+          },
+          py::arg("robot"), py::arg("kind"), py::arg("duration") = 0.0, py::arg("speed") = 0.0,
+          py::arg("angle") = 0.0, py::arg("spread") = 0.0)
       .def("set_heading", &ei::Fleet::set_heading, py::arg("robot"), py::arg("heading"))
       .def("pickup", &ei::Fleet::pickup, py::arg("robot"), py::arg("bucket"), py::arg("reach"))
       .def("setdown", &ei::Fleet::setdown, py::arg("robot"))

@@ -256,6 +256,16 @@ void Fleet::point(int robot, double heading) {
   heading_dir_(robot, 1) = std::sin(heading);
 }
 
+void Fleet::apply_reflex_now(int robot, const Reflex& reflex) {
+  check_robot(robot);
+  require(reflex.kind != ReflexKind::kAsk, "apply_reflex needs a manoeuvre kind, not REFLEX_ASK");
+  require(finite(reflex.duration) && reflex.duration >= 0.0, "reflex duration must be finite and >= 0");
+  require(finite(reflex.speed) && reflex.speed >= 0.0, "reflex speed must be finite and >= 0");
+  require(finite(reflex.angle), "reflex angle must be finite");
+  require(finite(reflex.spread) && reflex.spread >= 0.0, "reflex spread must be finite and >= 0");
+  apply_reflex(robot, reflex);
+}
+
 void Fleet::set_heading(int robot, double heading) {
   check_robot(robot);
   require(finite(heading), "heading must be finite");

@@ -125,6 +125,9 @@ class Fleet {
   void end_manoeuvre(int robot);  ///< logs kManoeuvreDone if one was active
 
   void set_reflex(int robot, EventKind trigger, const Reflex& reflex);  ///< trigger: kConflict or kBlocked
+  /// Install the manoeuvre a reflex describes, now, exactly as the kernel would on a conflict (same random
+  /// draws): a method's respond() can then be bit-identical to its reflex even when the reflex is random.
+  void apply_reflex_now(int robot, const Reflex& reflex);
   void set_heading(int robot, double heading);
 
   /// Reference pickup: no bucket, speed exactly 0, centre within `reach` of the bucket's centre, bucket not carried.

@@ -12,10 +12,10 @@ from ei_framework import _kernel as k
 from ei_framework.api import METHODS, Conflict
 
 REFLEX_METHODS = [
-    "original", "best_evade", "repel",
+    "original", "best_evade", "repel", "noise",
     "north", "east", "south", "west", "left", "right", "forward", "back",
 ]  # fmt: skip
-PYTHON_ONLY = ["noise", "aggression", "dynamic_window"]
+PYTHON_ONLY = ["aggression", "dynamic_window"]
 SIDE = 80.0  # a small map, so that 16 robots meet often
 SECONDS = 20.0
 
@@ -90,3 +90,11 @@ def test_reflex_capable_set_is_as_documented():
         assert has == ([True, True] if name in REFLEX_METHODS else [False, False]), name
     assert sorted(REFLEX_METHODS + PYTHON_ONLY) == sorted(BUILTIN)
     assert set(BUILTIN) <= set(METHODS.names())
+
+
+def test_apply_reflex_refuses_a_non_manoeuvre():
+    fleet = busy_fleet()
+    with pytest.raises(ValueError, match="REFLEX_"):
+        fleet.apply_reflex(0, k.REFLEX_ASK)
+    with pytest.raises(ValueError, match="spread"):
+        fleet.apply_reflex(0, k.REFLEX_DRIVE_RELATIVE, 0.2, 50.0, 3.14, -1.0)

@@ -5,9 +5,9 @@ uniformly from [-spread, +spread] (``spread_deg``, default 45 degrees: wide enou
 out of a head-on conflict usually part sideways, narrow enough that they still back *away*). A blocked
 robot does the same, relative to the heading it got stuck on.
 
-There is no kernel reflex: the kernel's relative-drive reflex draws its noise from the kernel's own
-generator, which Python cannot draw from, so a reflex run and a ``respond`` run would see different
-noise. The draw comes from the method's own generator (seeded per run), so runs stay reproducible.
+The noise is drawn from the kernel's generator in both paths: the reflex draws it when the kernel applies
+it, and ``respond`` asks the kernel to apply the same reflex now (``fleet.apply_reflex``), so a run with
+reflexes and one decided in Python are identical, and a fixed noise method never leaves the kernel.
 """
 
 from __future__ import annotations
@@ -15,8 +15,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ei_framework.api import Conflict, CoordinationMethod, register_method
-from ei_plugins.methods._timed import check_duration_ms, drive_relative, ms_label
+from ei_framework import _kernel
+from ei_framework.api import Conflict, CoordinationMethod, Reflex, register_method
+from ei_plugins.methods._timed import check_duration_ms, ms_label
 
 DEFAULT_SPREAD_DEG = 45.0
 
@@ -42,11 +43,21 @@ class Noise(CoordinationMethod):
             if not 0.0 <= self.spread_deg <= 180.0:
                 raise ValueError(f"spread_deg={self.spread_deg} is invalid: must be in [0, 180] (degrees)")
 
+    def reflex(self, trigger: int) -> Reflex | None:
+        """Reverse heading plus uniform noise within the spread, drawn by the kernel."""
+        return Reflex(
+            _kernel.REFLEX_DRIVE_RELATIVE,
+            duration_s=self.params.duration_ms / 1000.0,
+            speed=self.fleet.params.max_speed,
+            angle_rad=math.pi,
+            spread_rad=math.radians(self.params.spread_deg),
+        )
+
     def respond(self, conflict: Conflict) -> None:
-        """Back away with a fresh noise draw."""
-        spread = math.radians(self.params.spread_deg)
-        noise = float(self.rng.uniform(-spread, spread)) if spread > 0.0 else 0.0
-        drive_relative(self.fleet, conflict.robot, math.pi, self.params.duration_ms / 1000.0, noise)
+        """Back away with a fresh noise draw: the reflex's manoeuvre, applied now."""
+        r = self.reflex(conflict.trigger)
+        assert r is not None
+        self.fleet.apply_reflex(conflict.robot, r.kind, r.duration_s, r.speed, r.angle_rad, r.spread_rad)
 
     def describe(self) -> str:
         """E.g. ``noise(500ms)``; a non-default spread is named: ``noise(500ms,30deg)``."""
