@@ -38,6 +38,12 @@ def _params(cls: type, choice: PluginChoice) -> Any:
     return choice.params if choice.params is not None else cls.Params()
 
 
+def _instance(registry: Any, choice: PluginChoice, *args: Any) -> Any:
+    """The plugin a choice names, built with its parameters and ``args``."""
+    cls = registry.get(choice.name)
+    return cls(_params(cls, choice), *args)
+
+
 class Simulation:
     """A warehouse, its fleet and its plugins, ready to run once."""
 
@@ -69,22 +75,19 @@ class Simulation:
             np.full(world.n_buckets, world.bucket_radius),
         )
         self.state = WarehouseState(self.warehouse, self.fleet)
-        self.allocator = ALLOCATORS.get(spec.allocator.name)(spec.allocator.params, self.state, allocator_rng)
+        allocator_cls = ALLOCATORS.get(spec.allocator.name)
+        self.allocator = allocator_cls(_params(allocator_cls, spec.allocator), self.state, allocator_rng)
         self.shares = TimeShares(spec.robots)
         self.intervals = IntervalBook(spec.robots)
         self.executor = TaskExecutor(
             self.state, self.allocator.next_task, self._stations_touched, self.shares
         )
         choices = spec.actions or (spec.method,)
-        methods = [METHODS.get(c.name)(c.params, self.fleet, method_rng) for c in choices]
-        features = [STATE_FEATURES.get(c.name)(c.params, world) for c in spec.state]
+        methods = [_instance(METHODS, c, self.fleet, method_rng) for c in choices]
+        features = [_instance(STATE_FEATURES, c, world) for c in spec.state]
         n_states = int(np.prod([f.size for f in features])) if features else 1
-        learner_cls = LEARNERS.get(spec.learner.name)
-        learner = learner_cls(
-            _params(learner_cls, spec.learner), action_set(methods), spec.robots, n_states, learner_rng
-        )
-        reward_cls = REWARDS.get(spec.reward.name)
-        reward = reward_cls(_params(reward_cls, spec.reward))
+        learner = _instance(LEARNERS, spec.learner, action_set(methods), spec.robots, n_states, learner_rng)
+        reward = _instance(REWARDS, spec.reward)
         self.coordinator = Coordinator(
             methods, learner, reward, features, self, self.fleet, use_reflexes=spec.use_reflexes
         )
