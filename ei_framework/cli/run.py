@@ -7,11 +7,6 @@ Hydra output directory and prints a short summary.
 
 from __future__ import annotations
 
-import os
-
-# One simulation per core: BLAS threads only spin against the other replications.
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-
 import sys
 from collections.abc import Iterator
 from concurrent.futures import ProcessPoolExecutor
