@@ -53,6 +53,7 @@ REFLEX_DRIVE_ABSOLUTE: Final[int]  # absolute heading angle, speed, duration
 REFLEX_DRIVE_BEST_EVADE: Final[int]  # best-evade heading, speed, duration
 REFLEX_HOLD: Final[int]  # stand still for duration
 REFLEX_PROCEED: Final[int]  # keep doing the task with the conflict test off (stuck rule kept) for duration
+REFLEX_AGGRESSION: Final[int]  # random aggression vs a robot: proceed if more aggressive, else back away
 
 TIME_SLACK: Final[float]  # seconds; advance(until) may stop this much before until
 EVENT_DTYPE: np.dtype  # fields: time f8, robot i4, kind i1, other_kind i1, other i4
@@ -134,8 +135,15 @@ class Fleet:
         speed: float = 0.0,
         angle: float = 0.0,
         spread: float = 0.0,
+        other_kind: int = ...,
+        other: int = -1,
     ) -> None:
-        """Install a reflex's manoeuvre now, with the kernel's own random draws (respond == reflex)."""
+        """Install a reflex's manoeuvre now, with the kernel's own random draws (respond == reflex).
+
+        ``other_kind``/``other`` name what the robot met (REFLEX_AGGRESSION compares with a ROBOT).
+        """
+    def set_aggression(self, robot: int, value: float) -> None:
+        """Stage a robot's latest aggression draw, in [0, 1] or NaN for none."""
     def set_heading(self, robot: int, heading: float) -> None: ...
     def pickup(self, robot: int, bucket: int, reach: float) -> bool:
         """Reference pickup rule; True if the robot now carries the bucket."""
@@ -187,6 +195,8 @@ class Fleet:
     def manoeuvre_kinds(self) -> npt.NDArray[np.int8]: ...  # (N,)
     @property
     def bucket_positions(self) -> npt.NDArray[np.float64]: ...  # (M, 2)
+    @property
+    def aggression(self) -> npt.NDArray[np.float64]: ...  # (N,), latest draws, NaN before the first
     @property
     def bucket_carriers(self) -> npt.NDArray[np.int32]: ...  # (M,), robot index or -1
     @property

@@ -158,6 +158,7 @@ PYBIND11_MODULE(_kernel, m) {
   m.attr("REFLEX_DRIVE_BEST_EVADE") = static_cast<int>(ei::ReflexKind::kDriveBestEvade);
   m.attr("REFLEX_HOLD") = static_cast<int>(ei::ReflexKind::kHold);
   m.attr("REFLEX_PROCEED") = static_cast<int>(ei::ReflexKind::kProceed);
+  m.attr("REFLEX_AGGRESSION") = static_cast<int>(ei::ReflexKind::kAggression);
 
   py::class_<ei::FleetParams>(m, "FleetParams")
       .def(py::init<>())
@@ -228,9 +229,9 @@ PYBIND11_MODULE(_kernel, m) {
           "set_reflex",
           [](ei::Fleet& f, int robot, int trigger, int kind, double duration, double speed, double angle,
              double spread) {
-            if (kind < 0 || kind > static_cast<int>(ei::ReflexKind::kProceed)) {
+            if (kind < 0 || kind > static_cast<int>(ei::ReflexKind::kAggression)) {
               bad("kind must be one of the REFLEX_* constants (0.." +
-                  std::to_string(static_cast<int>(ei::ReflexKind::kProceed)) + "), got " + std::to_string(kind));
+                  std::to_string(static_cast<int>(ei::ReflexKind::kAggression)) + "), got " + std::to_string(kind));
             }
             f.set_reflex(robot, static_cast<ei::EventKind>(trigger),
                          ei::Reflex{static_cast<ei::ReflexKind>(kind), duration, speed, angle, spread});
@@ -239,15 +240,21 @@ PYBIND11_MODULE(_kernel, m) {
           py::arg("angle") = 0.0, py::arg("spread") = 0.0)
       .def(
           "apply_reflex",
-          [](ei::Fleet& f, int robot, int kind, double duration, double speed, double angle, double spread) {
-            if (kind <= static_cast<int>(ei::ReflexKind::kAsk) || kind > static_cast<int>(ei::ReflexKind::kProceed)) {
-              bad("kind must be one of the REFLEX_* manoeuvre constants (1.." +
-                  std::to_string(static_cast<int>(ei::ReflexKind::kProceed)) + "), got " + std::to_string(kind));
+          [](ei::Fleet& f, int robot, int kind, double duration, double speed, double angle, double spread,
+             int other_kind, int other) {
+            if (other_kind < 0 || other_kind > static_cast<int>(ei::ObjectKind::kWall)) {
+              bad("other_kind must be one of NONE, ROBOT, BUCKET, WALL, got " + std::to_string(other_kind));
             }
-            f.apply_reflex_now(robot, ei::Reflex{static_cast<ei::ReflexKind>(kind), duration, speed, angle, spread});
+            if (kind <= static_cast<int>(ei::ReflexKind::kAsk) || kind > static_cast<int>(ei::ReflexKind::kAggression)) {
+              bad("kind must be one of the REFLEX_* manoeuvre constants (1.." +
+                  std::to_string(static_cast<int>(ei::ReflexKind::kAggression)) + "), got " + std::to_string(kind));
+            }
+            f.apply_reflex_now(robot, ei::Reflex{static_cast<ei::ReflexKind>(kind), duration, speed, angle, spread},
+                               ei::Obstacle{static_cast<ei::ObjectKind>(other_kind), other, 0.0});
           },
           py::arg("robot"), py::arg("kind"), py::arg("duration") = 0.0, py::arg("speed") = 0.0,
-          py::arg("angle") = 0.0, py::arg("spread") = 0.0)
+          py::arg("angle") = 0.0, py::arg("spread") = 0.0, py::arg("other_kind") = 0, py::arg("other") = -1)
+      .def("set_aggression", &ei::Fleet::set_aggression, py::arg("robot"), py::arg("value"))
       .def("set_heading", &ei::Fleet::set_heading, py::arg("robot"), py::arg("heading"))
       .def("pickup", &ei::Fleet::pickup, py::arg("robot"), py::arg("bucket"), py::arg("reach"))
       .def("setdown", &ei::Fleet::setdown, py::arg("robot"))
@@ -304,6 +311,7 @@ PYBIND11_MODULE(_kernel, m) {
                              view([](const ei::Fleet& f) -> const auto& { return f.manoeuvre_kinds(); }))
       .def_property_readonly("bucket_positions",
                              view([](const ei::Fleet& f) -> const auto& { return f.bucket_positions(); }))
+      .def_property_readonly("aggression", view([](const ei::Fleet& f) -> const auto& { return f.aggression(); }))
       .def_property_readonly("bucket_carriers",
                              view([](const ei::Fleet& f) -> const auto& { return f.bucket_carriers(); }))
       .def_property_readonly("robot_radii", view([](const ei::Fleet& f) -> const auto& { return f.robot_radii(); }))

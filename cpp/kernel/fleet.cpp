@@ -107,6 +107,7 @@ Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const R
   man_heading_ = Eigen::VectorXd::Zero(n);
   man_speed_ = Eigen::VectorXd::Zero(n);
   man_end_ = Eigen::VectorXd::Zero(n);
+  aggression_ = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::quiet_NaN());
   reflexes_.assign(static_cast<std::size_t>(n), {});
 
   wait_probability_ = rescale_probability(params_.evade_wait_probability, params_.dt, params_.reference_dt);
@@ -256,14 +257,21 @@ void Fleet::point(int robot, double heading) {
   heading_dir_(robot, 1) = std::sin(heading);
 }
 
-void Fleet::apply_reflex_now(int robot, const Reflex& reflex) {
+void Fleet::apply_reflex_now(int robot, const Reflex& reflex, const Obstacle& obstacle) {
   check_robot(robot);
+  if (obstacle.kind == ObjectKind::kRobot) check_robot(obstacle.index);
   require(reflex.kind != ReflexKind::kAsk, "apply_reflex needs a manoeuvre kind, not REFLEX_ASK");
   require(finite(reflex.duration) && reflex.duration >= 0.0, "reflex duration must be finite and >= 0");
   require(finite(reflex.speed) && reflex.speed >= 0.0, "reflex speed must be finite and >= 0");
   require(finite(reflex.angle), "reflex angle must be finite");
   require(finite(reflex.spread) && reflex.spread >= 0.0, "reflex spread must be finite and >= 0");
-  apply_reflex(robot, reflex);
+  apply_reflex(robot, reflex, obstacle);
+}
+
+void Fleet::set_aggression(int robot, double value) {
+  check_robot(robot);
+  require(std::isnan(value) || (value >= 0.0 && value <= 1.0), "aggression must be in [0, 1] or NaN");
+  aggression_[robot] = value;
 }
 
 void Fleet::set_heading(int robot, double heading) {
@@ -525,12 +533,31 @@ Fleet::Outcome Fleet::decide(int robot, EventKind trigger, const Obstacle& obsta
   const Reflex& reflex = reflexes_[static_cast<std::size_t>(robot)][trigger == EventKind::kConflict ? 0 : 1];
   if (reflex.kind == ReflexKind::kAsk) return raise(robot, trigger, obstacle.kind, obstacle.index);
   log_.push_back(Event{time_, robot, trigger, obstacle.kind, obstacle.index});
-  apply_reflex(robot, reflex);
+  apply_reflex(robot, reflex, obstacle);
   return Outcome::kContinue;
 }
 
-void Fleet::apply_reflex(int robot, const Reflex& reflex) {
+// The draw order is part of the method: this robot first, then the other robot if it never drew.
+bool Fleet::proceeds_by_aggression(int robot, int other) {
+  const double mine = random_.uniform();
+  aggression_[robot] = mine;
+  double theirs = aggression_[other];
+  if (std::isnan(theirs)) {
+    theirs = random_.uniform();
+    aggression_[other] = theirs;
+  }
+  return mine > theirs || (mine == theirs && robot < other);
+}
+
+void Fleet::apply_reflex(int robot, const Reflex& reflex, const Obstacle& obstacle) {
   switch (reflex.kind) {
+    case ReflexKind::kAggression:
+      if (obstacle.kind == ObjectKind::kRobot && proceeds_by_aggression(robot, obstacle.index)) {
+        begin_proceed(robot, reflex.duration);
+      } else {
+        begin_drive(robot, wrap_angle(headings_[robot] + M_PI), reflex.speed, reflex.duration);
+      }
+      break;
     case ReflexKind::kEvade:
       begin_evade(robot, reflex.duration);
       break;

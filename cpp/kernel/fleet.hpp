@@ -67,6 +67,11 @@ enum class ReflexKind : std::int8_t {
   kDriveBestEvade = 4,///< drive at `speed` along the best-evade heading for `duration`
   kHold = 5,          ///< stand still for `duration`
   kProceed = 6,       ///< keep doing the task, conflict test suppressed (stuck rule kept), for `duration`
+  /// Random aggression (Vaughan et al.): against a robot, draw this robot's aggression afresh (the other's
+  /// is its latest draw, drawn now if it has none); the more aggressive proceeds for `duration`, ties to
+  /// the lower index; the other, and any robot facing a bucket, a wall or the stuck rule, backs away along
+  /// heading + pi at `speed` for `duration`.
+  kAggression = 7,
 };
 struct Reflex {
   ReflexKind kind = ReflexKind::kAsk;
@@ -127,7 +132,9 @@ class Fleet {
   void set_reflex(int robot, EventKind trigger, const Reflex& reflex);  ///< trigger: kConflict or kBlocked
   /// Install the manoeuvre a reflex describes, now, exactly as the kernel would on a conflict (same random
   /// draws): a method's respond() can then be bit-identical to its reflex even when the reflex is random.
-  void apply_reflex_now(int robot, const Reflex& reflex);
+  void apply_reflex_now(int robot, const Reflex& reflex, const Obstacle& obstacle = Obstacle{});
+  /// Set a robot's latest aggression draw (NaN = none yet), to stage a scene.
+  void set_aggression(int robot, double value);
   void set_heading(int robot, double heading);
 
   /// Reference pickup: no bucket, speed exactly 0, centre within `reach` of the bucket's centre, bucket not carried.
@@ -178,6 +185,7 @@ class Fleet {
   const Centres& bucket_positions() const { return bucket_positions_; }
   const Int32Vector& bucket_carriers() const { return bucket_carrier_; }
   const Eigen::VectorXd& robot_radii() const { return robot_radii_; }
+  const Eigen::VectorXd& aggression() const { return aggression_; }  ///< latest draws, NaN before the first
   const Eigen::VectorXd& bucket_radii() const { return bucket_radii_; }
 
  private:
@@ -188,7 +196,8 @@ class Fleet {
   Outcome controller_evade(int robot);
   Outcome raise(int robot, EventKind kind, ObjectKind other_kind, std::int32_t other);
   Outcome decide(int robot, EventKind trigger, const Obstacle& obstacle);
-  void apply_reflex(int robot, const Reflex& reflex);
+  void apply_reflex(int robot, const Reflex& reflex, const Obstacle& obstacle);
+  bool proceeds_by_aggression(int robot, int other);
   Outcome integrate(int robot);
   Outcome finish_manoeuvre(int robot);
   Outcome run_task(int robot, bool suppress_conflicts);
@@ -228,6 +237,7 @@ class Fleet {
   Eigen::VectorXd task_heading_, task_speed_, task_end_, frustration_, cruise_until_, zero_speed_time_;
   // manoeuvre state
   Eigen::VectorXd man_heading_, man_speed_, man_end_;
+  Eigen::VectorXd aggression_;
   std::vector<std::array<Reflex, 2>> reflexes_;  // [0] conflict, [1] blocked
 
   mutable NeighbourGrid robot_grid_, bucket_grid_;

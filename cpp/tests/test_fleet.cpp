@@ -5,6 +5,7 @@
 // k steps is min(50, a dt k) = min(50, 5k/3), and explicit Euler puts the robot a dt^2 k(k+1)/2 =
 // k(k+1)/72 map units further after k steps while it accelerates.
 #include "fleet.hpp"
+#include "random.hpp"
 
 #include <gtest/gtest.h>
 
@@ -618,6 +619,72 @@ TEST(FleetRandomRun, SameSeedSameTrajectoryDifferentSeedDiffers) {
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t k = 0; k < a.size(); ++k) ASSERT_EQ(a[k], b[k]) << "step " << k;
   EXPECT_NE(a.back(), c.back());
+}
+
+// ------------------------------------------------------------------ aggression reflex
+
+namespace aggression {
+
+const Reflex kAggression{ReflexKind::kAggression, 0.3, 50.0, 0.0, 0.0};
+const Obstacle robot_(int index) { return Obstacle{ObjectKind::kRobot, index, 10.0}; }
+
+Fleet head_on(std::uint64_t seed) {
+  FleetParams p;
+  p.seed = seed;
+  Fleet f = make_fleet(p, {{100.0, 150.0}, {110.0, 150.0}});
+  f.set_heading(1, M_PI);
+  return f;
+}
+
+bool backs_away(const Fleet& f, int robot, double heading_before) {
+  return f.manoeuvre_kinds()[robot] == static_cast<std::int8_t>(ManoeuvreKind::kDrive) &&
+         std::abs(std::remainder(f.headings()[robot] - (heading_before + M_PI), 2 * M_PI)) < 1e-12;
+}
+
+}  // namespace aggression
+
+TEST(FleetAggression, DrawsThisRobotFirstThenTheOtherIfItNeverDrew) {
+  Random probe(11);
+  const double first = probe.uniform(), second = probe.uniform();
+  Fleet f = aggression::head_on(11);
+  f.apply_reflex_now(0, aggression::kAggression, aggression::robot_(1));
+  EXPECT_EQ(f.aggression()[0], first);
+  EXPECT_EQ(f.aggression()[1], second);
+  const bool proceeds = first > second;
+  EXPECT_EQ(f.manoeuvre_kinds()[0], static_cast<std::int8_t>(proceeds ? ManoeuvreKind::kProceed : ManoeuvreKind::kDrive));
+}
+
+TEST(FleetAggression, TieGoesToTheLowerIndexFromEitherSide) {
+  const double first = Random(5).uniform();
+  Fleet lower = aggression::head_on(5);
+  lower.set_aggression(1, first);  // robot 0's draw will equal it
+  lower.apply_reflex_now(0, aggression::kAggression, aggression::robot_(1));
+  EXPECT_EQ(lower.manoeuvre_kinds()[0], static_cast<std::int8_t>(ManoeuvreKind::kProceed));
+  Fleet higher = aggression::head_on(5);
+  higher.set_aggression(0, first);
+  higher.apply_reflex_now(1, aggression::kAggression, aggression::robot_(0));
+  EXPECT_TRUE(aggression::backs_away(higher, 1, M_PI));
+}
+
+TEST(FleetAggression, TheOtherRobotsValueIsItsMostRecentDraw) {
+  Fleet f = aggression::head_on(3);
+  f.set_aggression(1, 1.0);  // above any draw: robot 0 yields
+  f.apply_reflex_now(0, aggression::kAggression, aggression::robot_(1));
+  EXPECT_TRUE(aggression::backs_away(f, 0, 0.0));
+  f.set_aggression(1, 0.0);  // robot 1's latest draw is now the lowest value: robot 0 goes on
+  f.set_heading(0, 0.0);
+  f.apply_reflex_now(0, aggression::kAggression, aggression::robot_(1));
+  EXPECT_EQ(f.manoeuvre_kinds()[0], static_cast<std::int8_t>(ManoeuvreKind::kProceed));
+}
+
+TEST(FleetAggression, BacksAwayFromAnythingButARobotWithoutDrawing) {
+  for (const Obstacle& o : {Obstacle{ObjectKind::kBucket, 0, 5.0}, Obstacle{ObjectKind::kWall, 3, 5.0}, Obstacle{}}) {
+    Fleet f = aggression::head_on(7);
+    f.apply_reflex_now(0, aggression::kAggression, o);
+    EXPECT_TRUE(aggression::backs_away(f, 0, 0.0));
+    EXPECT_TRUE(std::isnan(f.aggression()[0]));
+    EXPECT_TRUE(std::isnan(f.aggression()[1]));
+  }
 }
 
 }  // namespace

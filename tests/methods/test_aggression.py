@@ -8,24 +8,14 @@ from methodkit import CENTRE, DT, angle_between, conflict, fleet_of, make_method
 from ei_framework import _kernel as k
 
 
-class Draws:
-    """A stand-in generator that returns the given values in order, so the expected winner is known."""
-
-    def __init__(self, *values: float) -> None:
-        self.values = list(values)
-
-    def random(self) -> float:
-        return self.values.pop(0)
-
-
-def head_on(*draws: float):
+def head_on():
     """Robots 0 and 1 facing each other 10 units apart, both heading for the other's side."""
     x, y = CENTRE
     fleet = fleet_of([(x, y), (x + 10, y)], heading=0.0)
     fleet.set_heading(1, math.pi)
     fleet.move_to(0, x + 60, y)
     fleet.move_to(1, x - 60, y)
-    return fleet, make_method("aggression", fleet, rng=Draws(*draws), duration_ms=300)
+    return fleet, make_method("aggression", fleet, duration_ms=300)
 
 
 def meets(method, robot: int) -> None:
@@ -38,38 +28,47 @@ def backs_away(fleet, robot: int, heading_before: float) -> bool:
     )
 
 
+# The kernel draws the values (uniform in [0, 1)); a scene stages the other robot's latest draw with
+# set_aggression, at 0 (nothing is lower) or 1 (every draw is lower), so the expected winner is known.
+# The draw order and the tie rule are pinned in cpp/tests/test_fleet.cpp (FleetAggression).
+
+
 def test_higher_value_proceeds_and_the_other_backs_away():
-    fleet, method = head_on(0.9, 0.2, 0.1)
-    meets(method, 0)  # robot 0 draws 0.9; robot 1 never drew, so it draws 0.2 now: 0 proceeds
+    fleet, method = head_on()
+    fleet.set_aggression(1, 0.0)
+    meets(method, 0)  # robot 0's fresh draw is >= 0 (a tie goes to robot 0, the lower index): it proceeds
     assert fleet.manoeuvre_kinds[0] == k.MANOEUVRE_PROCEED
-    meets(method, 1)  # robot 1 draws 0.1 afresh against 0's latest 0.9: it backs away
+    assert 0.0 <= fleet.aggression[0] < 1.0 and fleet.aggression[1] == 0.0  # robot 1 was not redrawn
+    fleet.set_aggression(0, 1.0)
+    meets(method, 1)  # robot 1 draws afresh, below robot 0's latest 1.0: it backs away
     assert backs_away(fleet, 1, math.pi)
-    assert method.aggression.tolist() == [0.9, 0.1]
+    assert fleet.aggression[1] < 1.0
 
 
 def test_lower_value_backs_away():
-    fleet, method = head_on(0.2, 0.9)
+    fleet, method = head_on()
+    fleet.set_aggression(1, 1.0)
     meets(method, 0)
     assert backs_away(fleet, 0, 0.0)
 
 
 def test_the_other_robots_value_is_its_most_recent_draw():
-    fleet, method = head_on(0.3, 0.6, 0.1, 0.2)
-    meets(method, 0)  # 0.3 vs 0.6 (drawn for robot 1): robot 0 backs away
-    assert backs_away(fleet, 0, 0.0)
-    meets(method, 1)  # robot 1 draws 0.1 vs 0.3: backs away; robot 1's latest is now 0.1, not 0.6
-    assert backs_away(fleet, 1, math.pi)
-    fleet.set_heading(0, 0.0)
-    meets(method, 0)  # robot 0 draws 0.2 vs 0.1: proceeds (against the stale 0.6 it would have backed away)
-    assert fleet.manoeuvre_kinds[0] == k.MANOEUVRE_PROCEED
+    fleet, method = head_on()
+    meets(method, 0)  # robot 1 never drew: it gets a value now, and the decision follows the two values
+    a0, a1 = float(fleet.aggression[0]), float(fleet.aggression[1])
+    assert not math.isnan(a1)
+    assert (fleet.manoeuvre_kinds[0] == k.MANOEUVRE_PROCEED) == (a0 >= a1)
+    meets(method, 1)  # robot 1 draws afresh; robot 0's value is unchanged and is the one compared
+    assert fleet.aggression[0] == a0 and fleet.aggression[1] != a1
+    proceeds = fleet.manoeuvre_kinds[1] == k.MANOEUVRE_PROCEED
+    assert proceeds == (float(fleet.aggression[1]) > a0)
 
 
-def test_tie_goes_to_the_lower_robot_index_from_either_side():
-    fleet, method = head_on(0.5, 0.5, 0.5)
-    meets(method, 0)
-    assert fleet.manoeuvre_kinds[0] == k.MANOEUVRE_PROCEED
-    meets(method, 1)  # 0.5 vs 0.5 again: robot 1 is the higher index and yields
-    assert backs_away(fleet, 1, math.pi)
+def test_the_kernel_reflex_and_respond_are_the_same_rule():
+    method = head_on()[1]
+    reflex = method.reflex(k.CONFLICT)
+    assert reflex is not None and reflex.kind == k.REFLEX_AGGRESSION
+    assert reflex.duration_s == pytest.approx(0.3)
 
 
 @pytest.mark.parametrize(
@@ -78,13 +77,15 @@ def test_tie_goes_to_the_lower_robot_index_from_either_side():
     ids=["bucket", "wall", "blocked"],
 )
 def test_backs_away_from_anything_but_a_robot_without_drawing(trigger, other_kind, other):
-    fleet, method = head_on()  # no draws available: drawing would raise IndexError
+    fleet, method = head_on()
     method.respond(conflict(0, trigger, other_kind, other))
     assert backs_away(fleet, 0, 0.0)
+    assert math.isnan(fleet.aggression[0]) and math.isnan(fleet.aggression[1])  # nothing was drawn
 
 
 def test_proceed_keeps_the_task_going_for_the_duration_with_the_conflict_test_off():
-    fleet, method = head_on(0.9, 0.2)
+    fleet, method = head_on()
+    fleet.set_aggression(1, 0.0)
     meets(method, 0)
     fleet.set_reflex(1, k.CONFLICT, k.REFLEX_HOLD, 10.0)  # robot 1 stands aside, still in the way
     fleet.set_reflex(1, k.BLOCKED, k.REFLEX_HOLD, 10.0)
@@ -101,7 +102,8 @@ def test_getting_stuck_while_proceeding_ends_the_proceed_before_the_new_decision
     # Robot 1 stands in robot 0's way, 0.5 units apart; no collision penalty, so robot 0 keeps retrying.
     fleet = fleet_of([(x, y), (x + 8.5, y)], heading=0.0, collision_penalty=0.0)
     fleet.move_to(0, x + 60, y)
-    method = make_method("aggression", fleet, rng=Draws(0.9, 0.2), duration_ms=2000)
+    method = make_method("aggression", fleet, duration_ms=2000)
+    fleet.set_aggression(1, 0.0)
     meets(method, 0)
     event = fleet.advance(2.0)
     # Robot 0 bumps into robot 1 and stands: the stuck rule fires long before the 2-s proceed ends.

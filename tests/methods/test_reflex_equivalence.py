@@ -12,10 +12,10 @@ from ei_framework import _kernel as k
 from ei_framework.api import METHODS, Conflict
 
 REFLEX_METHODS = [
-    "original", "best_evade", "repel", "noise",
+    "original", "best_evade", "repel", "noise", "aggression",
     "north", "east", "south", "west", "left", "right", "forward", "back",
 ]  # fmt: skip
-PYTHON_ONLY = ["aggression", "dynamic_window"]
+PYTHON_ONLY = ["dynamic_window"]
 SIDE = 80.0  # a small map, so that 16 robots meet often
 SECONDS = 20.0
 

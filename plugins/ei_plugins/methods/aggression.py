@@ -15,19 +15,18 @@ away. Each robot decides only for itself: the other robot meets its own conflict
 step, as it faces this one) and answers it with its own method, so the interval books of both stay
 paired and a learner may give the two robots different methods.
 
-There is no kernel reflex: the answer depends on the aggression values, which live in Python.
+The kernel holds the aggression values and draws them (reflex ``REFLEX_AGGRESSION``); ``respond`` asks the
+kernel to apply that same reflex now, so a fixed aggression run never leaves the kernel and a run decided
+in Python (by a learner) is identical draw for draw.
 """
 
 from __future__ import annotations
 
-import math
-from typing import Any
-
 import numpy as np
 
 from ei_framework import _kernel
-from ei_framework.api import Conflict, CoordinationMethod, register_method
-from ei_plugins.methods._timed import DurationParams, drive_relative, ms_label
+from ei_framework.api import Conflict, CoordinationMethod, Reflex, register_method
+from ei_plugins.methods._timed import DurationParams, ms_label
 
 
 @register_method("aggression")
@@ -36,30 +35,25 @@ class Aggression(CoordinationMethod):
 
     Params = DurationParams  # duration_ms: how long to proceed or back away, milliseconds.
 
-    def __init__(self, params: Any, fleet: _kernel.Fleet, rng: np.random.Generator) -> None:
-        super().__init__(params, fleet, rng)
-        # NaN = no draw yet; a robot gets a value at its first conflict or when first met.
-        self.aggression = np.full(fleet.robot_count, math.nan)
+    @property
+    def aggression(self) -> np.ndarray:
+        """Every robot's latest aggression draw (NaN before its first), held by the kernel."""
+        return self.fleet.aggression
 
-    def proceeds(self, robot: int, other: int) -> bool:
-        """Draw ``robot``'s value (and ``other``'s if it has none); True if ``robot`` is the one to go on."""
-        mine = float(self.rng.random())
-        self.aggression[robot] = mine
-        theirs = float(self.aggression[other])
-        if math.isnan(theirs):
-            theirs = float(self.rng.random())
-            self.aggression[other] = theirs
-        return mine > theirs or (mine == theirs and robot < other)
+    def reflex(self, trigger: int) -> Reflex | None:
+        """The kernel's aggression rule, backing away at full speed when it yields."""
+        return Reflex(
+            _kernel.REFLEX_AGGRESSION,
+            duration_s=self.params.duration_ms / 1000.0,
+            speed=self.fleet.params.max_speed,
+        )
 
     def respond(self, conflict: Conflict) -> None:
-        """Proceed or back away, see the module docstring."""
-        robot = conflict.robot
-        duration_s = self.params.duration_ms / 1000.0
-        against_robot = conflict.trigger == _kernel.CONFLICT and conflict.other_kind == _kernel.ROBOT
-        if against_robot and self.proceeds(robot, conflict.other):
-            self.fleet.begin_proceed(robot, duration_s)
-        else:
-            drive_relative(self.fleet, robot, math.pi, duration_s)
+        """Proceed or back away, see the module docstring; the kernel draws and decides."""
+        r = self.reflex(conflict.trigger)
+        assert r is not None
+        robot, kind, other = conflict.robot, conflict.other_kind, conflict.other
+        self.fleet.apply_reflex(robot, r.kind, r.duration_s, r.speed, other_kind=kind, other=other)
 
     def describe(self) -> str:
         """E.g. ``aggression(2000ms)``."""
