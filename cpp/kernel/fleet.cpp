@@ -50,6 +50,14 @@ const FleetParams& validated(const FleetParams& p) {
   return p;
 }
 
+// One check for every way a reflex reaches the kernel (installed for later, or applied now).
+void validate_reflex(const Reflex& reflex) {
+  require(finite(reflex.duration) && reflex.duration >= 0.0, "reflex duration must be finite and >= 0");
+  require(finite(reflex.speed) && reflex.speed >= 0.0, "reflex speed must be finite and >= 0");
+  require(finite(reflex.angle), "reflex angle must be finite");
+  require(finite(reflex.spread) && reflex.spread >= 0.0, "reflex spread must be finite and >= 0");
+}
+
 }  // namespace
 
 Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const RadiiRef& robot_radii,
@@ -235,10 +243,7 @@ void Fleet::end_manoeuvre(int robot) {
 void Fleet::set_reflex(int robot, EventKind trigger, const Reflex& reflex) {
   require(trigger == EventKind::kConflict || trigger == EventKind::kBlocked,
           "reflex trigger must be CONFLICT or BLOCKED");
-  require(finite(reflex.duration) && reflex.duration >= 0.0, "reflex duration must be finite and >= 0");
-  require(finite(reflex.speed) && reflex.speed >= 0.0, "reflex speed must be finite and >= 0");
-  require(finite(reflex.angle), "reflex angle must be finite");
-  require(finite(reflex.spread) && reflex.spread >= 0.0, "reflex spread must be finite and >= 0");
+  validate_reflex(reflex);
   const std::size_t slot = trigger == EventKind::kConflict ? 0 : 1;
   if (robot == -1) {
     for (auto& r : reflexes_) r[slot] = reflex;
@@ -261,10 +266,7 @@ void Fleet::apply_reflex_now(int robot, const Reflex& reflex, const Obstacle& ob
   check_robot(robot);
   if (obstacle.kind == ObjectKind::kRobot) check_robot(obstacle.index);
   require(reflex.kind != ReflexKind::kAsk, "apply_reflex needs a manoeuvre kind, not REFLEX_ASK");
-  require(finite(reflex.duration) && reflex.duration >= 0.0, "reflex duration must be finite and >= 0");
-  require(finite(reflex.speed) && reflex.speed >= 0.0, "reflex speed must be finite and >= 0");
-  require(finite(reflex.angle), "reflex angle must be finite");
-  require(finite(reflex.spread) && reflex.spread >= 0.0, "reflex spread must be finite and >= 0");
+  validate_reflex(reflex);
   apply_reflex(robot, reflex, obstacle);
 }
 
