@@ -49,15 +49,11 @@ def wrap_angle(angle_rad: float) -> float:
     return wrapped
 
 
-def drive_relative(
-    fleet: _kernel.Fleet, robot: int, turn_rad: float, duration_s: float, noise_rad: float = 0.0
-) -> None:
-    """Drive at full speed along the current heading turned by ``turn_rad`` (+ ``noise_rad``).
+def drive_relative(fleet: _kernel.Fleet, robot: int, turn_rad: float, duration_s: float) -> None:
+    """Drive at full speed along the current heading turned by ``turn_rad``.
 
-    The sum is formed in the kernel's order (heading + turn, then + noise) so that a noise-free call
-    reproduces ``REFLEX_DRIVE_RELATIVE`` exactly.
+    The heading is formed and wrapped as the kernel's ``REFLEX_DRIVE_RELATIVE`` does, so a call reproduces
+    that reflex exactly.
     """
     heading = float(fleet.headings[robot]) + turn_rad
-    if noise_rad != 0.0:
-        heading += noise_rad
     fleet.begin_drive(robot, wrap_angle(heading), fleet.params.max_speed, duration_s)
