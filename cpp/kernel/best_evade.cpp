@@ -22,7 +22,8 @@ double gap_cost(const GapObstacle& a, const GapObstacle& b, double width) {
 
 }  // namespace
 
-std::vector<GapObstacle> wall_pseudo_obstacles(const Vec2& p, const MapRect& map, const BestEvadeOptions& options) {
+std::size_t wall_pseudo_obstacles(const Vec2& p, const MapRect& map, const BestEvadeOptions& options,
+                                  GapObstacle* out) {
   const double radius = options.radius;
   const double south = options.south_wall_quirk ? 1.5 * M_PI : -0.5 * M_PI;
   // Order west, east, south, north: the order is kept by the stable sort when two bearings tie.
@@ -30,36 +31,49 @@ std::vector<GapObstacle> wall_pseudo_obstacles(const Vec2& p, const MapRect& map
                                 {0.0, map.width - p.x(), 0.0},
                                 {0.0, p.y(), south},
                                 {0.0, map.height - p.y(), 0.5 * M_PI}};
-  std::vector<GapObstacle> found;
+  std::size_t count = 0;
   for (GapObstacle wall : walls) {
     if (!(wall.distance < radius)) continue;
     // A centre past the wall is treated as on it, so the chord is at most the diameter and never NaN.
     wall.distance = std::max(wall.distance, 0.0);
     wall.size = 2.0 * std::sqrt(radius * radius - wall.distance * wall.distance);
-    found.push_back(wall);
+    out[count++] = wall;
   }
-  return found;
+  return count;
+}
+
+std::vector<GapObstacle> wall_pseudo_obstacles(const Vec2& p, const MapRect& map, const BestEvadeOptions& options) {
+  GapObstacle walls[4];
+  const std::size_t count = wall_pseudo_obstacles(p, map, options, walls);
+  return std::vector<GapObstacle>(walls, walls + count);
 }
 
 double lowest_cost_gap_bisector(std::vector<GapObstacle> obstacles, double current_heading) {
-  if (obstacles.empty()) return current_heading;
   std::stable_sort(obstacles.begin(), obstacles.end(),
                    [](const GapObstacle& a, const GapObstacle& b) { return a.bearing < b.bearing; });
-  // Closing the circle: the gap after the last obstacle ends at the first one, one turn later.
-  GapObstacle wrap = obstacles.front();
-  wrap.bearing += 2.0 * M_PI;
-  obstacles.push_back(wrap);
+  return lowest_cost_gap_bisector_sorted(obstacles.data(), obstacles.size(), current_heading);
+}
 
+double lowest_cost_gap_bisector_sorted(const GapObstacle* sorted, std::size_t count, double current_heading) {
+  if (count == 0) return current_heading;
+  // Closing the circle: the gap after the last obstacle ends at the first one, one turn later.
+  auto at = [&](std::size_t k) {
+    if (k < count) return sorted[k];
+    GapObstacle wrap = sorted[0];
+    wrap.bearing += 2.0 * M_PI;
+    return wrap;
+  };
   double best_cost = std::numeric_limits<double>::infinity();
   std::size_t best = 0;
-  for (std::size_t k = 0; k + 1 < obstacles.size(); ++k) {
-    const double cost = gap_cost(obstacles[k], obstacles[k + 1], obstacles[k + 1].bearing - obstacles[k].bearing);
+  for (std::size_t k = 0; k < count; ++k) {
+    const GapObstacle a = sorted[k], b = at(k + 1);
+    const double cost = gap_cost(a, b, b.bearing - a.bearing);
     if (cost < best_cost) {  // strict: the first of equal gaps wins
       best_cost = cost;
       best = k;
     }
   }
-  return wrap_angle(0.5 * (obstacles[best].bearing + obstacles[best + 1].bearing));
+  return wrap_angle(0.5 * (sorted[best].bearing + at(best + 1).bearing));
 }
 
 double best_evade_heading(const Vec2& p, double current_heading, const CentresRef& neighbour_centres,

@@ -3,6 +3,7 @@
 
 #include "geometry.hpp"
 
+#include <cstddef>
 #include <vector>
 
 namespace ei {
@@ -24,10 +25,17 @@ struct BestEvadeOptions {
 
 /// Wall pseudo-obstacles for a robot at `p`: every wall closer than options.radius becomes one.
 std::vector<GapObstacle> wall_pseudo_obstacles(const Vec2& p, const MapRect& map, const BestEvadeOptions& options);
+/// The same written to `out` (room for 4, in the order west, east, south, north); returns how many.
+std::size_t wall_pseudo_obstacles(const Vec2& p, const MapRect& map, const BestEvadeOptions& options,
+                                  GapObstacle* out);
 
 /// Bisector of the lowest-cost angular gap between obstacles; `current_heading` if there are none.
 /// Cost of a gap = mean(size) / (mean(distance) * angular width). Obstacles need not be sorted.
 double lowest_cost_gap_bisector(std::vector<GapObstacle> obstacles, double current_heading);
+
+/// The same for obstacles already sorted by bearing (ties in the order the caller wants kept); no copy and
+/// no allocation, for the fleet's per-step gap seeking.
+double lowest_cost_gap_bisector_sorted(const GapObstacle* sorted, std::size_t count, double current_heading);
 
 /// Best-evade heading for a robot at `p` given the neighbour discs (centres, radii) already selected by the
 /// caller (those intersecting the radius-12 circle); walls are added here.

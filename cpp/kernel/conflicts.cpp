@@ -33,55 +33,6 @@ std::array<WallView, 4> walls_seen_from(const Vec2& p, const MapRect& map) {
            {Wall::kNorth, std::max(map.height - p.y(), 0.0), M_PI / 2.0}}};
 }
 
-// Applies the cone rule to one object and keeps it if it beats the best so far.
-class ConeSearch {
- public:
-  ConeSearch(const Vec2& p, double heading, const ConeRule& rule)
-      : p_(p), heading_(heading), rule_(rule), lookahead_squared_(rule.lookahead * rule.lookahead) {}
-
-  // Called for every candidate of every moving robot each step, so it avoids sqrt and trigonometry until an
-  // object is near enough (most searches meet none): |bearing| <= half_angle is d.h >= |d| cos(half_angle).
-  void offer_disc(ObjectKind kind, std::int32_t index, const Vec2& centre) {
-    const Vec2 d = centre - p_;
-    const double squared = d.squaredNorm();
-    if (!(squared < lookahead_squared_)) return;
-    if (!trig_ready_) {
-      direction_ = Vec2(std::cos(heading_), std::sin(heading_));
-      cos_half_angle_ = std::cos(rule_.half_angle);
-      trig_ready_ = true;
-    }
-    const double distance = std::sqrt(squared);
-    // A coincident centre has bearing atan2(0, 0) = 0, as in the reference: in the cone iff the heading is.
-    const double along = distance > 0.0 ? d.dot(direction_) : direction_.x();
-    if (along < (distance > 0.0 ? distance : 1.0) * cos_half_angle_) return;
-    offer({kind, index, distance});
-  }
-
-  void offer_walls(const MapRect& map) {
-    for (const WallView& w : walls_seen_from(p_, map)) {
-      if (!(w.distance < rule_.lookahead)) continue;
-      if (std::abs(wrap_angle(w.bearing - heading_)) > rule_.half_angle) continue;
-      offer({ObjectKind::kWall, static_cast<std::int32_t>(w.wall), w.distance});
-    }
-  }
-
-  const Obstacle& best() const { return best_; }
-
- private:
-  void offer(const Obstacle& candidate) {
-    if (closer(candidate, best_)) best_ = candidate;
-  }
-
-  Vec2 p_;
-  double heading_;
-  ConeRule rule_;
-  double lookahead_squared_;
-  bool trig_ready_ = false;
-  Vec2 direction_ = Vec2::Zero();
-  double cos_half_angle_ = 1.0;
-  Obstacle best_;
-};
-
 Vec2 row(const CentresRef& centres, std::int32_t i) { return Vec2(centres(i, 0), centres(i, 1)); }
 
 bool buckets_count(std::int32_t carried_bucket, const InteractionMask& mask) { return carried_bucket >= 0 && mask.buckets; }
@@ -92,6 +43,39 @@ void offer_all(ConeSearch& search, ObjectKind kind, const CentresRef& centres, s
 }
 
 }  // namespace
+
+ConeSearch::ConeSearch(const Vec2& p, double heading, const ConeRule& rule)
+    : p_(p), heading_(heading), rule_(rule), lookahead_squared_(rule.lookahead * rule.lookahead) {}
+
+// Called for every candidate of every moving robot each step, so it avoids sqrt and trigonometry until an
+// object is near enough (most searches meet none): |bearing| <= half_angle is d.h >= |d| cos(half_angle).
+void ConeSearch::offer_disc(ObjectKind kind, std::int32_t index, const Vec2& centre) {
+  const Vec2 d = centre - p_;
+  const double squared = d.squaredNorm();
+  if (!(squared < lookahead_squared_)) return;
+  if (!trig_ready_) {
+    direction_ = Vec2(std::cos(heading_), std::sin(heading_));
+    cos_half_angle_ = std::cos(rule_.half_angle);
+    trig_ready_ = true;
+  }
+  const double distance = std::sqrt(squared);
+  // A coincident centre has bearing atan2(0, 0) = 0, as in the reference: in the cone iff the heading is.
+  const double along = distance > 0.0 ? d.dot(direction_) : direction_.x();
+  if (along < (distance > 0.0 ? distance : 1.0) * cos_half_angle_) return;
+  offer({kind, index, distance});
+}
+
+void ConeSearch::offer_walls(const MapRect& map) {
+  for (const WallView& w : walls_seen_from(p_, map)) {
+    if (!(w.distance < rule_.lookahead)) continue;
+    if (std::abs(wrap_angle(w.bearing - heading_)) > rule_.half_angle) continue;
+    offer({ObjectKind::kWall, static_cast<std::int32_t>(w.wall), w.distance});
+  }
+}
+
+void ConeSearch::offer(const Obstacle& candidate) {
+  if (closer(candidate, best_)) best_ = candidate;
+}
 
 double relative_bearing(const Vec2& from, double heading, const Vec2& to) {
   const Vec2 d = to - from;

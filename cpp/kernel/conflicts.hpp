@@ -44,6 +44,29 @@ struct Scene {
   MapRect map;
 };
 
+/// The cone rule applied one object at a time, keeping the nearest (ties: lower kind, then lower index, so
+/// the result does not depend on the order objects are offered in). The fleet feeds it from its neighbour
+/// lists; nearest_in_cone feeds it from a scan or a grid.
+class ConeSearch {
+ public:
+  ConeSearch(const Vec2& p, double heading, const ConeRule& rule);
+  void offer_disc(ObjectKind kind, std::int32_t index, const Vec2& centre);
+  void offer_walls(const MapRect& map);
+  const Obstacle& best() const { return best_; }
+
+ private:
+  void offer(const Obstacle& candidate);
+
+  Vec2 p_;
+  double heading_;
+  ConeRule rule_;
+  double lookahead_squared_;
+  bool trig_ready_ = false;
+  Vec2 direction_ = Vec2::Zero();
+  double cos_half_angle_ = 1.0;
+  Obstacle best_;
+};
+
 /// Bearing of `to - from` measured against `heading`, wrapped to (-pi, pi].
 double relative_bearing(const Vec2& from, double heading, const Vec2& to);
 

@@ -121,15 +121,27 @@ Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const R
   wait_probability_ = rescale_probability(params_.evade_wait_probability, params_.dt, params_.reference_dt);
   exit_probability_ = rescale_probability(params_.evade_exit_probability, params_.dt, params_.reference_dt);
 
-  // Every query a controller makes reaches at most the look-ahead, the gap-seeking circle plus a radius, or
-  // a collision distance; cells of that size keep queries to a 3 x 3 block.
-  const double max_radius = std::max(max_robot_radius_, max_bucket_radius_);
-  // The grids are rebuilt every kGridRebuildSteps steps (or after a teleport); in between a disc moves at
-  // most that many steps at full speed, and every query widens its reach by that much.
+  // The robot grid and lists are rebuilt every kGridRebuildSteps steps (or after a pickup); in between a
+  // robot moves at most that many steps at full speed (pad_), and two robots close in by twice that (skin_).
   pad_ = kGridRebuildSteps * params_.max_speed * params_.dt * 1.001 + 1e-9;
-  const double cell = std::max({params_.cone.lookahead, params_.best_evade.radius + max_radius, 2.0 * max_radius}) + pad_;
-  robot_grid_ = NeighbourGrid(params_.map, cell);
-  bucket_grid_ = NeighbourGrid(params_.map, cell);
+  skin_ = 2.0 * pad_;
+  // Cells as wide as a list's reach keep each list build to a 3 x 3 block. Stored buckets do not move, so
+  // their cells need only cover the widest bucket query, without padding.
+  robot_grid_ = NeighbourGrid(params_.map, core_reach(0.0) + skin_);
+  bucket_grid_ = NeighbourGrid(params_.map, std::max({params_.cone.lookahead,
+                                                      params_.best_evade.radius + max_bucket_radius_,
+                                                      2.0 * max_bucket_radius_, 1e-6}));
+}
+
+// The centre distance within which a robot's own per-step queries look for other robots, directly or for
+// the buckets they carry (which lie up to carry_offset from their centres): the cone's look-ahead, the
+// gap-seeking circle plus a radius, and the touching distance from where the robot moves to this step.
+double Fleet::core_reach(double carry_offset) const {
+  const double step = params_.max_speed * params_.dt * (1.0 + 1e-9) + 1e-9;
+  const double lookahead = params_.cone.lookahead, circle = params_.best_evade.radius;
+  return std::max({lookahead, circle + max_robot_radius_, 2.0 * max_robot_radius_ + step,
+                   lookahead + carry_offset, circle + max_bucket_radius_ + carry_offset,
+                   2.0 * max_bucket_radius_ + step + 2.0 * carry_offset});
 }
 
 // ---------------------------------------------------------------- commands
@@ -299,7 +311,8 @@ bool Fleet::pickup(int robot, int bucket, double reach) {
   }
   carrying_[robot] = bucket;
   bucket_carrier_[bucket] = robot;
-  grids_valid_ = false;
+  robots_valid_ = false;  // the robot may have snapped onto the bucket, and its offset widens the lists
+  buckets_valid_ = false;
   return true;
 }
 
@@ -309,6 +322,7 @@ bool Fleet::setdown(int robot) {
   if (bucket < 0 || !velocities_.row(robot).isZero(0.0)) return false;
   carrying_[robot] = -1;
   bucket_carrier_[bucket] = -1;
+  buckets_valid_ = false;  // the bucket is stored now
   return true;
 }
 
@@ -318,7 +332,7 @@ void Fleet::place_bucket(int bucket, const Vec2& centre) {
   require(bucket_carrier_[bucket] < 0, "cannot place a bucket that is being carried");
   require(disc_inside_map(centre, bucket_radii_[bucket], params_.map), "bucket centre lies outside the map");
   bucket_positions_.row(bucket) = centre.transpose();
-  grids_valid_ = false;
+  buckets_valid_ = false;
 }
 
 // ---------------------------------------------------------------- stepping
@@ -331,9 +345,9 @@ std::optional<Event> Fleet::advance(double until) {
       if (time_ >= until - kTimeSlack) return std::nullopt;
       step_open_ = true;
       cursor_ = 0;
-      if (++steps_since_rebuild_ >= kGridRebuildSteps) grids_valid_ = false;
+      if (++steps_since_rebuild_ >= kGridRebuildSteps) robots_valid_ = false;
     }
-    ensure_grids();
+    ensure_neighbours();
     while (cursor_ < n) {
       const int i = cursor_;
       bool run = true;
@@ -361,12 +375,44 @@ std::vector<Event> Fleet::drain_log() {
   return out;
 }
 
-void Fleet::ensure_grids() const {
-  if (grids_valid_) return;
+void Fleet::ensure_neighbours() const {
+  if (!buckets_valid_) {
+    stored_buckets_.clear();
+    for (std::int32_t b = 0; b < bucket_count(); ++b)
+      if (bucket_carrier_[b] < 0) stored_buckets_.push_back(b);
+    bucket_grid_.rebuild(bucket_positions_, stored_buckets_);
+    buckets_valid_ = true;
+  }
+  if (robots_valid_) return;
   steps_since_rebuild_ = 0;
+  max_carry_offset_ = 0.0;
+  for (int i = 0; i < robot_count(); ++i)
+    if (carrying_[i] >= 0) max_carry_offset_ = std::max(max_carry_offset_, carry_offset_.row(i).norm());
+  core_reach_ = core_reach(max_carry_offset_);
+  const double reach = core_reach_ + skin_, reach_squared = reach * reach;
+  // The pair sweep needs cells at least as wide as the reach; a bucket carried off-centre can widen it.
+  if (robot_grid_.cell_size() < reach) robot_grid_ = NeighbourGrid(params_.map, reach);
   robot_grid_.rebuild(positions_);
-  bucket_grid_.rebuild(bucket_positions_);
-  grids_valid_ = true;
+  // Every pair within the reach lies in adjacent cells: count each robot's partners, then fill the lists
+  // (a counting sort, no per-robot allocation).
+  const auto n = static_cast<std::size_t>(robot_count());
+  pairs_.clear();
+  robot_grid_.for_each_adjacent_pair([&](std::int32_t i, std::int32_t j) {
+    if ((positions_.row(i) - positions_.row(j)).squaredNorm() <= reach_squared) pairs_.push_back({i, j});
+  });
+  near_start_.assign(n + 1, 0);
+  for (const auto& [i, j] : pairs_) {
+    ++near_start_[static_cast<std::size_t>(i) + 1];
+    ++near_start_[static_cast<std::size_t>(j) + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i) near_start_[i + 1] += near_start_[i];
+  near_.resize(static_cast<std::size_t>(near_start_[n]));
+  cursor_near_.assign(near_start_.begin(), near_start_.end() - 1);
+  for (const auto& [i, j] : pairs_) {
+    near_[static_cast<std::size_t>(cursor_near_[static_cast<std::size_t>(i)]++)] = j;
+    near_[static_cast<std::size_t>(cursor_near_[static_cast<std::size_t>(j)]++)] = i;
+  }
+  robots_valid_ = true;
 }
 
 Fleet::Outcome Fleet::raise(int robot, EventKind kind, ObjectKind other_kind, std::int32_t other) {
@@ -615,12 +661,11 @@ ObjectKind Fleet::move_blocker(int robot, const Vec2& centre, std::int32_t* othe
     *other = wall;
     return ObjectKind::kWall;
   }
-  // The first overlap found ends the test; the grid's visiting order is fixed, so which disc is reported
-  // is deterministic.
+  // The first overlap found ends the test; lists and cells are visited in a fixed order, so which disc is
+  // reported is deterministic. Robots count before buckets, as in the reference.
   std::int32_t hit = -1;
-  if (params_.robot_interaction &&
-      robot_grid_.any_candidate(centre, radius + max_robot_radius_ + pad_, [&](std::int32_t j) {
-        if (j == robot || !discs_overlap(centre, radius, positions_.row(j).transpose(), robot_radii_[j])) return false;
+  if (params_.robot_interaction && any_near(robot, [&](std::int32_t j) {
+        if (!discs_overlap(centre, radius, positions_.row(j).transpose(), robot_radii_[j])) return false;
         hit = j;
         return true;
       })) {
@@ -629,12 +674,13 @@ ObjectKind Fleet::move_blocker(int robot, const Vec2& centre, std::int32_t* othe
   }
   if (bucket >= 0 && params_.bucket_interaction) {
     const double br = bucket_radii_[bucket];
-    if (bucket_grid_.any_candidate(bucket_centre, br + max_bucket_radius_ + pad_, [&](std::int32_t k) {
-          if (k == bucket || !discs_overlap(bucket_centre, br, bucket_positions_.row(k).transpose(), bucket_radii_[k]))
-            return false;
-          hit = k;
-          return true;
-        })) {
+    auto touches = [&](std::int32_t k) {
+      if (!discs_overlap(bucket_centre, br, bucket_positions_.row(k).transpose(), bucket_radii_[k])) return false;
+      hit = k;
+      return true;
+    };
+    if (any_near(robot, [&](std::int32_t j) { return carrying_[j] >= 0 && touches(carrying_[j]); }) ||
+        bucket_grid_.any_candidate(bucket_centre, br + max_bucket_radius_, touches)) {
       *other = hit;
       return ObjectKind::kBucket;
     }
@@ -689,121 +735,142 @@ Fleet::Outcome Fleet::integrate(int robot) {
 
 // ---------------------------------------------------------------- queries
 
-Scene Fleet::scene() const {
-  return Scene{positions_, robot_radii_, bucket_positions_, bucket_radii_, params_.map};
-}
 
 bool Fleet::is_position_free(int robot, const Vec2& p) const {
   check_robot(robot);
-  ensure_grids();
+  ensure_neighbours();
   const double radius = robot_radii_[robot];
   if (!disc_inside_map(p, radius, params_.map)) return false;
-  bool blocked = false;
-  if (params_.robot_interaction) {
-    robot_grid_.for_each_candidate(p, radius + max_robot_radius_ + pad_, [&](std::int32_t j) {
-      if (j != robot && discs_overlap(p, radius, positions_.row(j).transpose(), robot_radii_[j])) blocked = true;
-    });
-    if (blocked) return false;
+  // `p` may be anywhere, so this asks the grids rather than the robot's list.
+  if (params_.robot_interaction && robot_grid_.any_candidate(p, radius + max_robot_radius_ + pad_, [&](std::int32_t j) {
+        return j != robot && discs_overlap(p, radius, positions_.row(j).transpose(), robot_radii_[j]);
+      })) {
+    return false;
   }
   const int bucket = carrying_[robot];
-  if (bucket >= 0 && params_.bucket_interaction) {
-    const Vec2 c = p + carry_offset_.row(robot).transpose();
-    const double br = bucket_radii_[bucket];
-    if (!disc_inside_map(c, br, params_.map)) return false;
-    bucket_grid_.for_each_candidate(c, br + max_bucket_radius_ + pad_, [&](std::int32_t k) {
-      if (k != bucket && discs_overlap(c, br, bucket_positions_.row(k).transpose(), bucket_radii_[k])) blocked = true;
-    });
-  }
-  return !blocked;
+  if (bucket < 0 || !params_.bucket_interaction) return true;
+  const Vec2 c = p + carry_offset_.row(robot).transpose();
+  const double br = bucket_radii_[bucket];
+  if (!disc_inside_map(c, br, params_.map)) return false;
+  auto touches = [&](std::int32_t k) {
+    return discs_overlap(c, br, bucket_positions_.row(k).transpose(), bucket_radii_[k]);
+  };
+  if (bucket_grid_.any_candidate(c, br + max_bucket_radius_, touches)) return false;
+  return !robot_grid_.any_candidate(c, br + max_bucket_radius_ + max_carry_offset_ + pad_, [&](std::int32_t j) {
+    return j != robot && carrying_[j] >= 0 && touches(carrying_[j]);
+  });
 }
 
 namespace {
 
-// True if any disc of the set (other than `skip`) intersects the disc (p, radius). A cruising robot's
-// look-ahead can span the whole map, so when the square of cells to scan holds more cells than there are
-// discs, a plain scan of the discs is cheaper; both stop at the first hit.
-bool any_disc_within(const NeighbourGrid& grid, const Centres& centres, const Eigen::VectorXd& radii, double max_radius,
-                     double pad, const Vec2& p, double radius, std::int32_t skip) {
-  auto hit = [&](std::int32_t j) {
-    if (j == skip) return false;
+// True if any disc of the set (other than `skip`) intersects the disc (p, radius), by a plain scan: for the
+// far looks of cruising robots, which reach beyond the neighbour lists.
+bool any_disc_within(const Centres& centres, const Eigen::VectorXd& radii, const Vec2& p, double radius,
+                     std::int32_t skip) {
+  for (std::int32_t j = 0; j < static_cast<std::int32_t>(centres.rows()); ++j) {
+    if (j == skip) continue;
     const double reach = radius + radii[j];
-    return (centres.row(j).transpose() - p).squaredNorm() < reach * reach;
-  };
-  const double reach = radius + max_radius + pad;
-  const double cells_per_side = 2.0 * reach / grid.cell_size() + 1.0;
-  const auto n = static_cast<std::int32_t>(centres.rows());
-  if (cells_per_side * cells_per_side > static_cast<double>(n)) {
-    for (std::int32_t j = 0; j < n; ++j) {
-      if (hit(j)) return true;
-    }
-    return false;
+    if ((centres.row(j).transpose() - p).squaredNorm() < reach * reach) return true;
   }
-  return grid.any_candidate(p, reach, hit);
+  return false;
 }
 
 }  // namespace
 
 bool Fleet::anything_visible(int robot, double radius) const {
   const Vec2 p = positions_.row(robot).transpose();
-  if (params_.robot_interaction &&
-      any_disc_within(robot_grid_, positions_, robot_radii_, max_robot_radius_, pad_, p, radius, robot)) {
+  const int own = carrying_[robot];
+  const bool buckets = own >= 0 && params_.bucket_interaction;
+  auto within = [&](const Vec2& c, double r) { return (c - p).squaredNorm() < (radius + r) * (radius + r); };
+  const double widest =
+      radius + std::max(max_robot_radius_, buckets ? max_bucket_radius_ + max_carry_offset_ : 0.0);
+  if (widest > core_reach_) {
+    // A committed cruise can look far ahead; a scan of everything is then cheaper than a wide grid walk.
+    return (params_.robot_interaction && any_disc_within(positions_, robot_radii_, p, radius, robot)) ||
+           (buckets && any_disc_within(bucket_positions_, bucket_radii_, p, radius, own));
+  }
+  if (any_near(robot, [&](std::int32_t j) {
+        if (params_.robot_interaction && within(positions_.row(j).transpose(), robot_radii_[j])) return true;
+        const int b = buckets ? carrying_[j] : -1;
+        return b >= 0 && within(bucket_positions_.row(b).transpose(), bucket_radii_[b]);
+      })) {
     return true;
   }
-  const int own = carrying_[robot];
-  return own >= 0 && params_.bucket_interaction &&
-         any_disc_within(bucket_grid_, bucket_positions_, bucket_radii_, max_bucket_radius_, pad_, p, radius, own);
+  return buckets && bucket_grid_.any_candidate(p, radius + max_bucket_radius_, [&](std::int32_t k) {
+           return within(bucket_positions_.row(k).transpose(), bucket_radii_[k]);
+         });
 }
 
 double Fleet::best_evade_heading_of(int robot) const {
   check_robot(robot);
-  ensure_grids();
+  ensure_neighbours();
   const Vec2 p = positions_.row(robot).transpose();
   const double radius = params_.best_evade.radius;
-  // Neighbours are collected in index order (robots, then buckets) so the gap seeking sees a
-  // deterministic obstacle list.
-  std::vector<std::int32_t>& robots = scratch_robots_;
-  std::vector<std::int32_t>& buckets = scratch_buckets_;
-  robots.clear();
-  buckets.clear();
-  if (params_.robot_interaction) {
-    robot_grid_.for_each_candidate(p, radius + max_robot_radius_ + pad_, [&](std::int32_t j) {
-      if (j == robot) return;
-      const double reach = radius + robot_radii_[j];
-      if ((positions_.row(j).transpose() - p).squaredNorm() < reach * reach) robots.push_back(j);
-    });
-  }
+  std::vector<RankedGap>& ranked = scratch_ranked_;
+  ranked.clear();
+  auto consider = [&](std::int32_t group, std::int32_t index, const Vec2& centre, double r) {
+    const double dx = centre.x() - p.x(), dy = centre.y() - p.y();
+    const double reach = radius + r;
+    if (dx * dx + dy * dy >= reach * reach) return;
+    // atan2(0, 0) is 0, so a coincident centre gets bearing 0 and distance 0; the gap cost keeps that finite.
+    ranked.push_back({{2.0 * r, std::hypot(dx, dy), std::atan2(dy, dx)}, group, index});
+  };
   const int own = carrying_[robot];
-  if (own >= 0 && params_.bucket_interaction) {
-    bucket_grid_.for_each_candidate(p, radius + max_bucket_radius_ + pad_, [&](std::int32_t k) {
-      if (k == own) return;
-      const double reach = radius + bucket_radii_[k];
-      if ((bucket_positions_.row(k).transpose() - p).squaredNorm() < reach * reach) buckets.push_back(k);
+  const bool buckets = own >= 0 && params_.bucket_interaction;
+  any_near(robot, [&](std::int32_t j) {
+    if (params_.robot_interaction) consider(0, j, positions_.row(j).transpose(), robot_radii_[j]);
+    const int b = buckets ? carrying_[j] : -1;
+    if (b >= 0) consider(1, b, bucket_positions_.row(b).transpose(), bucket_radii_[b]);
+    return false;
+  });
+  if (buckets) {
+    bucket_grid_.for_each_candidate(p, radius + max_bucket_radius_, [&](std::int32_t k) {
+      consider(1, k, bucket_positions_.row(k).transpose(), bucket_radii_[k]);
     });
   }
-  std::sort(robots.begin(), robots.end());
-  std::sort(buckets.begin(), buckets.end());
-  const auto count = static_cast<Eigen::Index>(robots.size() + buckets.size());
-  scratch_centres_.resize(count, 2);
-  scratch_radii_.resize(count);
-  Eigen::Index row = 0;
-  for (const auto j : robots) {
-    scratch_centres_.row(row) = positions_.row(j);
-    scratch_radii_[row++] = robot_radii_[j];
+  // Reference: with no neighbours the heading is kept, walls notwithstanding.
+  if (ranked.empty()) return headings_[robot];
+  GapObstacle walls[4];
+  const std::size_t wall_count = wall_pseudo_obstacles(p, params_.map, params_.best_evade, walls);
+  for (std::size_t w = 0; w < wall_count; ++w) ranked.push_back({walls[w], 2, static_cast<std::int32_t>(w)});
+  // By bearing, ties by rank: the order a stable sort of robots, buckets and walls (each in index order)
+  // gives. A handful of obstacles: insertion sort beats std::sort's set-up and allocates nothing.
+  auto before = [](const RankedGap& a, const RankedGap& b) {
+    if (a.obstacle.bearing != b.obstacle.bearing) return a.obstacle.bearing < b.obstacle.bearing;
+    if (a.group != b.group) return a.group < b.group;
+    return a.index < b.index;
+  };
+  for (std::size_t k = 1; k < ranked.size(); ++k) {
+    const RankedGap value = ranked[k];
+    std::size_t m = k;
+    for (; m > 0 && before(value, ranked[m - 1]); --m) ranked[m] = ranked[m - 1];
+    ranked[m] = value;
   }
-  for (const auto k : buckets) {
-    scratch_centres_.row(row) = bucket_positions_.row(k);
-    scratch_radii_[row++] = bucket_radii_[k];
-  }
-  return best_evade_heading(p, headings_[robot], scratch_centres_, scratch_radii_, params_.map, params_.best_evade);
+  std::vector<GapObstacle>& sorted = scratch_gaps_;
+  sorted.clear();
+  for (const RankedGap& g : ranked) sorted.push_back(g.obstacle);
+  return lowest_cost_gap_bisector_sorted(sorted.data(), sorted.size(), headings_[robot]);
 }
 
 Obstacle Fleet::cone_obstacle_of(int robot) const {
   check_robot(robot);
-  ensure_grids();
-  const InteractionMask mask{params_.robot_interaction, params_.bucket_interaction};
-  return nearest_in_cone(scene(), params_.robot_interaction ? &robot_grid_ : nullptr,
-                         params_.bucket_interaction ? &bucket_grid_ : nullptr, pad_, robot, headings_[robot],
-                         carrying_[robot], params_.cone, mask);
+  ensure_neighbours();
+  ConeSearch search(positions_.row(robot).transpose(), headings_[robot], params_.cone);
+  const int own = carrying_[robot];
+  const bool buckets = own >= 0 && params_.bucket_interaction;
+  any_near(robot, [&](std::int32_t j) {
+    if (params_.robot_interaction) search.offer_disc(ObjectKind::kRobot, j, positions_.row(j).transpose());
+    const int b = buckets ? carrying_[j] : -1;
+    if (b >= 0) search.offer_disc(ObjectKind::kBucket, b, bucket_positions_.row(b).transpose());
+    return false;
+  });
+  if (buckets) {
+    bucket_grid_.for_each_candidate(positions_.row(robot).transpose(), params_.cone.lookahead, [&](std::int32_t k) {
+      search.offer_disc(ObjectKind::kBucket, k, bucket_positions_.row(k).transpose());
+    });
+  }
+  if (params_.cone.walls) search.offer_walls(params_.map);
+  return search.best();
 }
 
 }  // namespace ei

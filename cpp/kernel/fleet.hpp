@@ -190,7 +190,17 @@ class Fleet {
 
  private:
   enum class Outcome { kContinue, kStop };
-  void ensure_grids() const;
+  void ensure_neighbours() const;
+  double core_reach(double carry_offset) const;
+  /// Calls visit(j) for every robot j on robot's neighbour list; stops early when visit returns true.
+  template <class Visit>
+  bool any_near(int robot, Visit&& visit) const {
+    const std::int32_t* k = near_.data() + near_start_[static_cast<std::size_t>(robot)];
+    const std::int32_t* end = near_.data() + near_start_[static_cast<std::size_t>(robot) + 1];
+    for (; k != end; ++k)
+      if (visit(*k)) return true;
+    return false;
+  }
   Outcome run_controller(int robot);
   Outcome controller_move_to(int robot, bool suppress_conflicts);
   Outcome controller_evade(int robot);
@@ -207,7 +217,6 @@ class Fleet {
   void clear_manoeuvre_state(int robot);
   void point(int robot, double heading);
   bool anything_visible(int robot, double radius) const;
-  Scene scene() const;
 
   FleetParams params_;
   Random random_;
@@ -240,11 +249,29 @@ class Fleet {
   Eigen::VectorXd aggression_;
   std::vector<std::array<Reflex, 2>> reflexes_;  // [0] conflict, [1] blocked
 
+  // Neighbour search. Every robot keeps a list of the robots that were within core_reach_ + skin_ of it when
+  // the lists were built (every kGridRebuildSteps steps, or after a pickup moved a robot): two robots close
+  // in by at most skin_ in that time, so every robot within core_reach_ now is on the list. A robot's own
+  // per-step queries (cone test, gap seeking, move validation, near visibility) stay within core_reach_ and
+  // only scan its list. Carried buckets ride with their robots and are found through the same lists; stored
+  // buckets do not move and sit in a grid rebuilt only when one is picked up or set down. The robot grid
+  // serves queries at other places (is_position_free) and far looks, with reach widened by pad_.
   mutable NeighbourGrid robot_grid_, bucket_grid_;
-  mutable bool grids_valid_ = false;
-  mutable Centres scratch_centres_;
-  mutable Eigen::VectorXd scratch_radii_;
-  mutable std::vector<std::int32_t> scratch_robots_, scratch_buckets_;
+  mutable bool robots_valid_ = false, buckets_valid_ = false;
+  mutable std::vector<std::int32_t> near_start_, near_, cursor_near_, stored_buckets_;
+  mutable std::vector<std::array<std::int32_t, 2>> pairs_;
+  mutable double max_carry_offset_ = 0.0;  // largest |bucket centre - robot centre| among carriers
+  mutable double core_reach_ = 0.0;
+  double skin_ = 0.0;
+  /// Gap-seeking obstacles with the rank that breaks bearing ties: robots, then buckets, each by index,
+  /// then walls west, east, south, north.
+  struct RankedGap {
+    GapObstacle obstacle;
+    std::int32_t group;
+    std::int32_t index;
+  };
+  mutable std::vector<RankedGap> scratch_ranked_;
+  mutable std::vector<GapObstacle> scratch_gaps_;
 };
 
 }  // namespace ei

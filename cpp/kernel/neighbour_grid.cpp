@@ -66,22 +66,35 @@ NeighbourGrid::NeighbourGrid(const MapRect& map, double cell_size)
 
 void NeighbourGrid::rebuild(const CentresRef& centres) {
   const auto n = static_cast<std::int32_t>(centres.rows());
+  members_.resize(static_cast<std::size_t>(n));
+  for (std::int32_t i = 0; i < n; ++i) members_[static_cast<std::size_t>(i)] = i;
+  file(centres, members_);
+}
+
+void NeighbourGrid::rebuild(const CentresRef& centres, const std::vector<std::int32_t>& members) {
+  file(centres, members);
+}
+
+void NeighbourGrid::file(const CentresRef& centres, const std::vector<std::int32_t>& members) {
+  const auto n = static_cast<std::int32_t>(members.size());
   const std::size_t cells = static_cast<std::size_t>(columns_) * rows_;
   cell_of_.resize(n);
   sorted_.resize(n);
   std::fill(cell_start_.begin(), cell_start_.end(), 0);
 
-  // Counting sort: histogram into cell_start_[c + 1], prefix-sum, then scatter. Scattering in index order keeps
-  // each cell's indices ascending, which makes every query's visiting order deterministic.
-  for (std::int32_t i = 0; i < n; ++i) {
+  // Counting sort: histogram into cell_start_[c + 1], prefix-sum, then scatter. Scattering in member order
+  // (ascending indices) keeps each cell's indices ascending, which makes every query's visiting order
+  // deterministic.
+  for (std::int32_t k = 0; k < n; ++k) {
+    const std::int32_t i = members[static_cast<std::size_t>(k)];
     const int cell = cell_y(centres(i, 1)) * columns_ + cell_x(centres(i, 0));
-    cell_of_[i] = cell;
+    cell_of_[k] = cell;
     ++cell_start_[cell + 1];
   }
   for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
   // The scatter advances cell_start_[c] to the start of cell c + 1; shifting by one afterwards restores it,
   // which saves a separate cursor array.
-  for (std::int32_t i = 0; i < n; ++i) sorted_[cell_start_[cell_of_[i]]++] = i;
+  for (std::int32_t k = 0; k < n; ++k) sorted_[cell_start_[cell_of_[k]]++] = members[static_cast<std::size_t>(k)];
   for (std::size_t c = cells; c > 0; --c) cell_start_[c] = cell_start_[c - 1];
   cell_start_[0] = 0;
 }

@@ -20,6 +20,8 @@ class NeighbourGrid {
 
   /// Re-files all centres. Afterwards indices 0..rows-1 of `centres` are searchable.
   void rebuild(const CentresRef& centres);
+  /// Files only the listed indices of `centres` (ascending, each < rows); the others are not searchable.
+  void rebuild(const CentresRef& centres, const std::vector<std::int32_t>& members);
 
   /// Calls visit(index) for every disc filed in a cell that overlaps the square [p - reach, p + reach].
   /// A superset of the discs within `reach` of p: callers apply the exact test.
@@ -51,6 +53,32 @@ class NeighbourGrid {
     return false;
   }
 
+  /// Calls visit(i, j) once for every unordered pair of filed discs in the same or adjacent cells (8-way):
+  /// with cells at least `reach` wide, a superset of the pairs whose centres are within `reach`.
+  template <class Visit>
+  void for_each_adjacent_pair(Visit&& visit) const {
+    for (int cy = 0; cy < rows_; ++cy) {
+      for (int cx = 0; cx < columns_; ++cx) {
+        const int cell = cy * columns_ + cx;
+        const std::int32_t a0 = cell_start_[cell], a1 = cell_start_[cell + 1];
+        if (a0 == a1) continue;
+        for (std::int32_t a = a0; a < a1; ++a)
+          for (std::int32_t b = a + 1; b < a1; ++b) visit(sorted_[a], sorted_[b]);
+        // Half stencil: east, then north-west, north and north-east (contiguous in memory).
+        auto block = [&](std::int32_t b0, std::int32_t b1) {
+          for (std::int32_t a = a0; a < a1; ++a)
+            for (std::int32_t b = b0; b < b1; ++b) visit(sorted_[a], sorted_[b]);
+        };
+        if (cx + 1 < columns_) block(cell_start_[cell + 1], cell_start_[cell + 2]);
+        if (cy + 1 < rows_) {
+          const int up = cell + columns_;
+          const int left = cx > 0 ? up - 1 : up, right = cx + 1 < columns_ ? up + 1 : up;
+          block(cell_start_[left], cell_start_[right + 1]);
+        }
+      }
+    }
+  }
+
   double cell_size() const { return cell_size_; }
   int columns() const { return columns_; }
   int rows() const { return rows_; }
@@ -63,6 +91,7 @@ class NeighbourGrid {
     if (cell >= count - 1) return count - 1;
     return static_cast<int>(cell);
   }
+  void file(const CentresRef& centres, const std::vector<std::int32_t>& members);
   int cell_x(double x) const { return clamp_cell(x, inverse_cell_size_, columns_); }
   int cell_y(double y) const { return clamp_cell(y, inverse_cell_size_, rows_); }
 
@@ -74,6 +103,7 @@ class NeighbourGrid {
   std::vector<std::int32_t> cell_of_;     // per disc
   std::vector<std::int32_t> cell_start_;  // prefix sums, size cells + 1
   std::vector<std::int32_t> sorted_;      // disc indices ordered by cell
+  std::vector<std::int32_t> members_;     // 0..n-1 for a rebuild of every disc
 };
 
 /// All pairs (i < j) of discs whose surfaces are at most `gap` apart: |c_i - c_j| - r_i - r_j <= gap.
