@@ -761,44 +761,42 @@ bool Fleet::is_position_free(int robot, const Vec2& p) const {
   });
 }
 
-namespace {
-
-// True if any disc of the set (other than `skip`) intersects the disc (p, radius), by a plain scan: for the
-// far looks of cruising robots, which reach beyond the neighbour lists.
-bool any_disc_within(const Centres& centres, const Eigen::VectorXd& radii, const Vec2& p, double radius,
-                     std::int32_t skip) {
-  for (std::int32_t j = 0; j < static_cast<std::int32_t>(centres.rows()); ++j) {
-    if (j == skip) continue;
-    const double reach = radius + radii[j];
-    if ((centres.row(j).transpose() - p).squaredNorm() < reach * reach) return true;
-  }
-  return false;
-}
-
-}  // namespace
-
 bool Fleet::anything_visible(int robot, double radius) const {
   const Vec2 p = positions_.row(robot).transpose();
   const int own = carrying_[robot];
   const bool buckets = own >= 0 && params_.bucket_interaction;
   auto within = [&](const Vec2& c, double r) { return (c - p).squaredNorm() < (radius + r) * (radius + r); };
+  auto robot_seen = [&](std::int32_t j) {
+    return params_.robot_interaction && within(positions_.row(j).transpose(), robot_radii_[j]);
+  };
+  auto carried_seen = [&](std::int32_t j) {
+    const int b = buckets ? carrying_[j] : -1;
+    return b >= 0 && within(bucket_positions_.row(b).transpose(), bucket_radii_[b]);
+  };
+  auto stored_seen = [&](std::int32_t k) { return within(bucket_positions_.row(k).transpose(), bucket_radii_[k]); };
   const double widest =
       radius + std::max(max_robot_radius_, buckets ? max_bucket_radius_ + max_carry_offset_ : 0.0);
-  if (widest > core_reach_) {
-    // A committed cruise can look far ahead; a scan of everything is then cheaper than a wide grid walk.
-    return (params_.robot_interaction && any_disc_within(positions_, robot_radii_, p, radius, robot)) ||
-           (buckets && any_disc_within(bucket_positions_, bucket_radii_, p, radius, own));
+  if (widest <= core_reach_) {
+    if (any_near(robot, [&](std::int32_t j) { return robot_seen(j) || carried_seen(j); })) return true;
+  } else {
+    // A committed cruise can look beyond the lists; then the grid, or a scan of every robot when the
+    // look covers more cells than there are robots.
+    const double reach = widest + pad_;
+    const double cells_per_side = 2.0 * reach / robot_grid_.cell_size() + 1.0;
+    auto seen = [&](std::int32_t j) { return j != robot && (robot_seen(j) || carried_seen(j)); };
+    if (cells_per_side * cells_per_side > static_cast<double>(robot_count())) {
+      for (std::int32_t j = 0; j < robot_count(); ++j)
+        if (seen(j)) return true;
+    } else if (robot_grid_.any_candidate(p, reach, seen)) {
+      return true;
+    }
   }
-  if (any_near(robot, [&](std::int32_t j) {
-        if (params_.robot_interaction && within(positions_.row(j).transpose(), robot_radii_[j])) return true;
-        const int b = buckets ? carrying_[j] : -1;
-        return b >= 0 && within(bucket_positions_.row(b).transpose(), bucket_radii_[b]);
-      })) {
-    return true;
-  }
-  return buckets && bucket_grid_.any_candidate(p, radius + max_bucket_radius_, [&](std::int32_t k) {
-           return within(bucket_positions_.row(k).transpose(), bucket_radii_[k]);
-         });
+  if (!buckets) return false;
+  const double bucket_reach = radius + max_bucket_radius_;
+  const double bucket_cells = 2.0 * bucket_reach / bucket_grid_.cell_size() + 1.0;
+  if (bucket_cells * bucket_cells > static_cast<double>(stored_buckets_.size()))
+    return std::any_of(stored_buckets_.begin(), stored_buckets_.end(), stored_seen);
+  return bucket_grid_.any_candidate(p, bucket_reach, stored_seen);
 }
 
 double Fleet::best_evade_heading_of(int robot) const {
