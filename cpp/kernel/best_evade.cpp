@@ -85,7 +85,7 @@ double best_evade_heading(const Vec2& p, double current_heading, const CentresRe
   for (Eigen::Index j = 0; j < neighbour_centres.rows(); ++j) {
     const double dx = neighbour_centres(j, 0) - p.x(), dy = neighbour_centres(j, 1) - p.y();
     // atan2(0, 0) is 0, so a coincident centre gets bearing 0 and distance 0; gap_cost keeps that finite.
-    obstacles.push_back({2.0 * neighbour_radii[j], std::hypot(dx, dy), std::atan2(dy, dx)});
+    obstacles.push_back({2.0 * neighbour_radii[j], std::sqrt(dx * dx + dy * dy), std::atan2(dy, dx)});
   }
   for (const GapObstacle& wall : wall_pseudo_obstacles(p, map, options)) obstacles.push_back(wall);
   return lowest_cost_gap_bisector(std::move(obstacles), current_heading);

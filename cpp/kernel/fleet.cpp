@@ -692,16 +692,25 @@ ObjectKind Fleet::move_blocker(int robot, const Vec2& centre, std::int32_t* othe
 // Reference section 4: the velocity follows the target within the limits; an illegal move is rejected.
 Fleet::Outcome Fleet::integrate(int robot) {
   const double dt = params_.dt;
+  // Both limits below are tested on squared norms first, with a margin far above rounding: a square root
+  // is taken only near or over a limit, where the exact test decides as before.
+  constexpr double kSafelyBelow = 1.0 - 1e-12;
   Vec2 target = target_speed_[robot] * heading_dir_.row(robot).transpose();
-  const double target_norm = target.norm();
-  if (target_norm > params_.max_speed) target *= params_.max_speed / target_norm;
+  const double speed_floor = params_.max_speed * kSafelyBelow;
+  if (target.squaredNorm() >= speed_floor * speed_floor) {
+    const double target_norm = target.norm();
+    if (target_norm > params_.max_speed) target *= params_.max_speed / target_norm;
+  }
   Vec2 velocity = velocities_.row(robot).transpose();
-  Vec2 change = target - velocity;
-  const double change_norm = change.norm();
+  const Vec2 change = target - velocity;
   const double change_limit = params_.max_accel * dt;
   // A change over the limit by rounding alone reaches the target exactly: braking must end at speed 0
   // exactly, because arrival and pickup test for it.
-  if (change_norm > change_limit * (1.0 + 1e-9)) {
+  const double change_cap = change_limit * (1.0 + 1e-9);
+  const double change_floor = change_cap * kSafelyBelow;
+  const double change_squared = change.squaredNorm();
+  const double change_norm = change_squared >= change_floor * change_floor ? std::sqrt(change_squared) : 0.0;
+  if (change_norm > change_cap) {
     velocity += change * (change_limit / change_norm);
   } else {
     velocity = target;
@@ -808,10 +817,11 @@ double Fleet::best_evade_heading_of(int robot) const {
   ranked.clear();
   auto consider = [&](std::int32_t group, std::int32_t index, const Vec2& centre, double r) {
     const double dx = centre.x() - p.x(), dy = centre.y() - p.y();
-    const double reach = radius + r;
-    if (dx * dx + dy * dy >= reach * reach) return;
+    const double reach = radius + r, squared = dx * dx + dy * dy;
+    if (squared >= reach * reach) return;
     // atan2(0, 0) is 0, so a coincident centre gets bearing 0 and distance 0; the gap cost keeps that finite.
-    ranked.push_back({{2.0 * r, std::hypot(dx, dy), std::atan2(dy, dx)}, group, index});
+    // Map-scale distances cannot overflow, so the square root of the sum already at hand serves for hypot.
+    ranked.push_back({{2.0 * r, std::sqrt(squared), std::atan2(dy, dx)}, group, index});
   };
   const int own = carrying_[robot];
   const bool buckets = own >= 0 && params_.bucket_interaction;
