@@ -539,7 +539,11 @@ Fleet::Outcome Fleet::controller_move_to(int robot, bool suppress_conflicts) {
   const Vec2 aim = p + distance * heading_vec;
   const bool aim_on_map =
       aim.x() >= 0.0 && aim.x() <= params_.map.width && aim.y() >= 0.0 && aim.y() <= params_.map.height;
-  if ((aim - goal).norm() >= params_.arrival_tolerance || !aim_on_map) {
+  // Squared distances decide unless within rounding of the tolerance, where the exact test decides.
+  const double miss_squared = (aim - goal).squaredNorm(), tolerance = params_.arrival_tolerance;
+  const bool off_aim = miss_squared > tolerance * tolerance * (1.0 + 1e-12) ||
+                       (miss_squared >= tolerance * tolerance * (1.0 - 1e-12) && std::sqrt(miss_squared) >= tolerance);
+  if (off_aim || !aim_on_map) {
     if (distance > 0.0) point(robot, std::atan2(to_goal.y(), to_goal.x()));
     target_speed_[robot] = 0.0;
     cruise_until_[robot] = t;
