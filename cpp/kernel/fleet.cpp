@@ -396,19 +396,35 @@ void Fleet::ensure_neighbours() const {
   // Every pair within the reach lies in adjacent cells: count each robot's partners, then fill the lists
   // (a counting sort, no per-robot allocation).
   const auto n = static_cast<std::size_t>(robot_count());
-  pairs_.clear();
-  robot_grid_.for_each_adjacent_pair([&](std::int32_t i, std::int32_t j) {
-    if ((positions_.row(i) - positions_.row(j)).squaredNorm() <= reach_squared) pairs_.push_back({i, j});
+  // The test's outcome is unpredictable, so a candidate is always written and only counted if it passes;
+  // pairs_ keeps its size between builds and holds `count` pairs.
+  std::size_t count = 0;
+  robot_grid_.for_each_adjacent_block([&](const std::int32_t* first, std::int32_t a0, std::int32_t a1, std::int32_t b0,
+                                          std::int32_t b1, bool same_cell) {
+    const auto most = static_cast<std::size_t>(a1 - a0) * static_cast<std::size_t>(b1 - b0);
+    if (count + most > pairs_.size()) pairs_.resize(2 * (count + most));
+    for (std::int32_t a = a0; a < a1; ++a) {
+      const std::int32_t i = first[a];
+      const double xi = positions_(i, 0), yi = positions_(i, 1);
+      for (std::int32_t b = same_cell ? a + 1 : b0; b < b1; ++b) {
+        const std::int32_t j = first[b];
+        const double dx = xi - positions_(j, 0), dy = yi - positions_(j, 1);
+        pairs_[count] = {i, j};
+        count += static_cast<std::size_t>(dx * dx + dy * dy <= reach_squared);
+      }
+    }
   });
   near_start_.assign(n + 1, 0);
-  for (const auto& [i, j] : pairs_) {
+  for (std::size_t k = 0; k < count; ++k) {
+    const auto [i, j] = pairs_[k];
     ++near_start_[static_cast<std::size_t>(i) + 1];
     ++near_start_[static_cast<std::size_t>(j) + 1];
   }
   for (std::size_t i = 0; i < n; ++i) near_start_[i + 1] += near_start_[i];
   near_.resize(static_cast<std::size_t>(near_start_[n]));
   cursor_near_.assign(near_start_.begin(), near_start_.end() - 1);
-  for (const auto& [i, j] : pairs_) {
+  for (std::size_t k = 0; k < count; ++k) {
+    const auto [i, j] = pairs_[k];
     near_[static_cast<std::size_t>(cursor_near_[static_cast<std::size_t>(i)]++)] = j;
     near_[static_cast<std::size_t>(cursor_near_[static_cast<std::size_t>(j)]++)] = i;
   }

@@ -53,27 +53,25 @@ class NeighbourGrid {
     return false;
   }
 
-  /// Calls visit(i, j) once for every unordered pair of filed discs in the same or adjacent cells (8-way):
-  /// with cells at least `reach` wide, a superset of the pairs whose centres are within `reach`.
-  template <class Visit>
-  void for_each_adjacent_pair(Visit&& visit) const {
+  /// Calls block(first, a0, a1, b0, b1, same_cell) for blocks of candidate pairs: every unordered pair of filed
+  /// discs in the same or adjacent cells (8-way) is (first[a], first[b]) for exactly one block and one a in
+  /// [a0, a1), b in [b0, b1) (b > a when same_cell). With cells at least `reach` wide, a superset of the pairs
+  /// whose centres are within `reach`.
+  template <class Block>
+  void for_each_adjacent_block(Block&& block) const {
+    const std::int32_t* first = sorted_.data();
     for (int cy = 0; cy < rows_; ++cy) {
       for (int cx = 0; cx < columns_; ++cx) {
         const int cell = cy * columns_ + cx;
         const std::int32_t a0 = cell_start_[cell], a1 = cell_start_[cell + 1];
         if (a0 == a1) continue;
-        for (std::int32_t a = a0; a < a1; ++a)
-          for (std::int32_t b = a + 1; b < a1; ++b) visit(sorted_[a], sorted_[b]);
+        block(first, a0, a1, a0, a1, true);
         // Half stencil: east, then north-west, north and north-east (contiguous in memory).
-        auto block = [&](std::int32_t b0, std::int32_t b1) {
-          for (std::int32_t a = a0; a < a1; ++a)
-            for (std::int32_t b = b0; b < b1; ++b) visit(sorted_[a], sorted_[b]);
-        };
-        if (cx + 1 < columns_) block(cell_start_[cell + 1], cell_start_[cell + 2]);
+        if (cx + 1 < columns_) block(first, a0, a1, cell_start_[cell + 1], cell_start_[cell + 2], false);
         if (cy + 1 < rows_) {
           const int up = cell + columns_;
           const int left = cx > 0 ? up - 1 : up, right = cx + 1 < columns_ ? up + 1 : up;
-          block(cell_start_[left], cell_start_[right + 1]);
+          block(first, a0, a1, cell_start_[left], cell_start_[right + 1], false);
         }
       }
     }
