@@ -312,8 +312,7 @@ bool Fleet::pickup(int robot, int bucket, double reach) {
   carrying_[robot] = bucket;
   bucket_carrier_[bucket] = robot;
   robots_valid_ = false;  // the robot may have snapped onto the bucket, and its offset widens the lists
-  buckets_valid_ = false;
-  return true;
+  return true;            // the stored-bucket grid skips carried buckets, so it stays valid
 }
 
 bool Fleet::setdown(int robot) {
@@ -322,7 +321,7 @@ bool Fleet::setdown(int robot) {
   if (bucket < 0 || !velocities_.row(robot).isZero(0.0)) return false;
   carrying_[robot] = -1;
   bucket_carrier_[bucket] = -1;
-  buckets_valid_ = false;  // the bucket is stored now
+  loose_buckets_.push_back(bucket);  // stored again, outside the grid until its next rebuild
   return true;
 }
 
@@ -376,7 +375,10 @@ std::vector<Event> Fleet::drain_log() {
 }
 
 void Fleet::ensure_neighbours() const {
+  // Buckets set down since the last build are filed with the robots' periodic rebuild.
+  if (!robots_valid_ && !loose_buckets_.empty()) buckets_valid_ = false;
   if (!buckets_valid_) {
+    loose_buckets_.clear();
     stored_buckets_.clear();
     for (std::int32_t b = 0; b < bucket_count(); ++b)
       if (bucket_carrier_[b] < 0) stored_buckets_.push_back(b);
@@ -429,6 +431,32 @@ void Fleet::ensure_neighbours() const {
     near_[static_cast<std::size_t>(cursor_near_[static_cast<std::size_t>(j)]++)] = i;
   }
   robots_valid_ = true;
+}
+
+// Stored buckets near `p` for which pred is true: the grid's (skipping those picked up since it was built),
+// then those set down since. Near cells first: a far look usually ends at the first bucket it meets.
+template <class Predicate>
+bool Fleet::any_stored_bucket(const Vec2& p, double reach, Predicate&& pred) const {
+  auto stored = [&](std::int32_t k) { return bucket_carrier_[k] < 0 && pred(k); };
+  if (std::any_of(loose_buckets_.begin(), loose_buckets_.end(), stored)) return true;
+  const double near = std::min(reach, bucket_grid_.cell_size());
+  if (bucket_grid_.any_candidate(p, near, stored)) return true;
+  if (reach <= near) return false;
+  const double cells = 2.0 * reach / bucket_grid_.cell_size() + 1.0;
+  if (cells * cells > static_cast<double>(stored_buckets_.size()))
+    return std::any_of(stored_buckets_.begin(), stored_buckets_.end(), stored);
+  return bucket_grid_.any_candidate(p, reach, stored);
+}
+
+// Calls visit(k) for every stored bucket filed near `p` (a superset of those within `reach`), skipping
+// those picked up since the grid was built, then for those set down since.
+template <class Visit>
+void Fleet::for_each_stored_bucket(const Vec2& p, double reach, Visit&& visit) const {
+  bucket_grid_.for_each_candidate(p, reach, [&](std::int32_t k) {
+    if (bucket_carrier_[k] < 0) visit(k);
+  });
+  for (const std::int32_t k : loose_buckets_)
+    if (bucket_carrier_[k] < 0) visit(k);
 }
 
 Fleet::Outcome Fleet::raise(int robot, EventKind kind, ObjectKind other_kind, std::int32_t other) {
@@ -700,7 +728,7 @@ ObjectKind Fleet::move_blocker(int robot, const Vec2& centre, std::int32_t* othe
       return true;
     };
     if (any_near(robot, [&](std::int32_t j) { return carrying_[j] >= 0 && touches(carrying_[j]); }) ||
-        bucket_grid_.any_candidate(bucket_centre, br + max_bucket_radius_, touches)) {
+        any_stored_bucket(bucket_centre, br + max_bucket_radius_, touches)) {
       *other = hit;
       return ObjectKind::kBucket;
     }
@@ -711,6 +739,11 @@ ObjectKind Fleet::move_blocker(int robot, const Vec2& centre, std::int32_t* othe
 
 // Reference section 4: the velocity follows the target within the limits; an illegal move is rejected.
 Fleet::Outcome Fleet::integrate(int robot) {
+  // A robot at rest that is told to stay at rest: the common case of waiting robots, and a no-op below.
+  if (target_speed_[robot] == 0.0 && velocities_(robot, 0) == 0.0 && velocities_(robot, 1) == 0.0) {
+    velocities_.row(robot).setZero();  // -0.0 becomes +0.0, as the full path does
+    return Outcome::kContinue;
+  }
   const double dt = params_.dt;
   // Both limits below are tested on squared norms first, with a margin far above rounding: a square root
   // is taken only near or over a limit, where the exact test decides as before.
@@ -784,7 +817,7 @@ bool Fleet::is_position_free(int robot, const Vec2& p) const {
   auto touches = [&](std::int32_t k) {
     return discs_overlap(c, br, bucket_positions_.row(k).transpose(), bucket_radii_[k]);
   };
-  if (bucket_grid_.any_candidate(c, br + max_bucket_radius_, touches)) return false;
+  if (any_stored_bucket(c, br + max_bucket_radius_, touches)) return false;
   return !robot_grid_.any_candidate(c, br + max_bucket_radius_ + max_carry_offset_ + pad_, [&](std::int32_t j) {
     return j != robot && carrying_[j] >= 0 && touches(carrying_[j]);
   });
@@ -803,11 +836,12 @@ bool Fleet::anything_visible(int robot, double radius) const {
     return b >= 0 && within(bucket_positions_.row(b).transpose(), bucket_radii_[b]);
   };
   auto stored_seen = [&](std::int32_t k) { return within(bucket_positions_.row(k).transpose(), bucket_radii_[k]); };
+  // The list holds every robot within core_reach_, and in a crowd something is nearly always there: look
+  // at it first, and beyond it only when the look reaches further.
+  if (any_near(robot, [&](std::int32_t j) { return robot_seen(j) || carried_seen(j); })) return true;
   const double widest =
       radius + std::max(max_robot_radius_, buckets ? max_bucket_radius_ + max_carry_offset_ : 0.0);
-  if (widest <= core_reach_) {
-    if (any_near(robot, [&](std::int32_t j) { return robot_seen(j) || carried_seen(j); })) return true;
-  } else {
+  if (widest > core_reach_) {
     // A committed cruise can look beyond the lists; then the grid, or a scan of every robot when the
     // look covers more cells than there are robots.
     const double reach = widest + pad_;
@@ -820,12 +854,7 @@ bool Fleet::anything_visible(int robot, double radius) const {
       return true;
     }
   }
-  if (!buckets) return false;
-  const double bucket_reach = radius + max_bucket_radius_;
-  const double bucket_cells = 2.0 * bucket_reach / bucket_grid_.cell_size() + 1.0;
-  if (bucket_cells * bucket_cells > static_cast<double>(stored_buckets_.size()))
-    return std::any_of(stored_buckets_.begin(), stored_buckets_.end(), stored_seen);
-  return bucket_grid_.any_candidate(p, bucket_reach, stored_seen);
+  return buckets && any_stored_bucket(p, radius + max_bucket_radius_, stored_seen);
 }
 
 double Fleet::best_evade_heading_of(int robot) const {
@@ -852,7 +881,7 @@ double Fleet::best_evade_heading_of(int robot) const {
     return false;
   });
   if (buckets) {
-    bucket_grid_.for_each_candidate(p, radius + max_bucket_radius_, [&](std::int32_t k) {
+    for_each_stored_bucket(p, radius + max_bucket_radius_, [&](std::int32_t k) {
       consider(1, k, bucket_positions_.row(k).transpose(), bucket_radii_[k]);
     });
   }
@@ -893,7 +922,7 @@ Obstacle Fleet::cone_obstacle_of(int robot) const {
     return false;
   });
   if (buckets) {
-    bucket_grid_.for_each_candidate(positions_.row(robot).transpose(), params_.cone.lookahead, [&](std::int32_t k) {
+    for_each_stored_bucket(positions_.row(robot).transpose(), params_.cone.lookahead, [&](std::int32_t k) {
       search.offer_disc(ObjectKind::kBucket, k, bucket_positions_.row(k).transpose());
     });
   }
