@@ -162,6 +162,9 @@ class WordOrderManager:
         self._letter_manager = letter_manager
         self._rng = rng
         self._open: list[OpenRequest] = []
+        # The letters of ``_open``, position for position: list.index on plain ints scans in C, which is
+        # what makes first_request_for cheap on long request lists (thousands on the scaled map).
+        self._open_letter_list: list[Letter] = []
         self._open_letters: Counter[Letter] = Counter()
         self.words_assigned = 0
 
@@ -178,11 +181,12 @@ class WordOrderManager:
         """Index of the first open request for a letter in list order, -1 if there is none."""
         if not self.is_requested(letter):
             return -1
-        return next(i for i, request in enumerate(self._open) if request.letter == letter)
+        return self._open_letter_list.index(letter)
 
     def take_open_request(self, index: int) -> OpenRequest:
         """Claim an open request for a robot task."""
         request = self._open.pop(index)
+        del self._open_letter_list[index]
         self._open_letters[request.letter] -= 1
         return request
 
@@ -201,6 +205,7 @@ class WordOrderManager:
             for letter in word.letters:
                 position = int(self._rng.integers(len(self._open) + 1))
                 self._open.insert(position, OpenRequest(letter, station.index))
+                self._open_letter_list.insert(position, letter)
                 self._open_letters[letter] += 1
             if self._letter_manager is not None:
                 self._letter_manager.on_new_word(word.letters)
