@@ -44,7 +44,9 @@ class WarehouseState:
 
     def idle_stored_buckets(self) -> list[int]:
         """Buckets resting in storage that no task has claimed, in bucket-array order."""
-        return [int(b) for b in np.flatnonzero(~self.bucket_busy)]
+        # tolist() makes the Python ints in C; a comprehension over numpy scalars costs 0.3 ms per call
+        # with the scaled map's 3 400 buckets, once per task assignment.
+        return np.flatnonzero(~self.bucket_busy).tolist()
 
     # ---- claiming
     def claim_delivery(self, bucket: int, request_index: int) -> DeliverLetter:

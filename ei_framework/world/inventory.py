@@ -58,7 +58,7 @@ class Inventory:
 
     def letters_in(self, bucket: int) -> list[Letter]:
         """Distinct letters present in a bucket, in ascending code order."""
-        return [int(letter) for letter in np.flatnonzero(self._counts[bucket])]
+        return np.flatnonzero(self._counts[bucket]).tolist()
 
     def buckets_holding(self, letter: Letter) -> npt.NDArray[np.int64]:
         """Buckets holding at least one copy of a letter, in bucket-array order."""
