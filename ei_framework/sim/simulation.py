@@ -22,11 +22,13 @@ from ei_framework.sim.coordinator import Coordinator
 from ei_framework.sim.intervals import IntervalBook
 from ei_framework.sim.motion import fleet_params
 from ei_framework.sim.run_spec import PluginChoice, RunSpec
+from ei_framework.sim.station_agenda import StationAgenda
 from ei_framework.sim.task_executor import TaskExecutor
 from ei_framework.sim.telemetry import learning_telemetry
 from ei_framework.sim.time_shares import TimeShares
 from ei_framework.sim.warehouse_state import WarehouseState
 from ei_framework.world.layout import initial_robot_positions
+from ei_framework.world.stations import Station
 from ei_framework.world.warehouse import build_warehouse
 
 LOG_DRAIN_INTERVAL_S = 30.0
@@ -79,8 +81,9 @@ class Simulation:
         self.allocator = allocator_cls(_params(allocator_cls, spec.allocator), self.state, allocator_rng)
         self.shares = TimeShares(spec.robots)
         self.intervals = IntervalBook(spec.robots)
+        self._agenda = StationAgenda(self._all_stations())
         self.executor = TaskExecutor(
-            self.state, self.allocator.next_task, self._stations_touched, self.shares
+            self.state, self.allocator.next_task, self._station_touched, self.shares
         )
         choices = spec.actions or (spec.method,)
         methods = [_instance(METHODS, c, self.fleet, method_rng) for c in choices]
@@ -116,9 +119,7 @@ class Simulation:
             self._open_window(0.0)
         while True:
             if self._stations_dirty:
-                self._station_wake = min(
-                    (s.next_event_time() for s in self._all_stations()), default=math.inf
-                )
+                self._station_wake = self._agenda.next_time()
                 self._stations_dirty = False
             until = min(
                 self._station_wake,
@@ -155,17 +156,23 @@ class Simulation:
         self.shares.close(fleet.time)
         return self._summary(wall)
 
-    def _all_stations(self) -> list[Any]:
+    def _all_stations(self) -> list[Station]:
         return [*self.warehouse.word_stations, *self.warehouse.letter_stations]
 
-    def _stations_touched(self) -> None:
+    def _station_touched(self, station: Station) -> None:
+        self._agenda.touched(station)
         self._stations_dirty = True
 
     def _serve_stations(self, now: float, reached: float) -> None:
-        for station in self._all_stations():
-            if station.next_event_time() <= reached:
-                for transfer in station.advance(reached):
-                    self.executor.transfer_finished(transfer.robot, now)
+        """Advance the due stations in station order and release the robots whose transfers ended.
+
+        A released robot leaves by a move step and files no request, so serving one station never makes
+        another one due: the due set is fixed when the wake-up starts, as a scan of every station found it.
+        """
+        for station in self._agenda.due(reached):
+            for transfer in station.advance(reached):
+                self.executor.transfer_finished(transfer.robot, now)
+            self._agenda.touched(station)
         self.warehouse.settle()
         self._stations_dirty = True
 

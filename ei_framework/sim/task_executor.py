@@ -29,6 +29,7 @@ from ei_framework.sim.tasks import (
 )
 from ei_framework.sim.time_shares import TimeShares
 from ei_framework.sim.warehouse_state import WarehouseState
+from ei_framework.world.stations import Station
 
 
 class TaskExecutor:
@@ -38,7 +39,7 @@ class TaskExecutor:
         self,
         state: WarehouseState,
         next_task: Callable[[int], Task],
-        on_station_request: Callable[[], None],
+        on_station_request: Callable[[Station], None],
         shares: TimeShares,
     ) -> None:
         self.state = state
@@ -152,9 +153,10 @@ class TaskExecutor:
                 else self.state.warehouse.letter_stations
             )
             bucket_xy = np.array(fleet.bucket_positions[bucket])
-            stations[step.station].request(robot, bucket, step.letter, bucket_xy, now)
+            station = stations[step.station]
+            station.request(robot, bucket, step.letter, bucket_xy, now)
             fleet.hold(robot, math.inf)
-            self._on_station_request()
+            self._on_station_request(station)
 
 
 def kernel_event_ends_step(kind: int) -> bool:
