@@ -12,14 +12,17 @@ most 0.144 s each) to get there, here it is immediate. The random draws happen i
 from __future__ import annotations
 
 from collections import Counter, deque
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
+from typing import Generic, TypeVar
 
 import numpy as np
 
 from ei_framework.world.dictionary import Dictionary
 from ei_framework.world.letters import CumulativeLaw, Letter, format_letters, word_letters
-from ei_framework.world.stations import LetterStation, WordStation
+from ei_framework.world.stations import LetterStation, Station, WordStation
+
+_S = TypeVar("_S", bound=Station)
 
 
 @dataclass(frozen=True)
@@ -47,6 +50,35 @@ class AvailableBundle:
 
     letter: Letter
     station: int
+
+
+class StationsWithRoom(Generic[_S]):
+    """The stations of a manager that have room, in list order, without testing every station each round.
+
+    Settling runs after every station wake-up; on the scaled map, testing all 250 stations of each kind in
+    every round cost about 0.25 s of a 1000-robot run. A station gains room only when it says so (its room
+    listeners); it is dropped from the candidates when a round finds it full, so the candidates always
+    include every station with room and a round visits the same stations as a scan of all of them.
+    """
+
+    def __init__(self, stations: Sequence[_S]) -> None:
+        self._stations = list(stations)
+        self._position = {station: k for k, station in enumerate(self._stations)}
+        self._candidates = set(range(len(self._stations)))
+        for station in self._stations:
+            station.room_listeners.append(self._room_freed)
+
+    def _room_freed(self, station: Station) -> None:
+        self._candidates.add(self._position[station])
+
+    def __iter__(self) -> Iterator[_S]:
+        """Each station that has room when the iteration reaches it, in list order."""
+        for k in sorted(self._candidates):
+            station = self._stations[k]
+            if station.has_room:
+                yield station
+            else:
+                self._candidates.discard(k)
 
 
 class WordBacklog:
@@ -90,7 +122,7 @@ class LetterManager:
     """
 
     def __init__(self, stations: Sequence[LetterStation], bundle_size: int, rng: np.random.Generator) -> None:
-        self._stations = list(stations)
+        self._stations = StationsWithRoom(stations)
         self._bundle_size = bundle_size
         self._rng = rng
         self._required: deque[Letter] = deque()
@@ -126,16 +158,17 @@ class LetterManager:
         Returns:
             Bundles handed out.
         """
+        if not self._required:
+            return 0  # the usual case; spares walking the candidate stations
         handed = 0
         for station in self._stations:
             if not self._required:
                 break
-            if station.has_room:
-                letter = self._required.popleft()
-                station.receive_bundle(letter)
-                position = int(self._rng.integers(len(self._available) + 1))
-                self._available.insert(position, AvailableBundle(letter, station.index))
-                handed += 1
+            letter = self._required.popleft()
+            station.receive_bundle(letter)
+            position = int(self._rng.integers(len(self._available) + 1))
+            self._available.insert(position, AvailableBundle(letter, station.index))
+            handed += 1
         return handed
 
     def take_available(self, index: int) -> AvailableBundle:
@@ -158,7 +191,7 @@ class WordOrderManager:
         rng: np.random.Generator,
     ) -> None:
         self._backlog = backlog
-        self._stations = list(stations)
+        self._stations = StationsWithRoom(stations)
         self._letter_manager = letter_manager
         self._rng = rng
         self._open: list[OpenRequest] = []
@@ -198,8 +231,6 @@ class WordOrderManager:
         """
         handed = 0
         for station in self._stations:
-            if not station.has_room:
-                continue
             word = self._backlog.take()
             station.assign_word(word.letters)
             for letter in word.letters:

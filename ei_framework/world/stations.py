@@ -17,6 +17,7 @@ from __future__ import annotations
 import enum
 import math
 from collections import Counter, deque
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -94,6 +95,9 @@ class Station:
         self._current: _Service | None = None
         self._free_at = -math.inf
         self.drops: Counter[DropReason] = Counter()
+        # Called with the station whenever it gains room (a word completed, a bundle taken): the managers
+        # that fill stations then look only at stations that may have room instead of all of them.
+        self.room_listeners: list[Callable[[Station], None]] = []
 
     @property
     def dropped_requests(self) -> int:
@@ -109,6 +113,11 @@ class Station:
     def busy(self) -> bool:
         """Whether a transfer is in progress."""
         return self._current is not None
+
+    @property
+    def has_room(self) -> bool:
+        """Whether the station's manager may give it more work (a word, a bundle)."""
+        raise NotImplementedError
 
     def request(self, robot: int, bucket: int, letter: Letter, bucket_xy: npt.ArrayLike, now: float) -> None:
         """File a request of a robot parked with its bucket at ``bucket_xy``.
@@ -156,6 +165,10 @@ class Station:
                     )
                 )
         return done
+
+    def _room_freed(self) -> None:
+        for listener in self.room_listeners:
+            listener(self)
 
     def _in_reach(self, request: _Request) -> bool:
         distance = math.hypot(request.bucket_x - float(self.xy[0]), request.bucket_y - float(self.xy[1]))
@@ -253,6 +266,7 @@ class WordStation(Station):
             del self._words[self._target_word]
             self.words_completed += 1
             self._free_at += self._config.word_completion_time
+            self._room_freed()
         return Transfer(
             self.index,
             request.robot,
@@ -325,6 +339,7 @@ class LetterStation(Station):
 
     def _take(self, request: _Request) -> float:
         self._bundles.remove(request.letter)
+        self._room_freed()
         return self._config.letter_to_bucket_time
 
     def _finish(self, service: _Service) -> Transfer:
