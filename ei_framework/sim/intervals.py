@@ -16,6 +16,16 @@ import numpy.typing as npt
 
 from ei_framework import _kernel
 
+_N_EVENT_KINDS = 1 + max(
+    _kernel.ARRIVED,
+    _kernel.COMMAND_DONE,
+    _kernel.CONFLICT,
+    _kernel.BLOCKED,
+    _kernel.MANOEUVRE_DONE,
+    _kernel.COLLIDED,
+)
+"""Event kinds are small integers, so (robot, kind) pairs are counted as ``robot * _N_EVENT_KINDS + kind``."""
+
 
 class IntervalBook:
     """Per-robot active and passive seconds and conflict counts since ``restart``."""
@@ -35,19 +45,30 @@ class IntervalBook:
         self._is_start: list[npt.NDArray[np.bool_]] = []
 
     def record(self, log: npt.NDArray[np.void]) -> None:
-        """Account a chunk of drained log (events in time order)."""
+        """Account a chunk of drained log (events in time order).
+
+        A chunk holds tens of thousands of events at 1000 robots, so this runs on contiguous copies of the
+        fields, counts every (robot, event kind) pair in one bincount and selects with index arrays: each
+        boolean-mask selection of a strided log field cost as much as all the arithmetic.
+        """
         if len(log) == 0:
             return
-        kind = log["kind"]
-        robot = log["robot"]
-        time = log["time"]
-        starts = (kind == _kernel.CONFLICT) | (kind == _kernel.BLOCKED)
-        ends = kind == _kernel.MANOEUVRE_DONE
+        kind = log["kind"].astype(np.intp)
+        robot = log["robot"].astype(np.intp)
+        time = np.ascontiguousarray(log["time"])
         n = self.n
-        start_t = np.bincount(robot[starts], weights=time[starts], minlength=n)
-        end_t = np.bincount(robot[ends], weights=time[ends], minlength=n)
-        n_starts = np.bincount(robot[starts], minlength=n)
-        n_ends = np.bincount(robot[ends], minlength=n)
+        per_kind = np.bincount(robot * _N_EVENT_KINDS + kind, minlength=n * _N_EVENT_KINDS)
+        per_kind = per_kind.reshape(n, _N_EVENT_KINDS)
+        conflicts = per_kind[:, _kernel.CONFLICT]
+        blocked = per_kind[:, _kernel.BLOCKED]
+        n_starts = conflicts + blocked
+        n_ends = per_kind[:, _kernel.MANOEUVRE_DONE]
+        is_start = (kind == _kernel.CONFLICT) | (kind == _kernel.BLOCKED)
+        is_end = kind == _kernel.MANOEUVRE_DONE
+        starts = np.flatnonzero(is_start)
+        ends = np.flatnonzero(is_end)
+        start_t = np.bincount(robot.take(starts), weights=time.take(starts), minlength=n)
+        end_t = np.bincount(robot.take(ends), weights=time.take(ends), minlength=n)
         self._active += end_t - start_t
         self._passive += start_t - end_t
         balance = n_starts - n_ends + self.in_manoeuvre.astype(np.int64)
@@ -56,14 +77,14 @@ class IntervalBook:
                 "conflict and manoeuvre-done events do not alternate; a conflict went unhandled"
             )
         self.in_manoeuvre = balance == 1
-        self.total_decisions += int(np.count_nonzero(starts))
-        keep = starts | ends
-        self._robot.append(robot[keep])
-        self._time.append(time[keep])
-        self._is_start.append(starts[keep])
-        self.conflicts += np.bincount(robot[kind == _kernel.CONFLICT], minlength=n)
-        self.blocked += np.bincount(robot[kind == _kernel.BLOCKED], minlength=n)
-        self.conflicts_by_kind += np.bincount(log["other_kind"][starts].astype(np.int64), minlength=4)
+        self.total_decisions += starts.size
+        keep = np.flatnonzero(is_start | is_end)
+        self._robot.append(robot.take(keep).astype(np.int32))
+        self._time.append(time.take(keep))
+        self._is_start.append(is_start.take(keep))
+        self.conflicts += conflicts
+        self.blocked += blocked
+        self.conflicts_by_kind += np.bincount(log["other_kind"].take(starts).astype(np.intp), minlength=4)
 
     def episodes(
         self,
