@@ -17,9 +17,14 @@ Usage: python benchmarks/bench_kernel.py [--quick] [--seed N]
 
 import argparse
 import math
+import os
 import statistics
 import sys
 import time
+
+# ei_framework sets this too, but isort puts numpy first, and OpenBLAS reads it only when numpy loads: without
+# it here an OpenBLAS worker thread spins beside the timed runs (this machine has two cores).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import numpy as np
 from scipy.spatial import cKDTree

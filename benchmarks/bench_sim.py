@@ -39,6 +39,10 @@ import tempfile
 import time
 from dataclasses import dataclass
 
+# ei_framework sets this too, but isort puts numpy first, and OpenBLAS reads it only when numpy loads: without
+# it here an OpenBLAS worker thread spins beside the timed runs (this machine has two cores).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
 import numpy as np
 
 from ei_framework import _kernel
