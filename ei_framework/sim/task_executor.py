@@ -12,6 +12,7 @@ from collections import deque
 from collections.abc import Callable
 
 import numpy as np
+import numpy.typing as npt
 
 from ei_framework import _kernel
 from ei_framework.sim.tasks import (
@@ -30,6 +31,9 @@ from ei_framework.sim.tasks import (
 from ei_framework.sim.time_shares import TimeShares
 from ei_framework.sim.warehouse_state import WarehouseState
 from ei_framework.world.stations import Station
+
+Point = tuple[float, float]
+"""A map position (x, y), map units."""
 
 
 class TaskExecutor:
@@ -55,6 +59,10 @@ class TaskExecutor:
         self.pickup_retries = 0
         # Offset of the approach and exit points from a station centre: station radius + robot radius.
         self._approach = self.config.station_radius + self.config.robot_radius
+        # Each station's (approach, centre, exit) points as Python floats, built once rather than from numpy
+        # scalars at every task start.
+        self._word_trips = [self._trip_points(xy) for xy in state.word_station_xy]
+        self._letter_trips = [self._trip_points(xy) for xy in state.letter_station_xy]
 
     def start(self, now: float) -> None:
         """Give every robot its first task."""
@@ -98,29 +106,28 @@ class TaskExecutor:
             self.state.bucket_busy[task.bucket] = False
         self.tasks[robot] = None
 
+    def _trip_points(self, xy: npt.NDArray[np.float64]) -> tuple[Point, Point, Point]:
+        """A station's approach point (+y side), centre and exit point (-y side), map units."""
+        sx, sy = float(xy[0]), float(xy[1])
+        return (sx, sy + self._approach), (sx, sy), (sx, sy - self._approach)
+
     def _expand(self, robot: int, task: Task) -> list[Step]:
         if isinstance(task, Roam):
             return [MoveStep(task.x, task.y)]
         if isinstance(task, StoreBucket):
-            x, y = self.state.warehouse.storage.position(task.spot)
-            return [MoveStep(float(x), float(y)), SetdownStep(task.spot)]
+            x, y = self.state.warehouse.storage.position(task.spot).tolist()
+            return [MoveStep(x, y), SetdownStep(task.spot)]
         steps: list[Step] = []
         if self.state.carried_bucket(robot) != task.bucket:
-            bx, by = self.fleet.bucket_positions[task.bucket]
-            steps += [MoveStep(float(bx), float(by)), PickupStep(task.bucket)]
+            bx, by = self.fleet.bucket_positions[task.bucket].tolist()
+            steps += [MoveStep(bx, by), PickupStep(task.bucket)]
         if isinstance(task, DeliverLetter):
-            sx, sy = self.state.word_station_xy[task.request.station]
+            approach, centre, leave = self._word_trips[task.request.station]
             transfer: Step = WordTransferStep(task.request.station, task.request.letter)
         else:
-            sx, sy = self.state.letter_station_xy[task.bundle.station]
+            approach, centre, leave = self._letter_trips[task.bundle.station]
             transfer = BundleTransferStep(task.bundle.station, task.bundle.letter)
-        sx, sy = float(sx), float(sy)
-        steps += [
-            MoveStep(sx, sy + self._approach),
-            MoveStep(sx, sy),
-            transfer,
-            MoveStep(sx, sy - self._approach),
-        ]
+        steps += [MoveStep(*approach), MoveStep(*centre), transfer, MoveStep(*leave)]
         return steps
 
     def _start_step(self, robot: int, step: Step, now: float) -> None:

@@ -26,6 +26,9 @@ class WarehouseState:
         self.bucket_busy = np.zeros(warehouse.config.n_buckets, dtype=bool)
         self.word_station_xy = np.array([s.xy for s in warehouse.word_stations])
         self.letter_station_xy = np.array([s.xy for s in warehouse.letter_stations])
+        # A view into kernel memory, valid for the fleet's life; fetched once, as the property makes a new
+        # numpy object at every access and carried_bucket runs several times per task.
+        self._carrying = fleet.carrying
 
     # ---- reading
     @property
@@ -40,13 +43,13 @@ class WarehouseState:
 
     def carried_bucket(self, robot: int) -> int:
         """The bucket a robot carries, -1 if none."""
-        return int(self.fleet.carrying[robot])
+        return int(self._carrying[robot])
 
     def idle_stored_buckets(self) -> list[int]:
         """Buckets resting in storage that no task has claimed, in bucket-array order."""
         # tolist() makes the Python ints in C; a comprehension over numpy scalars costs 0.3 ms per call
         # with the scaled map's 3 400 buckets, once per task assignment.
-        return np.flatnonzero(~self.bucket_busy).tolist()
+        return (~self.bucket_busy).nonzero()[0].tolist()
 
     # ---- claiming
     def claim_delivery(self, bucket: int, request_index: int) -> DeliverLetter:
