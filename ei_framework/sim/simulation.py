@@ -112,25 +112,22 @@ class Simulation:
         next_drain = LOG_DRAIN_INTERVAL_S
         on_conflict = self.coordinator.on_conflict
         step_finished = self.executor.step_finished
-        arrived, done = _kernel.ARRIVED, _kernel.COMMAND_DONE
+        ends_step = (_kernel.ARRIVED, _kernel.COMMAND_DONE)
         started = time.perf_counter()
         self.executor.start(0.0)
         if window_start <= 0.0:
             self._open_window(0.0)
+        # The stops other than station events (end, next drain, window opening) move only at such a stop,
+        # so their earliest is recomputed there instead of at every event.
+        next_stop = min(end, next_drain, window_start if self._window_snapshot is None else math.inf)
         while True:
             if self._stations_dirty:
                 self._station_wake = self._agenda.next_time()
                 self._stations_dirty = False
-            until = min(
-                self._station_wake,
-                end,
-                next_drain,
-                window_start if self._window_snapshot is None else math.inf,
-            )
-            event = fleet.advance(until)
+            event = fleet.advance(min(self._station_wake, next_stop))
             if event is not None:
                 t, robot, kind, other_kind, other = event
-                if kind in (arrived, done):
+                if kind in ends_step:
                     step_finished(robot, t)
                 else:
                     on_conflict(Conflict(t, robot, kind, other_kind, other))
@@ -151,6 +148,7 @@ class Simulation:
                 observer(self)
             if reached >= end:
                 break
+            next_stop = min(end, next_drain, window_start if self._window_snapshot is None else math.inf)
         wall = time.perf_counter() - started
         self.intervals.record(fleet.drain_log())
         self.shares.close(fleet.time)

@@ -35,6 +35,9 @@ from ei_framework.world.stations import Station
 Point = tuple[float, float]
 """A map position (x, y), map units."""
 
+_KERNEL_ENDED_STEPS = (PickupStep, SetdownStep, MoveStep)
+"""Steps whose kernel command's end ends them (a tuple: ``A | B`` would build a union at every event)."""
+
 
 class TaskExecutor:
     """Owns every robot's current task and remaining steps."""
@@ -73,7 +76,7 @@ class TaskExecutor:
     def step_finished(self, robot: int, now: float) -> None:
         """The current step's kernel command ended (ARRIVED or COMMAND_DONE)."""
         step = self.current[robot]
-        if isinstance(step, PickupStep | SetdownStep | MoveStep) or step is None:
+        if isinstance(step, _KERNEL_ENDED_STEPS) or step is None:
             self._advance(robot, now)
         # Transfer steps end with the station, not with the kernel's (infinite) hold.
 
