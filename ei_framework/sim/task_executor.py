@@ -162,9 +162,9 @@ class TaskExecutor:
                 if isinstance(step, WordTransferStep)
                 else self.state.warehouse.letter_stations
             )
-            bucket_xy = np.array(fleet.bucket_positions[bucket])
             station = stations[step.station]
-            station.request(robot, bucket, step.letter, bucket_xy, now)
+            # The station copies the position into floats at once, so the kernel view is safe to pass.
+            station.request(robot, bucket, step.letter, fleet.bucket_positions[bucket], now)
             fleet.hold(robot, math.inf)
             self._on_station_request(station)
 

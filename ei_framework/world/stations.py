@@ -125,7 +125,7 @@ class Station:
         The position is checked when the request is served; the robot stays parked while it waits, so
         its position at filing is its position at service.
         """
-        x, y = (float(v) for v in np.asarray(bucket_xy, dtype=np.float64).reshape(2))
+        x, y = np.asarray(bucket_xy, dtype=np.float64).reshape(2).tolist()
         self._queue.append(_Request(robot, bucket, letter, x, y, float(now)))
 
     def next_event_time(self) -> float:
