@@ -206,6 +206,11 @@ class WordOrderManager:
         """Letters still to be brought to word stations, in (random) list order."""
         return list(self._open)
 
+    @property
+    def has_open_requests(self) -> bool:
+        """Whether any letter is still to be brought (without copying the list, as open_requests does)."""
+        return bool(self._open)
+
     def is_requested(self, letter: Letter) -> bool:
         """Whether some open request asks for this letter (constant time, for inventory scans)."""
         return self._open_letters[letter] > 0

@@ -43,11 +43,13 @@ class SimpleAllocator(TaskAllocator):
         words = state.warehouse.word_manager
         inventory = state.warehouse.inventory
         idle = state.idle_stored_buckets()
-        for bucket in idle:
-            for letter in inventory.letters_in(bucket):
-                request = words.first_request_for(letter)
-                if request >= 0:
-                    return state.claim_delivery(bucket, request)
+        # With every request claimed (common in a crowded warehouse) the scan below cannot succeed.
+        if words.has_open_requests:
+            for bucket in idle:
+                for letter in inventory.letters_in(bucket):
+                    request = words.first_request_for(letter)
+                    if request >= 0:
+                        return state.claim_delivery(bucket, request)
         if state.warehouse.letter_manager.available:
             bundle_letters = state.config.bundle_size
             for bucket in idle:
