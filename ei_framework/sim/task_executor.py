@@ -12,6 +12,7 @@ from collections import deque
 from collections.abc import Callable
 
 import numpy as np
+import numpy.typing as npt
 
 from ei_framework import _kernel
 from ei_framework.sim.tasks import (
@@ -29,6 +30,13 @@ from ei_framework.sim.tasks import (
 )
 from ei_framework.sim.time_shares import TimeShares
 from ei_framework.sim.warehouse_state import WarehouseState
+from ei_framework.world.stations import Station
+
+Point = tuple[float, float]
+"""A map position (x, y), map units."""
+
+_KERNEL_ENDED_STEPS = (PickupStep, SetdownStep, MoveStep)
+"""Steps whose kernel command's end ends them (a tuple: ``A | B`` would build a union at every event)."""
 
 
 class TaskExecutor:
@@ -38,7 +46,7 @@ class TaskExecutor:
         self,
         state: WarehouseState,
         next_task: Callable[[int], Task],
-        on_station_request: Callable[[], None],
+        on_station_request: Callable[[Station], None],
         shares: TimeShares,
     ) -> None:
         self.state = state
@@ -54,6 +62,10 @@ class TaskExecutor:
         self.pickup_retries = 0
         # Offset of the approach and exit points from a station centre: station radius + robot radius.
         self._approach = self.config.station_radius + self.config.robot_radius
+        # Each station's (approach, centre, exit) points as Python floats, built once rather than from numpy
+        # scalars at every task start.
+        self._word_trips = [self._trip_points(xy) for xy in state.word_station_xy]
+        self._letter_trips = [self._trip_points(xy) for xy in state.letter_station_xy]
 
     def start(self, now: float) -> None:
         """Give every robot its first task."""
@@ -64,7 +76,7 @@ class TaskExecutor:
     def step_finished(self, robot: int, now: float) -> None:
         """The current step's kernel command ended (ARRIVED or COMMAND_DONE)."""
         step = self.current[robot]
-        if isinstance(step, PickupStep | SetdownStep | MoveStep) or step is None:
+        if isinstance(step, _KERNEL_ENDED_STEPS) or step is None:
             self._advance(robot, now)
         # Transfer steps end with the station, not with the kernel's (infinite) hold.
 
@@ -97,29 +109,28 @@ class TaskExecutor:
             self.state.bucket_busy[task.bucket] = False
         self.tasks[robot] = None
 
+    def _trip_points(self, xy: npt.NDArray[np.float64]) -> tuple[Point, Point, Point]:
+        """A station's approach point (+y side), centre and exit point (-y side), map units."""
+        sx, sy = float(xy[0]), float(xy[1])
+        return (sx, sy + self._approach), (sx, sy), (sx, sy - self._approach)
+
     def _expand(self, robot: int, task: Task) -> list[Step]:
         if isinstance(task, Roam):
             return [MoveStep(task.x, task.y)]
         if isinstance(task, StoreBucket):
-            x, y = self.state.warehouse.storage.position(task.spot)
-            return [MoveStep(float(x), float(y)), SetdownStep(task.spot)]
+            x, y = self.state.warehouse.storage.position(task.spot).tolist()
+            return [MoveStep(x, y), SetdownStep(task.spot)]
         steps: list[Step] = []
         if self.state.carried_bucket(robot) != task.bucket:
-            bx, by = self.fleet.bucket_positions[task.bucket]
-            steps += [MoveStep(float(bx), float(by)), PickupStep(task.bucket)]
+            bx, by = self.fleet.bucket_positions[task.bucket].tolist()
+            steps += [MoveStep(bx, by), PickupStep(task.bucket)]
         if isinstance(task, DeliverLetter):
-            sx, sy = self.state.word_station_xy[task.request.station]
+            approach, centre, leave = self._word_trips[task.request.station]
             transfer: Step = WordTransferStep(task.request.station, task.request.letter)
         else:
-            sx, sy = self.state.letter_station_xy[task.bundle.station]
+            approach, centre, leave = self._letter_trips[task.bundle.station]
             transfer = BundleTransferStep(task.bundle.station, task.bundle.letter)
-        sx, sy = float(sx), float(sy)
-        steps += [
-            MoveStep(sx, sy + self._approach),
-            MoveStep(sx, sy),
-            transfer,
-            MoveStep(sx, sy - self._approach),
-        ]
+        steps += [MoveStep(*approach), MoveStep(*centre), transfer, MoveStep(*leave)]
         return steps
 
     def _start_step(self, robot: int, step: Step, now: float) -> None:
@@ -151,10 +162,11 @@ class TaskExecutor:
                 if isinstance(step, WordTransferStep)
                 else self.state.warehouse.letter_stations
             )
-            bucket_xy = np.array(fleet.bucket_positions[bucket])
-            stations[step.station].request(robot, bucket, step.letter, bucket_xy, now)
+            station = stations[step.station]
+            # The station copies the position into floats at once, so the kernel view is safe to pass.
+            station.request(robot, bucket, step.letter, fleet.bucket_positions[bucket], now)
             fleet.hold(robot, math.inf)
-            self._on_station_request()
+            self._on_station_request(station)
 
 
 def kernel_event_ends_step(kind: int) -> bool:
