@@ -1,5 +1,7 @@
 #include "random.hpp"
 
+#include <stdexcept>
+
 namespace ei {
 namespace {
 
@@ -32,5 +34,15 @@ std::uint64_t Random::next_u64() {
 }
 
 double Random::uniform() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
+
+// Outputs at or above the largest multiple of n are redrawn, so that every residue is equally likely; for
+// the handful of actions a learner has, a redraw happens about once in 2^61 draws.
+std::uint64_t Random::index(std::uint64_t n) {
+  if (n == 0) throw std::invalid_argument("Random::index needs n > 0");
+  const std::uint64_t limit = ~std::uint64_t{0} - (~std::uint64_t{0} % n + 1) % n;
+  std::uint64_t x = next_u64();
+  while (x > limit) x = next_u64();
+  return x % n;
+}
 
 }  // namespace ei

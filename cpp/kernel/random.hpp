@@ -19,6 +19,8 @@ class Random {
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
   /// True with probability p (p outside [0, 1] behaves as the nearest bound).
   bool bernoulli(double p) { return uniform() < p; }
+  /// Uniform integer in [0, n), unbiased (rejection of the top partial block); n must be > 0.
+  std::uint64_t index(std::uint64_t n);
 
  private:
   std::uint64_t state_[4];
