@@ -6,6 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace ei {
 namespace {
@@ -117,6 +118,7 @@ Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const R
   man_end_ = Eigen::VectorXd::Zero(n);
   aggression_ = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::quiet_NaN());
   reflexes_.assign(static_cast<std::size_t>(n), {});
+  task_state_.assign(static_cast<std::size_t>(n), 0);
 
   wait_probability_ = rescale_probability(params_.evade_wait_probability, params_.dt, params_.reference_dt);
   exit_probability_ = rescale_probability(params_.evade_exit_probability, params_.dt, params_.reference_dt);
@@ -268,6 +270,39 @@ void Fleet::apply_reflex_now(int robot, const Reflex& reflex, const Obstacle& ob
   require(reflex.kind != ReflexKind::kAsk, "apply_reflex needs a manoeuvre kind, not REFLEX_ASK");
   validate_reflex(reflex);
   apply_reflex(robot, reflex, obstacle);
+}
+
+void Fleet::install_learner(const LearnerParams& params, std::vector<StateFeature> features,
+                            std::vector<std::array<Reflex, 2>> action_reflexes, std::uint64_t seed) {
+  require(!action_reflexes.empty() && action_reflexes.size() <= static_cast<std::size_t>(INT16_MAX),
+          "a kernel learner needs between 1 and 32767 actions");
+  for (const auto& pair : action_reflexes) {
+    for (const auto& reflex : pair) {
+      require(reflex.kind != ReflexKind::kAsk, "every action of a kernel learner needs a reflex for both triggers");
+      validate_reflex(reflex);
+    }
+  }
+  int task_values = 0;
+  for (const auto& f : features) {
+    if (f.kind == FeatureKind::kTask) task_values = f.size();
+  }
+  for (const int value : task_state_) {
+    require(task_values == 0 || value < task_values, "a task state set earlier is out of the task feature's range");
+  }
+  const int n_states = state_count(features);
+  const int n_actions = static_cast<int>(action_reflexes.size());
+  learner_.emplace(KernelLearner{TabularLearner(params, robot_count(), n_states, n_actions, seed), std::move(features),
+                                 std::move(action_reflexes), task_values});
+}
+
+void Fleet::set_task_state(int robot, int value) {
+  check_robot(robot);
+  const int limit = learner_ && learner_->task_values > 0 ? learner_->task_values : INT16_MAX;
+  if (value < 0 || value >= limit) {
+    throw std::invalid_argument("task state " + std::to_string(value) + " out of range [0, " + std::to_string(limit) +
+                                ")");
+  }
+  task_state_[static_cast<std::size_t>(robot)] = value;
 }
 
 void Fleet::set_aggression(int robot, double value) {
@@ -531,12 +566,31 @@ Fleet::Outcome Fleet::decide(int robot, EventKind trigger, const Obstacle& obsta
   // still fires. That proceed is over; ending it first (kManoeuvreDone) keeps every decision the start of a
   // fresh active interval, as the interval books require.
   if (manoeuvre_kind_[robot] != static_cast<std::int8_t>(ManoeuvreKind::kNone)) end_manoeuvre(robot);
+  if (learner_) {
+    decide_by_learner(robot, trigger, obstacle);
+    return Outcome::kContinue;
+  }
   last_conflict_[robot] = time_;
   const Reflex& reflex = reflexes_[static_cast<std::size_t>(robot)][trigger == EventKind::kConflict ? 0 : 1];
   if (reflex.kind == ReflexKind::kAsk) return raise(robot, trigger, obstacle.kind, obstacle.index);
   log_.push_back(Event{time_, robot, trigger, obstacle.kind, obstacle.index});
   apply_reflex(robot, reflex, obstacle);
   return Outcome::kContinue;
+}
+
+// Exactly the Coordinator's decision in Python, in its order: the EI of the previous choice from this robot's
+// intervals (from its previous conflict to its latest resume, and from then to now), the update, the choice
+// (the learner's own random stream), then the chosen method's answer (the fleet's stream, as respond() uses).
+void Fleet::decide_by_learner(int robot, EventKind trigger, const Obstacle& obstacle) {
+  KernelLearner& k = *learner_;
+  const double previous = last_conflict_[robot];
+  const double resumed = last_resume_[robot];
+  last_conflict_[robot] = time_;
+  const int state = combined_state(k.features, positions_.row(robot).transpose(), headings_[robot],
+                                   task_state_[static_cast<std::size_t>(robot)]);
+  const int action = k.table.decide(robot, state, resumed - previous, time_ - resumed);
+  log_.push_back(Event{time_, robot, trigger, obstacle.kind, obstacle.index, static_cast<std::int16_t>(action)});
+  apply_reflex(robot, k.reflexes[static_cast<std::size_t>(action)][trigger == EventKind::kConflict ? 0 : 1], obstacle);
 }
 
 // The draw order is part of the method: this robot first, then the other robot if it never drew.

@@ -20,6 +20,8 @@
 #include "geometry.hpp"
 #include "neighbour_grid.hpp"
 #include "random.hpp"
+#include "state_features.hpp"
+#include "tabular_learner.hpp"
 
 #include <array>
 #include <cstdint>
@@ -50,6 +52,7 @@ struct Event {
   EventKind kind;
   ObjectKind other_kind;  ///< for conflicts and collisions: what the robot met
   std::int32_t other;     ///< its index (robot, bucket or Wall value), or -1
+  std::int16_t action = -1;  ///< for conflicts the kernel learner decided: the action it chose; else -1
 };
 
 /// Task commands: what a robot is doing for the warehouse.
@@ -137,6 +140,17 @@ class Fleet {
   void set_aggression(int robot, double value);
   void set_heading(int robot, double heading);
 
+  /// From now on a kernel-resident learner decides every conflict and blocked event without stopping: it
+  /// learns the EI of the robot's previous choice, chooses an action in the state the features give, and
+  /// applies that action's reflex for the trigger ([0] conflict, [1] blocked; none may be kAsk). The choice
+  /// is logged in Event::action. Reflexes set with set_reflex are not used while a learner is installed.
+  void install_learner(const LearnerParams& params, std::vector<StateFeature> features,
+                       std::vector<std::array<Reflex, 2>> action_reflexes, std::uint64_t seed);
+  /// The task state a kTask feature reads (the caller sets it whenever the robot's task changes).
+  void set_task_state(int robot, int value);
+  /// The installed learner, or nullptr.
+  const TabularLearner* learner() const { return learner_ ? &learner_->table : nullptr; }
+
   /// Reference pickup: no bucket, speed exactly 0, centre within `reach` of the bucket's centre, bucket not carried.
   /// The robot snaps onto the bucket centre when that position is legal; otherwise the bucket keeps its offset.
   bool pickup(int robot, int bucket, double reach);
@@ -196,6 +210,7 @@ class Fleet {
   Outcome controller_evade(int robot);
   Outcome raise(int robot, EventKind kind, ObjectKind other_kind, std::int32_t other);
   Outcome decide(int robot, EventKind trigger, const Obstacle& obstacle);
+  void decide_by_learner(int robot, EventKind trigger, const Obstacle& obstacle);
   void apply_reflex(int robot, const Reflex& reflex, const Obstacle& obstacle);
   bool proceeds_by_aggression(int robot, int other);
   Outcome integrate(int robot);
@@ -239,6 +254,14 @@ class Fleet {
   Eigen::VectorXd man_heading_, man_speed_, man_end_;
   Eigen::VectorXd aggression_;
   std::vector<std::array<Reflex, 2>> reflexes_;  // [0] conflict, [1] blocked
+  struct KernelLearner {
+    TabularLearner table;
+    std::vector<StateFeature> features;
+    std::vector<std::array<Reflex, 2>> reflexes;  // per action: [0] conflict, [1] blocked
+    int task_values;  // size of the kTask feature, 0 without one
+  };
+  std::optional<KernelLearner> learner_;
+  std::vector<int> task_state_;
 
   mutable NeighbourGrid robot_grid_, bucket_grid_;
   mutable bool grids_valid_ = false;
