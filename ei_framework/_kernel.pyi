@@ -56,10 +56,51 @@ REFLEX_PROCEED: Final[int]  # keep doing the task with the conflict test off (st
 REFLEX_AGGRESSION: Final[int]  # random aggression vs a robot: proceed if more aggressive, else back away
 
 TIME_SLACK: Final[float]  # seconds; advance(until) may stop this much before until
-EVENT_DTYPE: np.dtype  # fields: time f8, robot i4, kind i1, other_kind i1, other i4
+EVENT_DTYPE: np.dtype  # fields: time f8, robot i4, kind i1, other_kind i1, other i4, action i2
+"""``action``: for a conflict or blocked event the kernel learner decided, the index it chose; else -1."""
+
+# State feature kinds of a kernel learner (``StateFeature.kind``).
+FEATURE_POSITION: Final[int]
+FEATURE_HEADING: Final[int]
+FEATURE_TASK: Final[int]
 
 Event = tuple[float, int, int, int, int]
 """(time_s, robot, kind, other_kind, other) as returned by :meth:`Fleet.advance`."""
+
+class Random:
+    """The kernel's seeded generator (xoshiro256**), with the kernel learner's draw semantics.
+
+    A Python learner given one as its ``random`` draws exactly what the kernel learner with the same seed
+    draws, which is how the two are tested to decide identically.
+    """
+
+    def __init__(self, seed: int) -> None: ...
+    def random(self) -> float:
+        """Uniform in [0, 1), 53 random bits."""
+    def randrange(self, n: int) -> int:
+        """Uniform integer in [0, n), unbiased; ValueError if n <= 0."""
+
+class StateFeature:
+    """One discrete feature of a kernel learner's state, the same formula as the Python feature."""
+
+    @staticmethod
+    def position(x_cells: int, y_cells: int, width: float, height: float) -> StateFeature:
+        """Cell row * x_cells + column of a grid over a width x height map (map units), clamped."""
+    @staticmethod
+    def heading(bins: int) -> StateFeature:
+        """Heading bin, bin 0 starting at -pi, bins of 2 pi / bins."""
+    @staticmethod
+    def task(values: int) -> StateFeature:
+        """The task state set with ``Fleet.set_task_state`` (0 .. values-1)."""
+    @property
+    def kind(self) -> int: ...  # FEATURE_*
+    @property
+    def size(self) -> int: ...
+    def value(self, x: float, y: float, heading: float, task: int) -> int:
+        """The feature's value for a robot at (x, y) with this heading (rad) and task state."""
+
+ReflexSpec = tuple[int, float, float, float, float]
+"""(kind, duration, speed, angle, spread), as the arguments of :meth:`Fleet.set_reflex`."""
 
 class FleetParams:
     """Every constant of the stepper; defaults are the reference simulator's (alphabet-soup reference)."""
@@ -142,6 +183,36 @@ class Fleet:
 
         ``other_kind``/``other`` name what the robot met (REFLEX_AGGRESSION compares with a ROBOT).
         """
+    def install_learner(
+        self,
+        rho: float,
+        epsilon: float,
+        gamma: float,
+        multistate: bool,
+        features: list[StateFeature],
+        conflict_reflexes: list[ReflexSpec],
+        blocked_reflexes: list[ReflexSpec],
+        seed: int,
+    ) -> None:
+        """From now on a kernel Q learner decides every CONFLICT and BLOCKED without stopping advance().
+
+        Per decision, exactly the Coordinator's Python order: the EI of the robot's previous choice (from
+        its previous conflict to its latest resume, and from then to now; none at its first conflict), the
+        update (stateless: Q(a) += rho (R - Q(a)); multistate: Q(s,a) += rho (R + gamma min Q(s') - Q(s,a))),
+        epsilon-greedy on the smallest Q with this seed's own stream, then action a's reflex for the
+        trigger (``conflict_reflexes[a]`` / ``blocked_reflexes[a]``, none REFLEX_ASK). The state is the
+        features' mixed-radix combination in list order. Reflexes from set_reflex are then unused.
+        """
+    def set_task_state(self, robot: int, value: int) -> None:
+        """The value a FEATURE_TASK feature reads for this robot; set it whenever the robot's task changes."""
+    @property
+    def has_learner(self) -> bool: ...
+    def learner_q(self, robot: int, state: int) -> npt.NDArray[np.float64]:
+        """A copy of the robot's Q row for ``state`` (zeros if never visited), one value per action."""
+    def learner_states(self, robot: int) -> list[int]:
+        """The states whose rows exist (visited by a choice or an update), ascending."""
+    def learner_greedy(self, robot: int, state: int) -> int:
+        """The smallest Q of the state, first on ties, without drawing."""
     def set_aggression(self, robot: int, value: float) -> None:
         """Stage a robot's latest aggression draw, in [0, 1] or NaN for none."""
     def set_heading(self, robot: int, heading: float) -> None: ...

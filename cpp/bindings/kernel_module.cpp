@@ -10,10 +10,17 @@
 #include "dynamic_window.hpp"
 #include "fleet.hpp"
 #include "neighbour_grid.hpp"
+#include "random.hpp"
+#include "state_features.hpp"
+#include "tabular_learner.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 namespace py = pybind11;
 
@@ -30,6 +37,7 @@ struct EventRecord {
   std::int8_t kind;
   std::int8_t other_kind;
   std::int32_t other;
+  std::int16_t action;
 };
 
 [[noreturn]] void bad(const std::string& message) { throw py::value_error(message); }
@@ -100,9 +108,25 @@ py::array events_to_array(const std::vector<ei::Event>& events) {
   for (std::size_t k = 0; k < events.size(); ++k) {
     const auto& e = events[k];
     rows[k] = EventRecord{e.time, e.robot, static_cast<std::int8_t>(e.kind), static_cast<std::int8_t>(e.other_kind),
-                          e.other};
+                          e.other, e.action};
   }
   return out;
+}
+
+using ReflexTuple = std::tuple<int, double, double, double, double>;  // kind, duration, speed, angle, spread
+
+ei::Reflex reflex_arg(const ReflexTuple& t) {
+  const int kind = std::get<0>(t);
+  if (kind < 0 || kind > static_cast<int>(ei::ReflexKind::kAggression)) {
+    bad("kind must be one of the REFLEX_* constants (0.." + std::to_string(static_cast<int>(ei::ReflexKind::kAggression)) +
+        "), got " + std::to_string(kind));
+  }
+  return ei::Reflex{static_cast<ei::ReflexKind>(kind), std::get<1>(t), std::get<2>(t), std::get<3>(t), std::get<4>(t)};
+}
+
+const ei::TabularLearner& learner_of(const ei::Fleet& f) {
+  if (f.learner() == nullptr) throw py::value_error("no kernel learner is installed (install_learner)");
+  return *f.learner();
 }
 
 py::tuple obstacle_tuple(const ei::Obstacle& o) {
@@ -124,7 +148,7 @@ auto view(Getter getter) {
 
 PYBIND11_MODULE(_kernel, m) {
   m.doc() = "ei_framework's compiled collision kernel; see _kernel.pyi for the documentation.";
-  PYBIND11_NUMPY_DTYPE(EventRecord, time, robot, kind, other_kind, other);
+  PYBIND11_NUMPY_DTYPE(EventRecord, time, robot, kind, other_kind, other, action);
   m.attr("EVENT_DTYPE") = py::dtype::of<EventRecord>();
   m.attr("TIME_SLACK") = ei::kTimeSlack;
 
@@ -159,6 +183,35 @@ PYBIND11_MODULE(_kernel, m) {
   m.attr("REFLEX_HOLD") = static_cast<int>(ei::ReflexKind::kHold);
   m.attr("REFLEX_PROCEED") = static_cast<int>(ei::ReflexKind::kProceed);
   m.attr("REFLEX_AGGRESSION") = static_cast<int>(ei::ReflexKind::kAggression);
+
+  m.attr("FEATURE_POSITION") = static_cast<int>(ei::FeatureKind::kPosition);
+  m.attr("FEATURE_HEADING") = static_cast<int>(ei::FeatureKind::kHeading);
+  m.attr("FEATURE_TASK") = static_cast<int>(ei::FeatureKind::kTask);
+
+  py::class_<ei::Random>(m, "Random")
+      .def(py::init<std::uint64_t>(), py::arg("seed"))
+      .def("random", [](ei::Random& r) { return r.uniform(); })
+      .def(
+          "randrange",
+          [](ei::Random& r, std::int64_t n) {
+            if (n <= 0) bad("empty range for randrange(" + std::to_string(n) + ")");
+            return static_cast<std::int64_t>(r.index(static_cast<std::uint64_t>(n)));
+          },
+          py::arg("n"));
+
+  py::class_<ei::StateFeature>(m, "StateFeature")
+      .def_static("position", &ei::StateFeature::position, py::arg("x_cells"), py::arg("y_cells"), py::arg("width"),
+                  py::arg("height"))
+      .def_static("heading", &ei::StateFeature::heading, py::arg("bins"))
+      .def_static("task", &ei::StateFeature::task, py::arg("values"))
+      .def_property_readonly("kind", [](const ei::StateFeature& f) { return static_cast<int>(f.kind); })
+      .def_property_readonly("size", &ei::StateFeature::size)
+      .def(
+          "value",
+          [](const ei::StateFeature& f, double x, double y, double heading, int task) {
+            return f.value({x, y}, heading, task);
+          },
+          py::arg("x"), py::arg("y"), py::arg("heading"), py::arg("task"));
 
   py::class_<ei::FleetParams>(m, "FleetParams")
       .def(py::init<>())
@@ -254,6 +307,39 @@ PYBIND11_MODULE(_kernel, m) {
           },
           py::arg("robot"), py::arg("kind"), py::arg("duration") = 0.0, py::arg("speed") = 0.0,
           py::arg("angle") = 0.0, py::arg("spread") = 0.0, py::arg("other_kind") = 0, py::arg("other") = -1)
+      .def(
+          "install_learner",
+          [](ei::Fleet& f, double rho, double epsilon, double gamma, bool multistate,
+             const std::vector<ei::StateFeature>& features, const std::vector<ReflexTuple>& conflict_reflexes,
+             const std::vector<ReflexTuple>& blocked_reflexes, std::uint64_t seed) {
+            if (conflict_reflexes.size() != blocked_reflexes.size()) {
+              bad("conflict_reflexes and blocked_reflexes must have one entry per action");
+            }
+            std::vector<std::array<ei::Reflex, 2>> reflexes;
+            for (std::size_t a = 0; a < conflict_reflexes.size(); ++a) {
+              reflexes.push_back({reflex_arg(conflict_reflexes[a]), reflex_arg(blocked_reflexes[a])});
+            }
+            f.install_learner(ei::LearnerParams{rho, epsilon, gamma, multistate}, features, std::move(reflexes), seed);
+          },
+          py::arg("rho"), py::arg("epsilon"), py::arg("gamma"), py::arg("multistate"), py::arg("features"),
+          py::arg("conflict_reflexes"), py::arg("blocked_reflexes"), py::arg("seed"))
+      .def("set_task_state", &ei::Fleet::set_task_state, py::arg("robot"), py::arg("value"))
+      .def_property_readonly("has_learner", [](const ei::Fleet& f) { return f.learner() != nullptr; })
+      .def(
+          "learner_q",
+          [](const ei::Fleet& f, int robot, int state) {
+            const auto row = learner_of(f).q_row(robot, state);
+            py::array_t<double> out(static_cast<py::ssize_t>(row.size()));
+            std::copy(row.begin(), row.end(), out.mutable_data());
+            return out;
+          },
+          py::arg("robot"), py::arg("state"))
+      .def(
+          "learner_states", [](const ei::Fleet& f, int robot) { return learner_of(f).visited_states(robot); },
+          py::arg("robot"))
+      .def(
+          "learner_greedy", [](const ei::Fleet& f, int robot, int state) { return learner_of(f).greedy(robot, state); },
+          py::arg("robot"), py::arg("state"))
       .def("set_aggression", &ei::Fleet::set_aggression, py::arg("robot"), py::arg("value"))
       .def("set_heading", &ei::Fleet::set_heading, py::arg("robot"), py::arg("heading"))
       .def("pickup", &ei::Fleet::pickup, py::arg("robot"), py::arg("bucket"), py::arg("reach"))

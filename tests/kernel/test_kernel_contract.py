@@ -343,7 +343,7 @@ def test_drain_log_returns_event_dtype_arrays_and_empties_the_log():
     log = fleet.drain_log()
     assert log.dtype == k.EVENT_DTYPE
     assert log.shape == (0,)
-    assert k.EVENT_DTYPE.names == ("time", "robot", "kind", "other_kind", "other")
+    assert k.EVENT_DTYPE.names == ("time", "robot", "kind", "other_kind", "other", "action")
     fleet.drive(0, math.pi, 50.0, 5.0)  # into the west wall from x = 10
     fleet.hold(1, 0.5)
     event = fleet.advance(10.0)
@@ -358,7 +358,8 @@ def test_drain_log_returns_event_dtype_arrays_and_empties_the_log():
     assert np.all(collided["other"] == k.WEST)
     assert fleet.collisions[0, 2] == len(collided)
     done = log[log["kind"] == k.COMMAND_DONE]
-    assert done.tolist() == [(0.5, 1, k.COMMAND_DONE, k.NONE, -1)]
+    assert done.tolist() == [(0.5, 1, k.COMMAND_DONE, k.NONE, -1, -1)]
+    assert np.all(log["action"] == -1), "only conflicts a kernel learner decided carry an action"
     assert fleet.drain_log().shape == (0,)
 
 
