@@ -7,7 +7,18 @@ Built-in plugins (the ``ei_plugins`` package) and outside packages use exactly t
 from ei_framework.api.allocation import TaskAllocator
 from ei_framework.api.coordination import Conflict, CoordinationMethod, Reflex
 from ei_framework.api.errors import ConfigError, PluginError
-from ei_framework.api.learning import ActionSet, Learner, Reward, StateFeature
+from ei_framework.api.learning import (
+    ActionSet,
+    KernelFeature,
+    KernelHeading,
+    KernelPosition,
+    KernelQ,
+    KernelReward,
+    KernelTask,
+    Learner,
+    Reward,
+    StateFeature,
+)
 from ei_framework.api.registry import Registry, build_params, load_plugins
 
 METHODS: Registry = Registry("method", CoordinationMethod)
@@ -32,6 +43,12 @@ __all__ = [
     "ConfigError",
     "Conflict",
     "CoordinationMethod",
+    "KernelFeature",
+    "KernelHeading",
+    "KernelPosition",
+    "KernelQ",
+    "KernelReward",
+    "KernelTask",
     "Learner",
     "PluginError",
     "Reflex",

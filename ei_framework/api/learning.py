@@ -8,11 +8,18 @@ number; the Effectiveness Index is a cost (lower is better), so every learner he
 
 Learners are independent per robot -- no robot sees another's table -- but one learner object serves the
 whole fleet with per-robot arrays, because Python objects per robot would cost more than the learning.
+
+Optional kernel backend. A learner, a reward and a state feature may each describe themselves in the
+kernel's terms (``kernel_program``, ``kernel_reward``, ``kernel_feature``; all None by default). When the
+learner, the reward, every feature and every action (a reflex for both triggers) have such a description,
+the core lets the kernel decide every conflict itself, without a Python call; the Python classes stay the
+reference those descriptions must match exactly, and every plugin without one keeps the Python path.
 """
 
 from __future__ import annotations
 
 import abc
+import enum
 import random
 from dataclasses import dataclass
 from typing import Any, ClassVar
@@ -38,6 +45,57 @@ class ActionSet:
         return [a for a, c in enumerate(self.class_of) if c == cls]
 
 
+@dataclass(frozen=True)
+class KernelQ:
+    """The kernel's tabular EI Q-learner, configured: returned by a learner that is exactly this rule.
+
+    Stateless: Q(a) <- Q(a) + rho (R - Q(a)); multistate: Q(s,a) <- Q(s,a) + rho (R + gamma min Q(s') -
+    Q(s,a)); tables start at 0 and rows exist once visited; the choice is epsilon-greedy on the smallest Q
+    with the draws of ``epsilon_greedy_min`` (one ``random()`` against epsilon, then one ``randrange``
+    over all actions, or over the tied minima only if there are several), from a ``_kernel.Random(seed)``;
+    ``greedy_action`` is the smallest Q, first on ties.
+    """
+
+    multistate: bool
+    rho: float
+    epsilon: float
+    gamma: float = 0.0
+    seed: int = 0
+
+
+class KernelReward(enum.Enum):
+    """Rewards the kernel computes itself, from the same intervals as the Coordinator."""
+
+    EFFECTIVENESS_INDEX = "ei"  # I_a / (I_a + I_p), 1 when both are 0
+
+
+@dataclass(frozen=True)
+class KernelPosition:
+    """Cell ``row * x_cells + column`` of a grid over a ``width`` x ``height`` map, clamped (position.py)."""
+
+    x_cells: int
+    y_cells: int
+    width: float
+    height: float
+
+
+@dataclass(frozen=True)
+class KernelHeading:
+    """Heading bin, bin 0 from -pi, ``bins`` bins over the circle (heading.py)."""
+
+    bins: int
+
+
+@dataclass(frozen=True)
+class KernelTask:
+    """A value that changes only when the robot's task does: the core pushes ``observe`` at each change."""
+
+    values: int
+
+
+KernelFeature = KernelPosition | KernelHeading | KernelTask
+
+
 class Learner(abc.ABC):
     """Chooses an action per conflict and learns from the reward of the previous one (per robot)."""
 
@@ -55,8 +113,9 @@ class Learner(abc.ABC):
         self.n_states = n_states
         self.rng = rng
         # Per-conflict draws are cheaper from the standard library generator; it is seeded from ``rng``
-        # so the run stays reproducible from its seed.
-        self.random = random.Random(int(rng.integers(2**63)))
+        # so the run stays reproducible from its seed. The seed is kept for a kernel backend's own stream.
+        self.seed = int(rng.integers(2**63))
+        self.random = random.Random(self.seed)
 
     @property
     def constant_action(self) -> int | None:
@@ -75,6 +134,10 @@ class Learner(abc.ABC):
         """The action the robot would take without exploring (for telemetry)."""
         return self.choose(robot, state)
 
+    def kernel_program(self) -> KernelQ | None:
+        """This learner in the kernel's terms, or None (the default): then every decision calls Python."""
+        return None
+
 
 class Reward(abc.ABC):
     """Turns one conflict's intervals into the cost a learner minimises."""
@@ -88,6 +151,10 @@ class Reward(abc.ABC):
     @abc.abstractmethod
     def cost(self, active_s: float, passive_s: float) -> float:
         """Cost of the method used at a conflict: ``active_s`` coordinating, then ``passive_s`` on task."""
+
+    def kernel_reward(self) -> KernelReward | None:
+        """The kernel reward equal to ``cost``, or None (the default: only Python can compute it)."""
+        return None
 
 
 class StateFeature(abc.ABC):
@@ -108,3 +175,7 @@ class StateFeature(abc.ABC):
     @abc.abstractmethod
     def observe(self, robot: int, view: Any) -> int:
         """The feature's value for ``robot`` now; ``view`` is the simulation's :class:`StateView`."""
+
+    def kernel_feature(self) -> KernelFeature | None:
+        """The kernel feature equal to ``observe``, or None (the default: only Python can observe it)."""
+        return None

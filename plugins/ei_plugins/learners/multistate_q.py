@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ei_framework.api import Learner, register_learner
+from ei_framework.api import KernelQ, Learner, register_learner
 from ei_plugins.learners.epsilon_greedy import epsilon_greedy_min, greedy_min
 from ei_plugins.learners.stateless_q import QParams
 
@@ -56,3 +56,8 @@ class MultiStateQ(Learner):
     def greedy_action(self, robot: int, state: int) -> int:
         """The smallest Q of the state (first on ties)."""
         return greedy_min(self._row(robot, state))
+
+    def kernel_program(self) -> KernelQ:
+        """Exactly this rule and choice, so the kernel may run it (this class stays the reference)."""
+        p = self.params
+        return KernelQ(multistate=True, rho=p.rho, epsilon=p.epsilon, gamma=p.gamma, seed=self.seed)

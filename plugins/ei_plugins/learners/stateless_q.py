@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ei_framework.api import Learner, register_learner
+from ei_framework.api import KernelQ, Learner, register_learner
 from ei_plugins.learners.epsilon_greedy import epsilon_greedy_min, greedy_min
 
 
@@ -49,3 +49,7 @@ class StatelessQ(Learner):
     def greedy_action(self, robot: int, state: int) -> int:
         """The smallest Q (first on ties, so telemetry is reproducible)."""
         return greedy_min(self.q[robot])
+
+    def kernel_program(self) -> KernelQ:
+        """Exactly this rule and choice, so the kernel may run it (this class stays the reference)."""
+        return KernelQ(multistate=False, rho=self.params.rho, epsilon=self.params.epsilon, seed=self.seed)

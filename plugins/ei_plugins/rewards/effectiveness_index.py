@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ei_framework.api import Reward, register_reward
+from ei_framework.api import KernelReward, Reward, register_reward
 
 
 @register_reward("ei")
@@ -30,3 +30,7 @@ class EffectivenessIndex(Reward):
             raise ValueError(f"intervals must be >= 0, got active {active_s} s and passive {passive_s} s")
         total = active_s + passive_s
         return 1.0 if total == 0 else active_s / total
+
+    def kernel_reward(self) -> KernelReward:
+        """The kernel computes this same formula, edge case included."""
+        return KernelReward.EFFECTIVENESS_INDEX

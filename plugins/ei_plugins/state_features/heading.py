@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ei_framework.api import StateFeature, register_state_feature
+from ei_framework.api import KernelHeading, StateFeature, register_state_feature
 
 
 @register_state_feature("heading")
@@ -33,3 +33,7 @@ class Heading(StateFeature):
         heading = float(view.fleet.headings[robot])  # type: ignore[attr-defined]
         fraction = ((heading + math.pi) % (2 * math.pi)) / (2 * math.pi)
         return min(int(fraction * self.params.bins), self.params.bins - 1)
+
+    def kernel_feature(self) -> KernelHeading:
+        """The same bins; the kernel reads its own headings."""
+        return KernelHeading(self.params.bins)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ei_framework.api import StateFeature, register_state_feature
+from ei_framework.api import KernelPosition, StateFeature, register_state_feature
 
 
 @register_state_feature("position")
@@ -36,3 +36,8 @@ class Position(StateFeature):
         column = min(max(int(x / self.world.map_width * nx), 0), nx - 1)
         row = min(max(int(y / self.world.map_height * ny), 0), ny - 1)
         return row * nx + column
+
+    def kernel_feature(self) -> KernelPosition:
+        """The same cells over the same map; the kernel reads its own positions."""
+        p = self.params
+        return KernelPosition(p.x_cells, p.y_cells, self.world.map_width, self.world.map_height)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ei_framework.api import StateFeature, register_state_feature
+from ei_framework.api import KernelTask, StateFeature, register_state_feature
 from ei_framework.sim.tasks import TaskKind
 
 _KINDS = list(TaskKind)
@@ -27,3 +27,7 @@ class Task(StateFeature):
         """Index of the current task's kind (roam while between tasks)."""
         task = view.executor.tasks[robot]  # type: ignore[attr-defined]
         return _KINDS.index(task.kind) if task is not None else _KINDS.index(TaskKind.ROAM)
+
+    def kernel_feature(self) -> KernelTask:
+        """The value changes only with the task, so the core can push it to the kernel at each change."""
+        return KernelTask(self.size)
