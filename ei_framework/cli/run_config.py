@@ -41,6 +41,7 @@ TOP_LEVEL_KEYS = frozenset(
         "window",
         "dt",
         "use_reflexes",
+        "use_kernel_learner",
         "render",
         "results_file",
     }
@@ -183,8 +184,9 @@ def specs_from_config(cfg: dict[str, Any]) -> list[RunSpec]:
         raise ConfigError(f"dt={dt} is invalid: must be in (0, {max_dt:g}] seconds (anti-tunnelling bound)")
     if cfg["render"] not in RENDER_CHOICES:
         raise ConfigError(f"render={cfg['render']!r} is invalid; allowed: {', '.join(RENDER_CHOICES)}")
-    if not isinstance(cfg["use_reflexes"], bool):
-        raise ConfigError(f"use_reflexes={cfg['use_reflexes']!r} is invalid: must be true or false")
+    for flag in ("use_reflexes", "use_kernel_learner"):
+        if not isinstance(cfg[flag], bool):
+            raise ConfigError(f"{flag}={cfg[flag]!r} is invalid: must be true or false")
 
     base = RunSpec(
         world=world,
@@ -202,6 +204,7 @@ def specs_from_config(cfg: dict[str, Any]) -> list[RunSpec]:
         window_s=window,
         dt_s=dt,
         use_reflexes=cfg["use_reflexes"],
+        use_kernel_learner=cfg["use_kernel_learner"],
         record=cfg,
     )
     return [dataclasses.replace(base, seed=seed + k) for k in range(replications)]

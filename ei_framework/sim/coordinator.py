@@ -8,13 +8,27 @@ action's coordination method installs a manoeuvre in the kernel.
 When the learner's choice never varies and the method offers a kernel reflex, the kernel applies the
 reflex itself and Python is not called per conflict at all; the interval books and the telemetry then
 come from the kernel's event log, with the same formulas.
+
+When the learner, the reward and every state feature describe themselves in the kernel's terms and every
+action has a reflex for both triggers, a kernel-resident Q learner decides instead (the same rules, the
+same intervals, the same order as ``on_conflict``), and its choices come back in the log's ``action``
+column. The Python classes remain the reference; everything else takes the Python path.
 """
 
 from __future__ import annotations
 
 from ei_framework import _kernel
-from ei_framework.api.coordination import Conflict, CoordinationMethod
-from ei_framework.api.learning import Learner, Reward, StateFeature
+from ei_framework.api.coordination import Conflict, CoordinationMethod, Reflex
+from ei_framework.api.learning import (
+    KernelFeature,
+    KernelHeading,
+    KernelPosition,
+    KernelReward,
+    KernelTask,
+    Learner,
+    Reward,
+    StateFeature,
+)
 
 TRIGGERS = (_kernel.CONFLICT, _kernel.BLOCKED)
 
@@ -32,6 +46,7 @@ class Coordinator:
         fleet: _kernel.Fleet,
         *,
         use_reflexes: bool = True,
+        use_kernel_learner: bool = True,
     ) -> None:
         self.actions = actions
         self.learner = learner
@@ -72,6 +87,66 @@ class Coordinator:
                     reflex.angle_rad,
                     reflex.spread_rad,
                 )
+        # The task feature's kernel value is pushed at each task change (see task_changed), if one is used.
+        self.task_feature: StateFeature | None = None
+        self.kernel_learner = (
+            use_reflexes
+            and use_kernel_learner
+            and self.reflex_action is None
+            and self._install_kernel_learner()
+        )
+
+    def _install_kernel_learner(self) -> bool:
+        """Hand every decision to the kernel if all parts allow it; False leaves the Python path."""
+        learner = self.learner
+        program = learner.kernel_program()
+        if program is None:
+            return False
+        answers: list[tuple[Reflex, Reflex]] = []
+        for action in self.actions:
+            on_conflict, on_blocked = (action.reflex(t) for t in TRIGGERS)
+            if on_conflict is None or on_blocked is None:
+                return False
+            answers.append((on_conflict, on_blocked))
+        if self.reward.kernel_reward() is not KernelReward.EFFECTIVENESS_INDEX:
+            return False
+        features = self.features if learner.uses_state else []
+        specs: list[KernelFeature] = []
+        for feature in features:
+            spec = feature.kernel_feature()
+            if spec is None:
+                return False
+            specs.append(spec)
+        # The kernel keeps one task value per robot, so at most one feature may be pushed into it.
+        if sum(isinstance(spec, KernelTask) for spec in specs) > 1:
+            return False
+        self.fleet.install_learner(
+            program.rho,
+            program.epsilon,
+            program.gamma,
+            program.multistate,
+            [_kernel_feature(spec) for spec in specs],
+            [_reflex_spec(pair[0]) for pair in answers],
+            [_reflex_spec(pair[1]) for pair in answers],
+            program.seed,
+        )
+        for feature, spec in zip(features, specs, strict=True):
+            if isinstance(spec, KernelTask):
+                self.task_feature = feature
+                for robot in range(self.fleet.robot_count):
+                    self.task_changed(robot)
+        return True
+
+    def task_changed(self, robot: int) -> None:
+        """The robot's task changed: give the kernel learner the task feature's new value."""
+        if self.task_feature is not None:
+            self.fleet.set_task_state(robot, self.task_feature.observe(robot, self.view))
+
+    def greedy_action(self, robot: int, state: int) -> int:
+        """The learner's choice without exploring, from the kernel's tables when the kernel decides."""
+        if self.kernel_learner:
+            return self.fleet.learner_greedy(robot, state)
+        return self.learner.greedy_action(robot, state)
 
     @property
     def decisions(self) -> int:
@@ -109,3 +184,17 @@ class Coordinator:
         self.decision_times.append(now)
         self.decision_robots.append(robot)
         self.decision_actions.append(action)
+
+
+def _kernel_feature(spec: KernelFeature) -> _kernel.StateFeature:
+    """The kernel object of a feature description."""
+    if isinstance(spec, KernelPosition):
+        return _kernel.StateFeature.position(spec.x_cells, spec.y_cells, spec.width, spec.height)
+    if isinstance(spec, KernelHeading):
+        return _kernel.StateFeature.heading(spec.bins)
+    return _kernel.StateFeature.task(spec.values)
+
+
+def _reflex_spec(reflex: Reflex) -> tuple[int, float, float, float, float]:
+    """A reflex as the kernel's (kind, duration, speed, angle, spread)."""
+    return (reflex.kind, reflex.duration_s, reflex.speed, reflex.angle_rad, reflex.spread_rad)

@@ -33,6 +33,7 @@ class IntervalBook:
         self._robot: list[npt.NDArray[np.int32]] = []
         self._time: list[npt.NDArray[np.float64]] = []
         self._is_start: list[npt.NDArray[np.bool_]] = []
+        self._action: list[npt.NDArray[np.int16]] = []  # the kernel learner's choice, -1 if it did not decide
 
     def record(self, log: npt.NDArray[np.void]) -> None:
         """Account a chunk of drained log (events in time order)."""
@@ -61,6 +62,7 @@ class IntervalBook:
         self._robot.append(robot[keep])
         self._time.append(time[keep])
         self._is_start.append(starts[keep])
+        self._action.append(log["action"][keep])
         self.conflicts += np.bincount(robot[kind == _kernel.CONFLICT], minlength=n)
         self.blocked += np.bincount(robot[kind == _kernel.BLOCKED], minlength=n)
         self.conflicts_by_kind += np.bincount(log["other_kind"][starts].astype(np.int64), minlength=4)
@@ -75,18 +77,34 @@ class IntervalBook:
         A conflict's passive interval ends at the robot's next conflict, so the last conflict of each robot
         is censored and left out (its cost is never known, exactly as an online learner never sees it).
         """
+        robot, time, _, i = self._episode_starts()
+        return robot[i], time[i], time[i + 1] - time[i], time[i + 2] - time[i + 1]
+
+    def episode_actions(self) -> npt.NDArray[np.int64]:
+        """The kernel learner's action of each episode, aligned with :meth:`episodes` (-1: not its choice)."""
+        _, _, action, i = self._episode_starts()
+        return action[i].astype(np.int64)
+
+    def _episode_starts(
+        self,
+    ) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.float64], npt.NDArray[np.int16], npt.NDArray[np.intp]]:
+        """Events sorted by robot (stably, so in time order per robot) and the indices of episode starts."""
         if not self._robot:
-            empty = np.zeros(0)
-            return np.zeros(0, dtype=np.int64), empty, empty, empty
+            return (
+                np.zeros(0, dtype=np.int64),
+                np.zeros(0),
+                np.zeros(0, dtype=np.int16),
+                np.zeros(0, dtype=np.intp),
+            )
         robot = np.concatenate(self._robot).astype(np.int64)
         time = np.concatenate(self._time)
         start = np.concatenate(self._is_start)
+        action = np.concatenate(self._action)
         order = np.argsort(robot, kind="stable")
-        robot, time, start = robot[order], time[order], start[order]
+        robot, time, start, action = robot[order], time[order], start[order], action[order]
         i = np.flatnonzero(start[:-2] & ~start[1:-1] & start[2:])
         same = (robot[i] == robot[i + 1]) & (robot[i] == robot[i + 2])
-        i = i[same]
-        return robot[i], time[i], time[i + 1] - time[i], time[i + 2] - time[i + 1]
+        return robot, time, action, i[same]
 
     def active_seconds(self, now: float) -> npt.NDArray[np.float64]:
         """Per-robot active seconds, counting open manoeuvres up to ``now``."""

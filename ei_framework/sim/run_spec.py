@@ -28,6 +28,11 @@ class RunSpec:
         window_s: The last ``window_s`` seconds are the measurement window.
         dt_s: Kernel step.
         use_reflexes: Let the kernel apply fixed methods' answers itself (a speed-up; results are equal).
+            False sends every conflict to Python, learning included.
+        use_kernel_learner: Let the kernel run a learner that has a kernel backend (stateless_q,
+            multistate_q over reflex actions) instead of Python. Same rules; the Python learner draws from
+            ``random.Random``, the kernel from its own generator, so the two paths agree in distribution
+            (and exactly when the Python learner is given a ``_kernel.Random`` of the same seed).
         learner, reward, actions, state: What robots learn with; an empty ``actions`` means ``(method,)``.
     """
 
@@ -46,4 +51,5 @@ class RunSpec:
     window_s: float = 300.0
     dt_s: float = 1.0 / 60.0
     use_reflexes: bool = True
+    use_kernel_learner: bool = True
     record: dict[str, Any] = field(default_factory=dict)  # the resolved config, echoed into results

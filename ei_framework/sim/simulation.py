@@ -89,8 +89,18 @@ class Simulation:
         learner = _instance(LEARNERS, spec.learner, action_set(methods), spec.robots, n_states, learner_rng)
         reward = _instance(REWARDS, spec.reward)
         self.coordinator = Coordinator(
-            methods, learner, reward, features, self, self.fleet, use_reflexes=spec.use_reflexes
+            methods,
+            learner,
+            reward,
+            features,
+            self,
+            self.fleet,
+            use_reflexes=spec.use_reflexes,
+            use_kernel_learner=spec.use_kernel_learner,
         )
+        if self.coordinator.task_feature is not None:
+            # The kernel learner reads the task feature from a value Python keeps current.
+            self.executor.on_task_change = self.coordinator.task_changed
         self._station_wake = math.inf
         self._stations_dirty = True
         self._window_snapshot: dict[str, Any] | None = None

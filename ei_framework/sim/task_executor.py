@@ -52,6 +52,8 @@ class TaskExecutor:
         self.steps: list[deque[Step]] = [deque() for _ in range(n)]
         self.current: list[Step | None] = [None] * n
         self.pickup_retries = 0
+        # Called with the robot after each change of ``tasks[robot]`` (a kernel learner's task feature).
+        self.on_task_change: Callable[[int], None] | None = None
         # Offset of the approach and exit points from a station centre: station radius + robot radius.
         self._approach = self.config.station_radius + self.config.robot_radius
 
@@ -83,6 +85,8 @@ class TaskExecutor:
     def _begin_next_task(self, robot: int, now: float) -> None:
         task = self._next_task(robot)
         self.tasks[robot] = task
+        if self.on_task_change is not None:
+            self.on_task_change(robot)
         self.steps[robot] = deque(self._expand(robot, task))
         self.shares.task_started(robot, task.kind, now)
         self._advance(robot, now)
@@ -96,6 +100,8 @@ class TaskExecutor:
         elif isinstance(task, StoreBucket):
             self.state.bucket_busy[task.bucket] = False
         self.tasks[robot] = None
+        if self.on_task_change is not None:
+            self.on_task_change(robot)
 
     def _expand(self, robot: int, task: Task) -> list[Step]:
         if isinstance(task, Roam):

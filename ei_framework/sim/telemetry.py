@@ -1,7 +1,8 @@
 """What learning did: per action, how often it was chosen and what it cost, overall and over time.
 
 Costs are recomputed from the kernel's event log with the run's reward, so the numbers are the same
-whether a conflict was decided in Python or by a kernel reflex.
+whether a conflict was decided in Python, by a kernel reflex or by the kernel learner (whose choices
+are the log's ``action`` column and whose greedy choices come from its own tables).
 """
 
 from __future__ import annotations
@@ -40,6 +41,9 @@ def learning_telemetry(
     costs = np.array([coordinator.reward.cost(a, p) for a, p in zip(active, passive, strict=True)])
     if coordinator.reflex_action is not None:
         actions = np.full(len(robot), coordinator.reflex_action, dtype=np.int64)
+    elif coordinator.kernel_learner:
+        # The kernel learner logged each choice with its conflict event.
+        actions = intervals.episode_actions()
     else:
         # Every conflict passed through Python, and a robot's k-th episode is its k-th conflict (only the
         # last conflict of each robot has no episode), so decisions and episodes align by (robot, rank).
@@ -57,7 +61,7 @@ def learning_telemetry(
         timeline.append({"t0_s": float(t0), "actions": _table(labels, actions[mask], costs[mask])})
     learner = coordinator.learner
     state = [coordinator.state_of(r) if learner.uses_state else 0 for r in range(learner.n_robots)]
-    greedy = [learner.greedy_action(r, state[r]) for r in range(learner.n_robots)]
+    greedy = [coordinator.greedy_action(r, state[r]) for r in range(learner.n_robots)]
     final_greedy = {labels[a]: greedy.count(a) for a in sorted(set(greedy))}
     record: dict[str, Any] = {
         "learner": learner.plugin_name,

@@ -1,7 +1,8 @@
 """Telemetry recomputes EI from the kernel log; it must agree with what the coordinator computed online.
 
 The coordinator's costs are attributed here to the decision they reward (each robot's previous one), so
-the per-action table of the run record can be rebuilt from online data alone and compared.
+the per-action table of the run record can be rebuilt from online data alone and compared. The runs take
+the Python path (use_kernel_learner=False): only there does the coordinator see every decision online.
 """
 
 from __future__ import annotations
@@ -36,6 +37,7 @@ def run(action_choices, seed):
         seed=seed,
         duration_s=DURATION_S,
         window_s=WINDOW_S,
+        use_kernel_learner=False,
     )
     sim = Simulation(spec)
     return sim, sim.run()
