@@ -233,9 +233,14 @@ def main() -> int:
     parser.add_argument("--quick", action="store_true", help="fewer sizes, shorter runs")
     parser.add_argument("--seeds", type=int, default=1, help="median over this many seeds (default 1)")
     parser.add_argument("--learning-only", action="store_true", help="print only the learning-overhead table")
+    parser.add_argument(
+        "--learning-repeats", type=int, default=3, help="median over this many runs per learning row"
+    )
     args = parser.parse_args()
     if args.seeds < 1:
         parser.error("--seeds must be >= 1")
+    if args.learning_repeats < 1:
+        parser.error("--learning-repeats must be >= 1")
 
     started = time.perf_counter()
     load_before = os.getloadavg()[0]
@@ -258,10 +263,13 @@ def main() -> int:
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     learning_duration = 120.0 if args.quick else 600.0
     learning_base = run_spec(Case(100, WorldConfig(), "reference", learning_duration, False), 0)
-    learning_lines = learning_table(learning_base)
+    learning_lines = learning_table(learning_base, args.learning_repeats)
     print("  learning rows done", file=sys.stderr)
     if args.learning_only:
-        print(f"Learning overhead: 100 robots, reference map, {learning_duration:g} s, seed 0.\n")
+        print(
+            f"Learning overhead: 100 robots, reference map, {learning_duration:g} s, seed 0, "
+            f"median of {args.learning_repeats} run(s) per row.\n"
+        )
         print("\n".join(learning_lines))
         return 0
     for case in cases(args.quick):
@@ -282,7 +290,10 @@ def main() -> int:
         "1000-robot row (its map needs five world.* overrides and the loop alone is timed above)."
     )
     print()
-    print(f"Learning overhead: 100 robots, reference map, {learning_duration:g} s, seed 0.")
+    print(
+        f"Learning overhead: 100 robots, reference map, {learning_duration:g} s, seed 0, "
+        f"median of {args.learning_repeats} run(s) per row."
+    )
     print()
     print("\n".join(learning_lines))
     # Timings on a shared 2-core machine roughly double when other jobs run; the load says how busy it was.

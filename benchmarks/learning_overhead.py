@@ -1,23 +1,29 @@
 """The learning rows of bench_sim: what learning costs over the fixed ``original`` method at 100 robots.
 
-Rows, all 100 robots on the reference map, 600 s, dt 1/60 s, same seed:
+Rows, all 100 robots on the reference map, 600 s, dt 1/60 s, same seed, each the median wall time of
+``repeats`` runs:
 
 * ``fixed original (kernel reflex)``: the baseline, measured in the same run; conflicts never reach Python;
 * ``fixed original (Python decisions)``: the same method decided in Python at every conflict: identical
-  trajectories, so the difference is the pure cost of the decision path;
-* ``stateless_q over [original]``: learning over a one-action set: still identical trajectories, so the
-  difference is the cost of a learning decision (reward, update, epsilon-greedy choice);
+  trajectories, so the difference is the pure cost of the Python decision path;
+* ``stateless_q over [original]``: learning over a one-action set: still identical trajectories (the
+  learner draws from its own stream), so the difference is the cost of a learning decision;
 * ``stateless_q over paper_base`` and ``multistate_q over paper_base, state [position]``: the paper's
-  configurations; these change the robots' behaviour, hence the number of conflicts, so their time is
-  compared per simulated second and per decision.
+  configurations (the issue target); these change the robots' behaviour, hence the number of conflicts,
+  so their time is compared per simulated second.
 
-Cost per decision = (loop wall - baseline loop wall) / decisions, for the rows with the baseline's
-trajectories; for the others it is reported per simulated second only.
+Every learning row runs twice: decided by the kernel learner (the default) and on the Python path
+(``use_kernel_learner=False``, the reference implementation), for comparison. The two paths draw from
+different generators, so their paper_base trajectories differ in detail, not in distribution.
+
+Cost per decision = (loop wall - baseline loop wall) / conflicts, for the rows with the baseline's
+trajectories; for the others it is n/a.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import statistics
 from typing import Any
 
 from ei_framework.api import LEARNERS, METHODS, STATE_FEATURES, build_params
@@ -45,9 +51,7 @@ def learning_specs(base: RunSpec) -> list[tuple[str, RunSpec, bool]]:
     stateless = _choice(LEARNERS, "stateless_q", "learner")
     multistate = _choice(LEARNERS, "multistate_q", "learner")
     position = (_choice(STATE_FEATURES, "position", "state"),)
-    return [
-        ("fixed original (kernel reflex)", base, True),
-        ("fixed original (Python decisions)", dataclasses.replace(base, use_reflexes=False), True),
+    learning = [
         ("stateless_q over [original]", dataclasses.replace(base, learner=stateless), True),
         (
             "stateless_q over paper_base",
@@ -62,9 +66,23 @@ def learning_specs(base: RunSpec) -> list[tuple[str, RunSpec, bool]]:
             False,
         ),
     ]
+    rows = [
+        ("fixed original (kernel reflex)", base, True),
+        ("fixed original (Python decisions)", dataclasses.replace(base, use_reflexes=False), True),
+    ]
+    for label, spec, same in learning:
+        rows.append((f"{label}, kernel learner", spec, same))
+        rows.append((f"{label}, Python path", dataclasses.replace(spec, use_kernel_learner=False), same))
+    return rows
 
 
-def learning_table(base: RunSpec) -> list[str]:
+def _median_run(spec: RunSpec, repeats: int) -> tuple[dict[str, Any], float]:
+    """The record of one run and the median loop wall time of ``repeats`` identical runs."""
+    records = [Simulation(spec).run() for _ in range(repeats)]
+    return records[0], statistics.median(r["wall_seconds"] for r in records)
+
+
+def learning_table(base: RunSpec, repeats: int = 3) -> list[str]:
     """Markdown rows of the learning-overhead table."""
     header = [
         "configuration",
@@ -81,13 +99,12 @@ def learning_table(base: RunSpec) -> list[str]:
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     baseline_wall = None
     for label, spec, same in learning_specs(base):
-        record = Simulation(spec).run()
-        wall = record["wall_seconds"]
+        record, wall = _median_run(spec, repeats)
         if baseline_wall is None:
             baseline_wall = wall
         ratio = wall / baseline_wall
-        decisions = record["python_decisions"]
-        per_decision = (wall - baseline_wall) / decisions * 1e6 if same and decisions else None
+        conflicts = record["conflicts"]
+        per_decision = (wall - baseline_wall) / conflicts * 1e6 if same and ratio != 1 else None
         learning = label.startswith(("stateless_q", "multistate_q"))
         verdict = ("PASS" if ratio <= LEARNING_TARGET else "FAIL") if learning else ""
         lines.append(
@@ -96,12 +113,12 @@ def learning_table(base: RunSpec) -> list[str]:
                 [
                     label,
                     str(record["letters_placed_window"]),
-                    f"{record['conflicts']:,}",
-                    f"{decisions:,}",
+                    f"{conflicts:,}",
+                    f"{record['python_decisions']:,}",
                     f"{wall:.3f}",
                     f"{record['sim_seconds'] / wall:,.0f}",
                     f"{ratio:.2f}",
-                    f"{per_decision:.1f}" if per_decision is not None else "n/a (other trajectories)",
+                    f"{per_decision:.2f}" if per_decision is not None else "n/a",
                     f"<= {LEARNING_TARGET:.2f}" if learning else "baseline" if ratio == 1 else "",
                     verdict,
                 ]

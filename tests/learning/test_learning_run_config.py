@@ -165,3 +165,13 @@ def test_unknown_learner_lists_the_allowed_ones():
     cfg["learner"] = {"name": "sarsa"}
     with pytest.raises(ConfigError, match=r"learner\.name: unknown learner 'sarsa'; allowed: .*multistate_q"):
         specs_from_config(cfg)
+
+
+def test_use_kernel_learner_is_a_checked_flag():
+    (on,) = specs("learner=stateless_q", "actions=paper_base")
+    assert on.use_kernel_learner is True
+    (off,) = specs("learner=stateless_q", "actions=paper_base", "use_kernel_learner=false")
+    assert off.use_kernel_learner is False
+    assert not Simulation(off).coordinator.kernel_learner
+    with pytest.raises(ConfigError, match="use_kernel_learner=3 is invalid: must be true or false"):
+        specs("use_kernel_learner=3")
