@@ -1,7 +1,7 @@
 """The learning rows of bench_sim: what learning costs over the fixed ``original`` method at 100 robots.
 
 Rows, all 100 robots on the reference map, 600 s, dt 1/60 s, same seed, each the median wall time of
-``repeats`` runs:
+``repeats`` runs (round-robin over the rows):
 
 * ``fixed original (kernel reflex)``: the baseline, measured in the same run; conflicts never reach Python;
 * ``fixed original (Python decisions)``: the same method decided in Python at every conflict: identical
@@ -76,10 +76,17 @@ def learning_specs(base: RunSpec) -> list[tuple[str, RunSpec, bool]]:
     return rows
 
 
-def _median_run(spec: RunSpec, repeats: int) -> tuple[dict[str, Any], float]:
-    """The record of one run and the median loop wall time of ``repeats`` identical runs."""
-    records = [Simulation(spec).run() for _ in range(repeats)]
-    return records[0], statistics.median(r["wall_seconds"] for r in records)
+def _median_runs(specs: list[RunSpec], repeats: int) -> list[tuple[dict[str, Any], float]]:
+    """Per spec, the record of its first run and the median loop wall time of ``repeats`` runs.
+
+    The runs go round-robin over the specs, so that a slow spell of a shared machine hits every row
+    alike instead of whichever row was running.
+    """
+    records: list[list[dict[str, Any]]] = [[] for _ in specs]
+    for _ in range(repeats):
+        for k, spec in enumerate(specs):
+            records[k].append(Simulation(spec).run())
+    return [(runs[0], statistics.median(r["wall_seconds"] for r in runs)) for runs in records]
 
 
 def learning_table(base: RunSpec, repeats: int = 3) -> list[str]:
@@ -97,11 +104,10 @@ def learning_table(base: RunSpec, repeats: int = 3) -> list[str]:
         "PASS/FAIL",
     ]
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    baseline_wall = None
-    for label, spec, same in learning_specs(base):
-        record, wall = _median_run(spec, repeats)
-        if baseline_wall is None:
-            baseline_wall = wall
+    rows = learning_specs(base)
+    measured = _median_runs([spec for _, spec, _ in rows], repeats)
+    baseline_wall = measured[0][1]
+    for (label, _, same), (record, wall) in zip(rows, measured, strict=True):
         ratio = wall / baseline_wall
         conflicts = record["conflicts"]
         per_decision = (wall - baseline_wall) / conflicts * 1e6 if same and ratio != 1 else None

@@ -16,6 +16,12 @@ import numpy.typing as npt
 
 from ei_framework import _kernel
 
+# Robot, time and kernel action of every decision point and manoeuvre end, sorted by robot, and the indices
+# of the decision points that start an episode.
+_EventRows = tuple[
+    npt.NDArray[np.int64], npt.NDArray[np.float64], npt.NDArray[np.int16], npt.NDArray[np.intp]
+]
+
 
 class IntervalBook:
     """Per-robot active and passive seconds and conflict counts since ``restart``."""
@@ -34,6 +40,8 @@ class IntervalBook:
         self._time: list[npt.NDArray[np.float64]] = []
         self._is_start: list[npt.NDArray[np.bool_]] = []
         self._action: list[npt.NDArray[np.int16]] = []  # the kernel learner's choice, -1 if it did not decide
+        # episodes() and episode_actions() share one sort of the whole run's events; record() invalidates it.
+        self._starts: _EventRows | None = None
 
     def record(self, log: npt.NDArray[np.void]) -> None:
         """Account a chunk of drained log (events in time order)."""
@@ -63,6 +71,7 @@ class IntervalBook:
         self._time.append(time[keep])
         self._is_start.append(starts[keep])
         self._action.append(log["action"][keep])
+        self._starts = None
         self.conflicts += np.bincount(robot[kind == _kernel.CONFLICT], minlength=n)
         self.blocked += np.bincount(robot[kind == _kernel.BLOCKED], minlength=n)
         self.conflicts_by_kind += np.bincount(log["other_kind"][starts].astype(np.int64), minlength=4)
@@ -85,10 +94,13 @@ class IntervalBook:
         _, _, action, i = self._episode_starts()
         return action[i].astype(np.int64)
 
-    def _episode_starts(
-        self,
-    ) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.float64], npt.NDArray[np.int16], npt.NDArray[np.intp]]:
+    def _episode_starts(self) -> _EventRows:
         """Events sorted by robot (stably, so in time order per robot) and the indices of episode starts."""
+        if self._starts is None:
+            self._starts = self._sorted_episode_starts()
+        return self._starts
+
+    def _sorted_episode_starts(self) -> _EventRows:
         if not self._robot:
             return (
                 np.zeros(0, dtype=np.int64),
