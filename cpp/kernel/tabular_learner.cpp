@@ -35,6 +35,12 @@ TabularLearner::TabularLearner(const LearnerParams& params, int n_robots, int n_
   require(n_robots >= 0, "n_robots must be >= 0");
   require(n_states >= 1, "n_states must be >= 1");
   require(n_actions >= 1, "n_actions must be >= 1");
+  const std::size_t rows = static_cast<std::size_t>(n_robots) * static_cast<std::size_t>(n_states);
+  dense_ = rows * static_cast<std::size_t>(n_actions) <= kDenseValues;
+  if (dense_) {
+    values_.assign(rows * static_cast<std::size_t>(n_actions), 0.0);
+    visited_.assign(rows, 0);
+  }
   rows_.resize(static_cast<std::size_t>(n_robots));
   previous_action_.assign(static_cast<std::size_t>(n_robots), -1);
   previous_state_.assign(static_cast<std::size_t>(n_robots), 0);
@@ -52,7 +58,16 @@ void TabularLearner::check(int robot, int state) const {
   }
 }
 
+std::size_t TabularLearner::dense_row(int robot, int state) const {
+  return static_cast<std::size_t>(robot) * static_cast<std::size_t>(n_states_) + static_cast<std::size_t>(state);
+}
+
 double* TabularLearner::row(int robot, int state) {
+  if (dense_) {
+    const std::size_t r = dense_row(robot, state);
+    visited_[r] = 1;
+    return values_.data() + r * static_cast<std::size_t>(n_actions_);
+  }
   auto& rows = rows_[static_cast<std::size_t>(robot)];
   const auto [it, inserted] = rows.try_emplace(state, values_.size());
   if (inserted) values_.resize(values_.size() + static_cast<std::size_t>(n_actions_), 0.0);
@@ -60,6 +75,10 @@ double* TabularLearner::row(int robot, int state) {
 }
 
 const double* TabularLearner::find_row(int robot, int state) const {
+  if (dense_) {
+    const std::size_t r = dense_row(robot, state);
+    return visited_[r] ? values_.data() + r * static_cast<std::size_t>(n_actions_) : nullptr;
+  }
   const auto& rows = rows_[static_cast<std::size_t>(robot)];
   const auto it = rows.find(state);
   return it == rows.end() ? nullptr : values_.data() + it->second;
@@ -125,6 +144,11 @@ std::vector<double> TabularLearner::q_row(int robot, int state) const {
 std::vector<int> TabularLearner::visited_states(int robot) const {
   check(robot, 0);
   std::vector<int> states;
+  if (dense_) {
+    for (int state = 0; state < n_states_; ++state)
+      if (visited_[dense_row(robot, state)]) states.push_back(state);
+    return states;
+  }
   for (const auto& entry : rows_[static_cast<std::size_t>(robot)]) states.push_back(entry.first);
   std::sort(states.begin(), states.end());
   return states;

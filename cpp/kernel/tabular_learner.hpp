@@ -56,13 +56,19 @@ class TabularLearner {
  private:
   void check(int robot, int state) const;
   double* row(int robot, int state);  // created at 0 on first visit
+  std::size_t dense_row(int robot, int state) const;
   const double* find_row(int robot, int state) const;
 
   LearnerParams params_;
   int n_states_, n_actions_;
   Random random_;
-  // Per robot: state -> offset of its row in values_. Most (robot, state) pairs of a large state space never
-  // occur, so rows exist only once visited, as in the Python learner.
+  // Small tables (the paper's: 40 positions x a handful of actions x 100 robots) are dense, so a decision
+  // costs no hashing; visited_ marks the rows the Python learner would have created. Large state spaces
+  // (position x heading x task at 1000 robots) keep rows only once visited: per robot, state -> offset of its
+  // row in values_.
+  static constexpr std::size_t kDenseValues = std::size_t{1} << 21;  // 16 MB of doubles
+  bool dense_ = false;
+  std::vector<std::uint8_t> visited_;
   std::vector<std::unordered_map<int, std::size_t>> rows_;
   std::vector<double> values_;
   std::vector<int> previous_action_, previous_state_;  // -1: no conflict yet

@@ -154,6 +154,28 @@ TEST(TabularLearner, DrawStructureMatchesThePythonReference) {
   }
 }
 
+// A state space too large for dense tables keeps rows in hash maps; both layouts must decide alike.
+TEST(TabularLearner, SparseRowsDecideAsDenseOnes) {
+  const LearnerParams params{0.5, 0.3, 0.7, true};
+  const int huge_states = 1 << 22;  // x 2 robots x 3 actions: far beyond the dense limit
+  TabularLearner dense(params, 2, 64, 3, 11), sparse(params, 2, huge_states, 3, 11);
+  Random scenario(5);
+  for (int k = 0; k < 2000; ++k) {
+    const int robot = static_cast<int>(scenario.index(2));
+    const int state = static_cast<int>(scenario.index(64));
+    const double active = scenario.uniform(), passive = scenario.uniform();
+    ASSERT_EQ(dense.decide(robot, state, active, passive), sparse.decide(robot, state, active, passive)) << k;
+  }
+  for (int robot = 0; robot < 2; ++robot) {
+    EXPECT_EQ(dense.visited_states(robot), sparse.visited_states(robot));
+    for (int state : dense.visited_states(robot)) {
+      EXPECT_EQ(dense.q_row(robot, state), sparse.q_row(robot, state));
+      EXPECT_EQ(dense.greedy(robot, state), sparse.greedy(robot, state));
+    }
+  }
+  EXPECT_EQ(sparse.q_row(0, huge_states - 1), std::vector<double>(3, 0.0));  // never visited
+}
+
 TEST(RandomIndex, InRangeUniformAndRejectsZero) {
   Random rng(9);
   const int n = 70000;
