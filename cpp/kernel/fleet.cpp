@@ -465,6 +465,24 @@ void Fleet::ensure_neighbours() const {
     near_[static_cast<std::size_t>(cursor_near_[static_cast<std::size_t>(i)]++)] = j;
     near_[static_cast<std::size_t>(cursor_near_[static_cast<std::size_t>(j)]++)] = i;
   }
+  // Carriers also list the stored buckets around them: stored buckets stay put, so only the carrier's own
+  // motion since the build (pad_) widens the reach.
+  bucket_core_reach_ = std::max({params_.cone.lookahead, params_.best_evade.radius + max_bucket_radius_,
+                                 2.0 * max_bucket_radius_ + params_.max_speed * params_.dt * (1.0 + 1e-9) + 1e-9 +
+                                     max_carry_offset_});
+  const double bucket_reach = bucket_core_reach_ + pad_, bucket_reach_squared = bucket_reach * bucket_reach;
+  bucket_near_start_.resize(n + 1);
+  bucket_near_.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    bucket_near_start_[i] = static_cast<std::int32_t>(bucket_near_.size());
+    if (carrying_[static_cast<Eigen::Index>(i)] < 0 || !params_.bucket_interaction) continue;
+    const Vec2 p = positions_.row(static_cast<Eigen::Index>(i)).transpose();
+    bucket_grid_.for_each_candidate(p, bucket_reach, [&](std::int32_t k) {
+      if (bucket_carrier_[k] < 0 && (bucket_positions_.row(k).transpose() - p).squaredNorm() <= bucket_reach_squared)
+        bucket_near_.push_back(k);
+    });
+  }
+  bucket_near_start_[n] = static_cast<std::int32_t>(bucket_near_.size());
   robots_valid_ = true;
 }
 
@@ -483,15 +501,17 @@ bool Fleet::any_stored_bucket(const Vec2& p, double reach, Predicate&& pred) con
   return bucket_grid_.any_candidate(p, reach, stored);
 }
 
-// Calls visit(k) for every stored bucket filed near `p` (a superset of those within `reach`), skipping
-// those picked up since the grid was built, then for those set down since.
-template <class Visit>
-void Fleet::for_each_stored_bucket(const Vec2& p, double reach, Visit&& visit) const {
-  bucket_grid_.for_each_candidate(p, reach, [&](std::int32_t k) {
-    if (bucket_carrier_[k] < 0) visit(k);
-  });
-  for (const std::int32_t k : loose_buckets_)
-    if (bucket_carrier_[k] < 0) visit(k);
+// The carrier's own queries: the stored buckets on its list (skipping those picked up since) and those set
+// down since the build. Covers every stored bucket within bucket_core_reach_ of the carrier.
+template <class Predicate>
+bool Fleet::any_listed_bucket(int robot, Predicate&& pred) const {
+  const std::int32_t* k = bucket_near_.data() + bucket_near_start_[static_cast<std::size_t>(robot)];
+  const std::int32_t* end = bucket_near_.data() + bucket_near_start_[static_cast<std::size_t>(robot) + 1];
+  for (; k != end; ++k)
+    if (bucket_carrier_[*k] < 0 && pred(*k)) return true;
+  for (const std::int32_t b : loose_buckets_)
+    if (bucket_carrier_[b] < 0 && pred(b)) return true;
+  return false;
 }
 
 Fleet::Outcome Fleet::raise(int robot, EventKind kind, ObjectKind other_kind, std::int32_t other) {
@@ -782,7 +802,7 @@ ObjectKind Fleet::move_blocker(int robot, const Vec2& centre, std::int32_t* othe
       return true;
     };
     if (any_near(robot, [&](std::int32_t j) { return carrying_[j] >= 0 && touches(carrying_[j]); }) ||
-        any_stored_bucket(bucket_centre, br + max_bucket_radius_, touches)) {
+        any_listed_bucket(robot, touches)) {
       *other = hit;
       return ObjectKind::kBucket;
     }
@@ -908,7 +928,9 @@ bool Fleet::anything_visible(int robot, double radius) const {
       return true;
     }
   }
-  return buckets && any_stored_bucket(p, radius + max_bucket_radius_, stored_seen);
+  if (!buckets) return false;
+  if (radius + max_bucket_radius_ <= bucket_core_reach_) return any_listed_bucket(robot, stored_seen);
+  return any_stored_bucket(p, radius + max_bucket_radius_, stored_seen);
 }
 
 double Fleet::best_evade_heading_of(int robot) const {
@@ -935,8 +957,9 @@ double Fleet::best_evade_heading_of(int robot) const {
     return false;
   });
   if (buckets) {
-    for_each_stored_bucket(p, radius + max_bucket_radius_, [&](std::int32_t k) {
+    any_listed_bucket(robot, [&](std::int32_t k) {
       consider(1, k, bucket_positions_.row(k).transpose(), bucket_radii_[k]);
+      return false;
     });
   }
   // Reference: with no neighbours the heading is kept, walls notwithstanding.
@@ -976,8 +999,9 @@ Obstacle Fleet::cone_obstacle_of(int robot) const {
     return false;
   });
   if (buckets) {
-    for_each_stored_bucket(positions_.row(robot).transpose(), params_.cone.lookahead, [&](std::int32_t k) {
+    any_listed_bucket(robot, [&](std::int32_t k) {
       search.offer_disc(ObjectKind::kBucket, k, bucket_positions_.row(k).transpose());
+      return false;
     });
   }
   if (params_.cone.walls) search.offer_walls(params_.map);

@@ -208,8 +208,8 @@ class Fleet {
   double core_reach(double carry_offset) const;
   template <class Predicate>
   bool any_stored_bucket(const Vec2& p, double reach, Predicate&& pred) const;
-  template <class Visit>
-  void for_each_stored_bucket(const Vec2& p, double reach, Visit&& visit) const;
+  template <class Predicate>
+  bool any_listed_bucket(int robot, Predicate&& pred) const;
   /// Calls visit(j) for every robot j on robot's neighbour list; stops early when visit returns true.
   template <class Visit>
   bool any_near(int robot, Visit&& visit) const {
@@ -282,12 +282,15 @@ class Fleet {
   // per-step queries (cone test, gap seeking, move validation, near visibility) stay within core_reach_ and
   // only scan its list. Carried buckets ride with their robots and are found through the same lists. Stored
   // buckets do not move: they sit in a grid rebuilt with the lists when any was set down meanwhile; queries
-  // skip the ones picked up since and scan the few set down since (loose_buckets_). The robot grid serves
+  // skip the ones picked up since and scan the few set down since (loose_buckets_). Carriers also keep a list
+  // of the stored buckets within bucket_core_reach_ + pad_ of them, for their own queries. The robot grid serves
   // queries at other places (is_position_free) and far looks, with reach widened by pad_.
   mutable NeighbourGrid robot_grid_, bucket_grid_;
   mutable bool robots_valid_ = false, buckets_valid_ = false;
   mutable std::vector<std::int32_t> near_start_, near_, cursor_near_, stored_buckets_;
   mutable std::vector<std::int32_t> loose_buckets_;  // set down since the bucket grid was built
+  mutable std::vector<std::int32_t> bucket_near_start_, bucket_near_;  // per carrier: stored buckets nearby
+  mutable double bucket_core_reach_ = 0.0;
   mutable std::vector<std::array<std::int32_t, 2>> pairs_;
   mutable double max_carry_offset_ = 0.0;  // largest |bucket centre - robot centre| among carriers
   mutable double core_reach_ = 0.0;
