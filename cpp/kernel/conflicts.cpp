@@ -47,6 +47,16 @@ void offer_all(ConeSearch& search, ObjectKind kind, const CentresRef& centres, s
 ConeSearch::ConeSearch(const Vec2& p, double heading, const ConeRule& rule)
     : p_(p), heading_(heading), rule_(rule), lookahead_squared_(rule.lookahead * rule.lookahead) {}
 
+ConeSearch::ConeSearch(const Vec2& p, double heading, const Vec2& direction, double cos_half_angle,
+                       const ConeRule& rule)
+    : p_(p),
+      heading_(heading),
+      rule_(rule),
+      lookahead_squared_(rule.lookahead * rule.lookahead),
+      trig_ready_(true),
+      direction_(direction),
+      cos_half_angle_(cos_half_angle) {}
+
 // Called for every candidate of every moving robot each step, so it avoids sqrt and trigonometry until an
 // object is near enough (most searches meet none): |bearing| <= half_angle is d.h >= |d| cos(half_angle).
 void ConeSearch::offer_disc(ObjectKind kind, std::int32_t index, const Vec2& centre) {

@@ -50,6 +50,9 @@ struct Scene {
 class ConeSearch {
  public:
   ConeSearch(const Vec2& p, double heading, const ConeRule& rule);
+  /// The same with the heading's unit vector (cos, sin) and cos(rule.half_angle) already at hand, as the
+  /// fleet keeps them: saves the trigonometry of every search that meets an object.
+  ConeSearch(const Vec2& p, double heading, const Vec2& direction, double cos_half_angle, const ConeRule& rule);
   void offer_disc(ObjectKind kind, std::int32_t index, const Vec2& centre);
   void offer_walls(const MapRect& map);
   const Obstacle& best() const { return best_; }

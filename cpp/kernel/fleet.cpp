@@ -125,6 +125,7 @@ Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const R
 
   // The robot grid and lists are rebuilt every kGridRebuildSteps steps (or after a pickup); in between a
   // robot moves at most that many steps at full speed (pad_), and two robots close in by twice that (skin_).
+  cos_half_angle_ = std::cos(params_.cone.half_angle);
   pad_ = kGridRebuildSteps * params_.max_speed * params_.dt * 1.001 + 1e-9;
   skin_ = 2.0 * pad_;
   // Cells as wide as a list's reach keep each list build to a 3 x 3 block. Stored buckets do not move, so
@@ -989,7 +990,8 @@ double Fleet::best_evade_heading_of(int robot) const {
 Obstacle Fleet::cone_obstacle_of(int robot) const {
   check_robot(robot);
   ensure_neighbours();
-  ConeSearch search(positions_.row(robot).transpose(), headings_[robot], params_.cone);
+  ConeSearch search(positions_.row(robot).transpose(), headings_[robot], heading_dir_.row(robot).transpose(),
+                    cos_half_angle_, params_.cone);
   const int own = carrying_[robot];
   const bool buckets = own >= 0 && params_.bucket_interaction;
   any_near(robot, [&](std::int32_t j) {

@@ -247,6 +247,7 @@ class Fleet {
   bool suspended_skip_controller_ = false;  // decisions resume at motion; arrivals re-run the controller
   Event pending_{};
   std::vector<Event> log_;
+  double cos_half_angle_ = 1.0;  // of the cone rule, for every cone test
   double pad_ = 0.0;  // map units a disc may have moved since the grids were built
   double wait_probability_ = 0.0, exit_probability_ = 0.0;  // per step of dt
   mutable int steps_since_rebuild_ = 0;
