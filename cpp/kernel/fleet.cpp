@@ -118,6 +118,7 @@ Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const R
   man_end_ = Eigen::VectorXd::Zero(n);
   aggression_ = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::quiet_NaN());
   reflexes_.assign(static_cast<std::size_t>(n), {});
+  bucket_lists_.resize(static_cast<std::size_t>(n));
   task_state_.assign(static_cast<std::size_t>(n), 0);
 
   wait_probability_ = rescale_probability(params_.evade_wait_probability, params_.dt, params_.reference_dt);
@@ -420,6 +421,7 @@ void Fleet::ensure_neighbours() const {
       if (bucket_carrier_[b] < 0) stored_buckets_.push_back(b);
     bucket_grid_.rebuild(bucket_positions_, stored_buckets_);
     buckets_valid_ = true;
+    ++bucket_generation_;  // every carrier's bucket list was built from the old grid and loose list
   }
   if (robots_valid_) return;
   steps_since_rebuild_ = 0;
@@ -466,24 +468,14 @@ void Fleet::ensure_neighbours() const {
     near_[static_cast<std::size_t>(cursor_near_[static_cast<std::size_t>(i)]++)] = j;
     near_[static_cast<std::size_t>(cursor_near_[static_cast<std::size_t>(j)]++)] = i;
   }
-  // Carriers also list the stored buckets around them: stored buckets stay put, so only the carrier's own
-  // motion since the build (pad_) widens the reach.
-  bucket_core_reach_ = std::max({params_.cone.lookahead, params_.best_evade.radius + max_bucket_radius_,
-                                 2.0 * max_bucket_radius_ + params_.max_speed * params_.dt * (1.0 + 1e-9) + 1e-9 +
-                                     max_carry_offset_});
-  const double bucket_reach = bucket_core_reach_ + pad_, bucket_reach_squared = bucket_reach * bucket_reach;
-  bucket_near_start_.resize(n + 1);
-  bucket_near_.clear();
-  for (std::size_t i = 0; i < n; ++i) {
-    bucket_near_start_[i] = static_cast<std::int32_t>(bucket_near_.size());
-    if (carrying_[static_cast<Eigen::Index>(i)] < 0 || !params_.bucket_interaction) continue;
-    const Vec2 p = positions_.row(static_cast<Eigen::Index>(i)).transpose();
-    bucket_grid_.for_each_candidate(p, bucket_reach, [&](std::int32_t k) {
-      if (bucket_carrier_[k] < 0 && (bucket_positions_.row(k).transpose() - p).squaredNorm() <= bucket_reach_squared)
-        bucket_near_.push_back(k);
-    });
+  // Carriers list the stored buckets around them (bucket_list_of); a wider carry offset widens that reach.
+  const double bucket_core = std::max({params_.cone.lookahead, params_.best_evade.radius + max_bucket_radius_,
+                                       2.0 * max_bucket_radius_ + params_.max_speed * params_.dt * (1.0 + 1e-9) +
+                                           1e-9 + max_carry_offset_});
+  if (bucket_core != bucket_core_reach_) {
+    bucket_core_reach_ = bucket_core;
+    ++bucket_generation_;
   }
-  bucket_near_start_[n] = static_cast<std::int32_t>(bucket_near_.size());
   robots_valid_ = true;
 }
 
@@ -502,14 +494,29 @@ bool Fleet::any_stored_bucket(const Vec2& p, double reach, Predicate&& pred) con
   return bucket_grid_.any_candidate(p, reach, stored);
 }
 
+// The stored buckets within bucket_core_reach_ + pad_ of where the carrier stood when its list was made.
+// Stored buckets stay put, so the list serves until the carrier has moved pad_ away (robots waiting in a
+// queue keep theirs for long), or until the grid is refiled or the reach grows (a new generation).
+const std::vector<std::int32_t>& Fleet::bucket_list_of(int robot) const {
+  BucketList& list = bucket_lists_[static_cast<std::size_t>(robot)];
+  const Vec2 p = positions_.row(robot).transpose();
+  if (list.generation == bucket_generation_ && (p - list.origin).squaredNorm() <= pad_ * pad_) return list.buckets;
+  const double reach = bucket_core_reach_ + pad_, reach_squared = reach * reach;
+  list.buckets.clear();
+  bucket_grid_.for_each_candidate(p, reach, [&](std::int32_t k) {
+    if ((bucket_positions_.row(k).transpose() - p).squaredNorm() <= reach_squared) list.buckets.push_back(k);
+  });
+  list.origin = p;
+  list.generation = bucket_generation_;
+  return list.buckets;
+}
+
 // The carrier's own queries: the stored buckets on its list (skipping those picked up since) and those set
-// down since the build. Covers every stored bucket within bucket_core_reach_ of the carrier.
+// down since the grid was filed. Covers every stored bucket within bucket_core_reach_ of the carrier.
 template <class Predicate>
 bool Fleet::any_listed_bucket(int robot, Predicate&& pred) const {
-  const std::int32_t* k = bucket_near_.data() + bucket_near_start_[static_cast<std::size_t>(robot)];
-  const std::int32_t* end = bucket_near_.data() + bucket_near_start_[static_cast<std::size_t>(robot) + 1];
-  for (; k != end; ++k)
-    if (bucket_carrier_[*k] < 0 && pred(*k)) return true;
+  for (const std::int32_t k : bucket_list_of(robot))
+    if (bucket_carrier_[k] < 0 && pred(k)) return true;
   for (const std::int32_t b : loose_buckets_)
     if (bucket_carrier_[b] < 0 && pred(b)) return true;
   return false;

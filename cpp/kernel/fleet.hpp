@@ -210,6 +210,7 @@ class Fleet {
   bool any_stored_bucket(const Vec2& p, double reach, Predicate&& pred) const;
   template <class Predicate>
   bool any_listed_bucket(int robot, Predicate&& pred) const;
+  const std::vector<std::int32_t>& bucket_list_of(int robot) const;
   /// Calls visit(j) for every robot j on robot's neighbour list; stops early when visit returns true.
   template <class Visit>
   bool any_near(int robot, Visit&& visit) const {
@@ -284,13 +285,19 @@ class Fleet {
   // only scan its list. Carried buckets ride with their robots and are found through the same lists. Stored
   // buckets do not move: they sit in a grid rebuilt with the lists when any was set down meanwhile; queries
   // skip the ones picked up since and scan the few set down since (loose_buckets_). Carriers also keep a list
-  // of the stored buckets within bucket_core_reach_ + pad_ of them, for their own queries. The robot grid serves
+  // of the stored buckets around them for their own queries, remade once they have moved pad_ away. The robot grid serves
   // queries at other places (is_position_free) and far looks, with reach widened by pad_.
   mutable NeighbourGrid robot_grid_, bucket_grid_;
   mutable bool robots_valid_ = false, buckets_valid_ = false;
   mutable std::vector<std::int32_t> near_start_, near_, cursor_near_, stored_buckets_;
   mutable std::vector<std::int32_t> loose_buckets_;  // set down since the bucket grid was built
-  mutable std::vector<std::int32_t> bucket_near_start_, bucket_near_;  // per carrier: stored buckets nearby
+  struct BucketList {
+    std::vector<std::int32_t> buckets;
+    Vec2 origin = Vec2::Zero();
+    std::uint64_t generation = 0;  // bucket_generation_ starts at 1: a new list is stale
+  };
+  mutable std::vector<BucketList> bucket_lists_;  // per robot; used while it carries
+  mutable std::uint64_t bucket_generation_ = 1;
   mutable double bucket_core_reach_ = 0.0;
   mutable std::vector<std::array<std::int32_t, 2>> pairs_;
   mutable double max_carry_offset_ = 0.0;  // largest |bucket centre - robot centre| among carriers
