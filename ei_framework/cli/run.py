@@ -2,11 +2,14 @@
 
 Examples: ``ei-run``, ``ei-run robots=60 seed=3``, ``ei-run world.gothru=true``, ``ei-run -m robots=10,20``.
 Each job writes ``results.jsonl`` (one record per replication, rewritten atomically after each one) in its
-Hydra output directory and prints a short summary.
+Hydra output directory and prints a short summary. The job's return value, for a sweeper such as Optuna's,
+is the mean of ``letters_placed_window`` over its replications.
 """
 
 from __future__ import annotations
 
+import math
+import statistics
 import sys
 from collections.abc import Iterator
 from concurrent.futures import ProcessPoolExecutor
@@ -86,15 +89,28 @@ def run_job(cfg: dict[str, Any]) -> list[dict[str, Any]]:
     return records
 
 
+def objective(records: list[dict[str, Any]]) -> float:
+    """The job's value for a sweeper: mean letters placed in the measurement window over the replications.
+
+    Hydra hands a task function's return value to the sweeper; the Optuna sweeper maximises it
+    (``conf/experiment/tune_duration.yaml``). NaN for a job without records, so that Optuna marks the
+    trial failed and goes on, as the other sweeps do with a failed job.
+    """
+    if not records:
+        return math.nan
+    return statistics.fmean(record["letters_placed_window"] for record in records)
+
+
 @hydra.main(version_base="1.3", config_path=str(conf_dir()), config_name="config")
-def _hydra_main(cfg: DictConfig) -> None:
+def _hydra_main(cfg: DictConfig) -> float:
     plain = OmegaConf.to_container(cfg, resolve=True)
     assert isinstance(plain, dict)
     config = {str(k): v for k, v in plain.items()}
     sweeping = HydraConfig.get().mode == RunMode.MULTIRUN
     try:
-        run_job(config)
+        records = run_job(config)
         Path("error.json").unlink(missing_ok=True)  # a re-run that succeeds clears an earlier failure
+        return objective(records)
     except (ConfigError, PluginError) as error:
         print(f"ei-run: configuration error: {error}", file=sys.stderr)
         if not sweeping:
@@ -106,6 +122,7 @@ def _hydra_main(cfg: DictConfig) -> None:
         # In a sweep one failed job must not stop the others: report it beside its results and go on.
         write_error(Path("error.json"), config, list(HydraConfig.get().overrides.task), error)
         print(f"ei-run: job failed ({error}); details in {Path('error.json').resolve()}", file=sys.stderr)
+    return objective([])
 
 
 def main() -> None:
