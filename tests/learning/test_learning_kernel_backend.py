@@ -1,8 +1,8 @@
 """The kernel learner backend decides exactly as the Python learners it replicates.
 
 Each case runs twice: decided by the kernel-resident Q learner, and decided in Python by the reference
-learner (stateless_q or multistate_q) whose ``random`` is a ``_kernel.Random`` of the same seed, so both
-draw the same numbers. Everything the run reports -- letters, conflicts, collisions, the learning
+learner (stateless_q or multistate_q), whose ``random`` is by default a ``_kernel.Random`` of the same seed,
+so both draw the same numbers. Everything the run reports -- letters, conflicts, collisions, the learning
 telemetry -- and every Q value must then be identical; only ``python_decisions`` tells the paths apart.
 Also checked: which configurations may use the kernel, and that forcing the Python path still works.
 """
@@ -84,7 +84,7 @@ def test_kernel_learner_equals_the_python_learner_on_the_same_stream(case):
 
     python = Simulation(dataclasses.replace(spec, use_kernel_learner=False))
     assert not python.coordinator.kernel_learner and not python.fleet.has_learner
-    python.coordinator.learner.random = _kernel.Random(python.coordinator.learner.seed)
+    assert isinstance(python.coordinator.learner.random, _kernel.Random)  # the backend stream, by default
     python_summary = comparable(python.run())
 
     assert kernel_summary.pop("python_decisions") == 0

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from ei_framework import _kernel
 from ei_framework.api import KernelQ, Learner, register_learner
 from ei_plugins.learners.epsilon_greedy import epsilon_greedy_min, greedy_min
 from ei_plugins.learners.stateless_q import QParams
@@ -32,6 +33,8 @@ class MultiStateQ(Learner):
 
     def __init__(self, *args: object, **kwargs: object) -> None:
         super().__init__(*args, **kwargs)  # type: ignore[arg-type]
+        # The kernel backend's stream, as for stateless_q: both paths draw the same numbers.
+        self.random = _kernel.Random(self.seed)
         # Rows are created on first visit: most (state, robot) pairs of a large state space never occur.
         self.q: list[dict[int, list[float]]] = [{} for _ in range(self.n_robots)]
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from ei_framework import _kernel
 from ei_framework.api import KernelQ, Learner, register_learner
 from ei_plugins.learners.epsilon_greedy import epsilon_greedy_min, greedy_min
 
@@ -35,6 +36,9 @@ class StatelessQ(Learner):
 
     def __init__(self, *args: object, **kwargs: object) -> None:
         super().__init__(*args, **kwargs)  # type: ignore[arg-type]
+        # The kernel backend's own stream: deciding here or in the kernel then draws the same numbers, so
+        # use_kernel_learner changes the speed of a run, never its results.
+        self.random = _kernel.Random(self.seed)
         self.q = [[0.0] * self.actions.size for _ in range(self.n_robots)]
 
     def choose(self, robot: int, state: int) -> int:
