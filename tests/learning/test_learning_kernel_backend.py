@@ -30,6 +30,7 @@ PAPER_BASE = [
     ("aggression", {"duration_ms": 20}),
 ]
 CASES = {
+    "random": ("random", ()),
     "stateless_q": ("stateless_q", ()),
     "multistate_q[position]": ("multistate_q", ("position",)),
     "multistate_q[position,heading,task]": ("multistate_q", ("position", "heading", "task")),
@@ -94,6 +95,9 @@ def test_kernel_learner_equals_the_python_learner_on_the_same_stream(case):
     assert len(learning["per_action_window"]) == len(PAPER_BASE), "every action was tried"
     assert sum(learning["final_greedy"].values()) == 20
 
+    if learner == "random":  # rho 0: the kernel's table never moves off zero
+        assert all(not kernel.fleet.learner_q(r, 0).any() for r in range(20))
+        return
     # The tables themselves, row by row (Python also creates rows when the telemetry reads them).
     python_rows = q_tables(python)
     for robot in range(20):
@@ -155,7 +159,7 @@ class HalfEi(Reward):
             {"learner": choice(LEARNERS, "hierarchical_q", "learner")},
             False,
         ),
-        ("random has no kernel program", {"learner": choice(LEARNERS, "random", "learner")}, False),
+        ("random: always exploring", {"learner": choice(LEARNERS, "random", "learner")}, True),
         (
             "an action without a reflex",
             {"actions": (choice(METHODS, "original", "method"), choice(METHODS, "dynamic_window", "method"))},
