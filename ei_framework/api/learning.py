@@ -25,6 +25,7 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
+import numpy.typing as npt
 
 
 @dataclass(frozen=True)
@@ -151,6 +152,16 @@ class Reward(abc.ABC):
     @abc.abstractmethod
     def cost(self, active_s: float, passive_s: float) -> float:
         """Cost of the method used at a conflict: ``active_s`` coordinating, then ``passive_s`` on task."""
+
+    def costs(
+        self, active_s: npt.NDArray[np.float64], passive_s: npt.NDArray[np.float64]
+    ) -> npt.NDArray[np.float64]:
+        """``cost`` of every episode of a run at once, for the telemetry (tens of thousands per run).
+
+        The default calls ``cost`` per episode; a reward with a closed form may override it with array
+        arithmetic that gives the same numbers.
+        """
+        return np.array([self.cost(a, p) for a, p in zip(active_s.tolist(), passive_s.tolist(), strict=True)])
 
     def kernel_reward(self) -> KernelReward | None:
         """The kernel reward equal to ``cost``, or None (the default: only Python can compute it)."""

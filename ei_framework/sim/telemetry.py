@@ -38,7 +38,7 @@ def learning_telemetry(
     """The ``learning`` object of a results record."""
     labels = coordinator.learner.actions.labels
     robot, time, active, passive = intervals.episodes()
-    costs = np.array([coordinator.reward.cost(a, p) for a, p in zip(active, passive, strict=True)])
+    costs = coordinator.reward.costs(active, passive)
     if coordinator.reflex_action is not None:
         actions = np.full(len(robot), coordinator.reflex_action, dtype=np.int64)
     elif coordinator.kernel_learner:

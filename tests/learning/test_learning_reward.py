@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
-from ei_framework.api import REWARDS
+from ei_framework.api import REWARDS, Reward
 
 
 @pytest.fixture
@@ -37,3 +38,19 @@ def test_lower_is_better_for_the_same_coordination_time(ei):
 def test_negative_interval_raises(ei, active_s, passive_s):
     with pytest.raises(ValueError, match="must be >= 0"):
         ei.cost(active_s, passive_s)
+
+
+def test_array_costs_equal_the_scalar_cost_bit_for_bit(ei):
+    rng = np.random.default_rng(3)
+    active = np.concatenate([rng.exponential(0.5, 500), [0.0, 0.0, 2.0]])
+    passive = np.concatenate([rng.exponential(3.0, 500), [0.0, 4.0, 0.0]])
+    active[::7] = 0.0
+    expected = [ei.cost(a, p) for a, p in zip(active.tolist(), passive.tolist(), strict=True)]
+    assert ei.costs(active, passive).tolist() == expected
+    # The base class's default (a loop over cost) gives the same.
+    assert Reward.costs(ei, active, passive).tolist() == expected
+
+
+def test_array_costs_reject_a_negative_interval(ei):
+    with pytest.raises(ValueError, match="must be >= 0"):
+        ei.costs(np.array([1.0, -0.5]), np.array([1.0, 1.0]))

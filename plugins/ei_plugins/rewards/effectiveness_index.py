@@ -13,6 +13,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+import numpy.typing as npt
+
 from ei_framework.api import KernelReward, Reward, register_reward
 
 
@@ -30,6 +33,17 @@ class EffectivenessIndex(Reward):
             raise ValueError(f"intervals must be >= 0, got active {active_s} s and passive {passive_s} s")
         total = active_s + passive_s
         return 1.0 if total == 0 else active_s / total
+
+    def costs(
+        self, active_s: npt.NDArray[np.float64], passive_s: npt.NDArray[np.float64]
+    ) -> npt.NDArray[np.float64]:
+        """``cost`` for arrays: the same IEEE division per element, so the same numbers."""
+        if np.any(active_s < 0) or np.any(passive_s < 0):
+            bad = int(np.flatnonzero((active_s < 0) | (passive_s < 0))[0])
+            self.cost(float(active_s[bad]), float(passive_s[bad]))  # raises with the offending pair
+        total = active_s + passive_s
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.where(total == 0, 1.0, active_s / np.where(total == 0, 1.0, total))
 
     def kernel_reward(self) -> KernelReward:
         """The kernel computes this same formula, edge case included."""
