@@ -133,7 +133,9 @@ class IntervalBook:
         time = np.concatenate(self._time)
         start = np.concatenate(self._is_start)
         action = np.concatenate(self._action)
-        order = np.argsort(robot, kind="stable")
+        # A stable sort of 16-bit keys is numpy's radix sort, linear in the hundreds of thousands of events.
+        keys = robot.astype(np.int16) if self.n <= np.iinfo(np.int16).max else robot
+        order = np.argsort(keys, kind="stable")
         robot, time, start, action = robot[order], time[order], start[order], action[order]
         i = np.flatnonzero(start[:-2] & ~start[1:-1] & start[2:])
         same = (robot[i] == robot[i + 1]) & (robot[i] == robot[i + 2])
