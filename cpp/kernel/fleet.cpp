@@ -151,8 +151,7 @@ double Fleet::core_reach(double carry_offset) const {
 // ---------------------------------------------------------------- commands
 
 // The messages are built only on failure: these checks sit on paths the stepper takes every step.
-void Fleet::check_robot(int robot) const {
-  if (robot >= 0 && robot < robot_count()) return;
+void Fleet::robot_out_of_range(int robot) const {
   throw std::invalid_argument("robot index " + std::to_string(robot) + " out of range [0, " +
                               std::to_string(robot_count()) + ")");
 }
@@ -411,7 +410,7 @@ std::vector<Event> Fleet::drain_log() {
   return out;
 }
 
-void Fleet::ensure_neighbours() const {
+void Fleet::rebuild_neighbours() const {
   // Buckets set down since the last build are filed with the robots' periodic rebuild.
   if (!robots_valid_ && !loose_buckets_.empty()) buckets_valid_ = false;
   if (!buckets_valid_) {
@@ -439,6 +438,20 @@ void Fleet::ensure_neighbours() const {
   // The test's outcome is unpredictable, so a candidate is always written and only counted if it passes;
   // pairs_ keeps its size between builds and holds `count` pairs.
   std::size_t count = 0;
+  // A small fleet on a big map: testing every pair is cheaper than sweeping mostly empty cells.
+  const std::size_t all_pairs = n * (n - std::min<std::size_t>(n, 1)) / 2;
+  if (all_pairs <= 4 * static_cast<std::size_t>(robot_grid_.columns()) * static_cast<std::size_t>(robot_grid_.rows())) {
+    if (all_pairs > pairs_.size()) pairs_.resize(all_pairs);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double xi = positions_(static_cast<Eigen::Index>(i), 0), yi = positions_(static_cast<Eigen::Index>(i), 1);
+      for (std::size_t j = i + 1; j < n; ++j) {
+        const double dx = xi - positions_(static_cast<Eigen::Index>(j), 0);
+        const double dy = yi - positions_(static_cast<Eigen::Index>(j), 1);
+        pairs_[count] = {static_cast<std::int32_t>(i), static_cast<std::int32_t>(j)};
+        count += static_cast<std::size_t>(dx * dx + dy * dy <= reach_squared);
+      }
+    }
+  } else {
   robot_grid_.for_each_adjacent_block([&](const std::int32_t* first, std::int32_t a0, std::int32_t a1, std::int32_t b0,
                                           std::int32_t b1, bool same_cell) {
     const auto most = static_cast<std::size_t>(a1 - a0) * static_cast<std::size_t>(b1 - b0);
@@ -454,6 +467,7 @@ void Fleet::ensure_neighbours() const {
       }
     }
   });
+  }
   near_start_.assign(n + 1, 0);
   for (std::size_t k = 0; k < count; ++k) {
     const auto [i, j] = pairs_[k];

@@ -204,7 +204,11 @@ class Fleet {
 
  private:
   enum class Outcome { kContinue, kStop };
-  void ensure_neighbours() const;
+  // Called before every query; inline so that the common case (nothing to rebuild) costs one test.
+  void ensure_neighbours() const {
+    if (!robots_valid_ || !buckets_valid_) rebuild_neighbours();
+  }
+  void rebuild_neighbours() const;
   double core_reach(double carry_offset) const;
   template <class Predicate>
   bool any_stored_bucket(const Vec2& p, double reach, Predicate&& pred) const;
@@ -232,7 +236,11 @@ class Fleet {
   Outcome finish_manoeuvre(int robot);
   Outcome run_task(int robot, bool suppress_conflicts);
   ObjectKind move_blocker(int robot, const Vec2& centre, std::int32_t* other) const;
-  void check_robot(int robot) const;
+  // Inline for the same reason; only the failure (building the message) is out of line.
+  void check_robot(int robot) const {
+    if (robot < 0 || robot >= robot_count()) robot_out_of_range(robot);
+  }
+  [[noreturn]] void robot_out_of_range(int robot) const;
   void check_bucket(int bucket) const;
   void clear_manoeuvre_state(int robot);
   void point(int robot, double heading);
