@@ -11,6 +11,12 @@
 namespace ei {
 namespace {
 
+// A literal message: nothing is built unless the check fails (these checks sit on per-conflict paths,
+// where constructing a std::string per call meant a heap allocation).
+void require(bool ok, const char* message) {
+  if (!ok) throw std::invalid_argument(message);
+}
+
 void require(bool ok, const std::string& message) {
   if (!ok) throw std::invalid_argument(message);
 }
