@@ -363,7 +363,12 @@ PYBIND11_MODULE(_kernel, m) {
                                   static_cast<int>(event->other_kind), event->other);
           },
           py::arg("until"))
-      .def("drain_log", [](ei::Fleet& f) { return events_to_array(f.drain_log()); })
+      .def("drain_log",
+           [](ei::Fleet& f) {
+             py::array events = events_to_array(f.log());
+             f.clear_log();
+             return events;
+           })
       .def(
           "is_position_free",
           [](const ei::Fleet& f, int robot, double x, double y) { return f.is_position_free(robot, {x, y}); },

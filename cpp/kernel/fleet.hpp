@@ -165,6 +165,10 @@ class Fleet {
   std::optional<Event> advance(double until);
   /// Moves the log out (the fleet's log is empty afterwards).
   std::vector<Event> drain_log();
+  /// The log so far, and emptying it while keeping its storage: a caller that copies the events out every
+  /// few simulated seconds (the bindings) spares the stepper regrowing, and page-faulting, a fresh log.
+  const std::vector<Event>& log() const { return log_; }
+  void clear_log() { log_.clear(); }
 
   // ---- queries ----
   /// Would robot `robot` be legal at `p` (inside the map, not touching another interacting robot, and when
