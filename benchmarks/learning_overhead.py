@@ -26,19 +26,13 @@ import dataclasses
 import statistics
 from typing import Any
 
-from ei_framework.api import LEARNERS, METHODS, STATE_FEATURES, build_params
+from ei_framework.api import LEARNERS, STATE_FEATURES, build_params
+from ei_framework.cli.run_config import configured_action_set
 from ei_framework.sim.run_spec import PluginChoice, RunSpec
 from ei_framework.sim.simulation import Simulation
 
 LEARNING_TARGET = 1.30  # learning may cost at most 30 % over fixed original (issue target)
 
-PAPER_BASE = [
-    ("original", {}),
-    ("best_evade", {"duration_ms": 20}),
-    ("repel", {"duration_ms": 20}),
-    ("noise", {"duration_ms": 20}),
-    ("aggression", {"duration_ms": 20}),
-]
 
 
 def _choice(registry: Any, name: str, kind: str, values: dict[str, Any] | None = None) -> PluginChoice:
@@ -47,7 +41,7 @@ def _choice(registry: Any, name: str, kind: str, values: dict[str, Any] | None =
 
 def learning_specs(base: RunSpec) -> list[tuple[str, RunSpec, bool]]:
     """(label, spec, same trajectories as the baseline) per row; the first row is the baseline."""
-    paper_base = tuple(_choice(METHODS, n, "method", v) for n, v in PAPER_BASE)
+    paper_base = configured_action_set("paper_base")
     stateless = _choice(LEARNERS, "stateless_q", "learner")
     multistate = _choice(LEARNERS, "multistate_q", "learner")
     position = (_choice(STATE_FEATURES, "position", "state"),)

@@ -9,6 +9,8 @@ import dataclasses
 import math
 from typing import Any
 
+from omegaconf import OmegaConf
+
 from ei_framework.api import (
     ALLOCATORS,
     LEARNERS,
@@ -19,6 +21,7 @@ from ei_framework.api import (
     Registry,
     build_params,
 )
+from ei_framework.cli.conf_dir import conf_dir
 from ei_framework.sim.motion import MotionConfig
 from ei_framework.sim.run_spec import PluginChoice, RunSpec
 from ei_framework.world.config import WorldConfig
@@ -107,6 +110,15 @@ def _actions(cfg: dict[str, Any]) -> tuple[str, tuple[PluginChoice, ...]]:
             )
         choices.append(choice)
     return name, tuple(choices)
+
+
+def configured_action_set(name: str) -> tuple[PluginChoice, ...]:
+    """The actions of ``conf/actions/<name>.yaml``, checked as ``actions=<name>`` is.
+
+    Benchmarks and tests that need the paper's sets read them here instead of restating them.
+    """
+    group = OmegaConf.to_container(OmegaConf.load(conf_dir() / "actions" / f"{name}.yaml"))
+    return _actions({"actions": group})[1]
 
 
 def _state(cfg: dict[str, Any]) -> tuple[PluginChoice, ...]:

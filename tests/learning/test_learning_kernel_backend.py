@@ -16,19 +16,14 @@ import pytest
 
 from ei_framework import _kernel
 from ei_framework.api import LEARNERS, METHODS, REWARDS, STATE_FEATURES, Reward, build_params
+from ei_framework.cli.run_config import configured_action_set
 from ei_framework.sim.coordinator import Coordinator
 from ei_framework.sim.motion import MotionConfig
 from ei_framework.sim.run_spec import PluginChoice, RunSpec
 from ei_framework.sim.simulation import Simulation
 from ei_framework.world.config import WorldConfig
 
-PAPER_BASE = [
-    ("original", {}),
-    ("best_evade", {"duration_ms": 20}),
-    ("repel", {"duration_ms": 20}),
-    ("noise", {"duration_ms": 20}),
-    ("aggression", {"duration_ms": 20}),
-]
+PAPER_BASE = configured_action_set("paper_base")
 CASES = {
     "random": ("random", ()),
     "stateless_q": ("stateless_q", ()),
@@ -57,7 +52,7 @@ def learning_spec(learner: str, state: tuple[str, ...] = (), actions=PAPER_BASE,
         window_s=30.0,
         seed=0,
         learner=choice(LEARNERS, learner, "learner"),
-        actions=tuple(choice(METHODS, n, "method", **p) for n, p in actions),
+        actions=tuple(actions),
         actions_name="paper_base",
         state=tuple(choice(STATE_FEATURES, s, "state") for s in state),
         **fields,
