@@ -500,18 +500,12 @@ void Fleet::rebuild_neighbours() const {
 }
 
 // Stored buckets near `p` for which pred is true: the grid's (skipping those picked up since it was built),
-// then those set down since. Near cells first: a far look usually ends at the first bucket it meets.
+// then those set down since: for queries at any place (is_position_free).
 template <class Predicate>
 bool Fleet::any_stored_bucket(const Vec2& p, double reach, Predicate&& pred) const {
   auto stored = [&](std::int32_t k) { return bucket_carrier_[k] < 0 && pred(k); };
-  if (std::any_of(loose_buckets_.begin(), loose_buckets_.end(), stored)) return true;
-  const double near = std::min(reach, bucket_grid_.cell_size());
-  if (bucket_grid_.any_candidate(p, near, stored)) return true;
-  if (reach <= near) return false;
-  const double cells = 2.0 * reach / bucket_grid_.cell_size() + 1.0;
-  if (cells * cells > static_cast<double>(stored_buckets_.size()))
-    return std::any_of(stored_buckets_.begin(), stored_buckets_.end(), stored);
-  return bucket_grid_.any_candidate(p, reach, stored);
+  return std::any_of(loose_buckets_.begin(), loose_buckets_.end(), stored) ||
+         bucket_grid_.any_candidate(p, reach, stored);
 }
 
 // The stored buckets within bucket_core_reach_ + pad_ of where the carrier stood when its list was made.

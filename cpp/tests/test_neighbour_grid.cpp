@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <map>
 #include <stdexcept>
+#include <utility>
 
 namespace ei {
 namespace {
@@ -51,6 +54,39 @@ TEST(NeighbourGrid, CandidatesIncludeEveryDiscInReachAndOutOfMapDiscs) {
   seen.clear();
   grid.for_each_candidate(Vec2(245.0, 150.0), 6.0, [&](std::int32_t i) { seen.push_back(i); });
   EXPECT_EQ(seen, (std::vector<std::int32_t>{3}));
+}
+
+// The fleet's neighbour lists come from this sweep: with cells at least `reach` wide, every pair of discs
+// within `reach` must be offered exactly once, whatever the scene, including discs outside the map and a
+// subset rebuild.
+TEST(NeighbourGrid, AdjacentBlocksOfferEveryPairWithinReachOnce) {
+  const MapRect map{200.0, 300.0};
+  const double reach = 22.7;
+  for (std::uint64_t seed = 0; seed < 5; ++seed) {
+    test::DiscScene scene = test::random_discs(seed, 150, map);
+    scene.centres.row(0) << -40.0, 320.0;  // outside the map: filed in a border cell
+    std::vector<std::int32_t> members;
+    for (std::int32_t i = 0; i < 150; ++i)
+      if (i % 7 != 3) members.push_back(i);  // a subset, as the stored-bucket grid files
+    NeighbourGrid grid(map, reach);
+    grid.rebuild(scene.centres, members);
+    std::map<std::pair<std::int32_t, std::int32_t>, int> offered;
+    grid.for_each_adjacent_block([&](const std::int32_t* first, std::int32_t a0, std::int32_t a1, std::int32_t b0,
+                                     std::int32_t b1, bool same_cell) {
+      for (std::int32_t a = a0; a < a1; ++a)
+        for (std::int32_t b = same_cell ? a + 1 : b0; b < b1; ++b)
+          ++offered[{std::min(first[a], first[b]), std::max(first[a], first[b])}];
+    });
+    for (const auto& [pair, times] : offered) EXPECT_EQ(times, 1) << pair.first << "-" << pair.second;
+    for (std::size_t x = 0; x < members.size(); ++x) {
+      for (std::size_t y = x + 1; y < members.size(); ++y) {
+        const std::int32_t i = members[x], j = members[y];
+        if ((scene.centres.row(i) - scene.centres.row(j)).norm() <= reach) {
+          EXPECT_EQ(offered.count({i, j}), 1u) << "seed " << seed << ": " << i << "-" << j << " missed";
+        }
+      }
+    }
+  }
 }
 
 TEST(PairsWithin, HandComputedTouchingAndGaps) {
