@@ -31,8 +31,9 @@ from ei_framework.world.layout import initial_robot_positions
 from ei_framework.world.stations import Station
 from ei_framework.world.warehouse import build_warehouse
 
-LOG_DRAIN_INTERVAL_S = 30.0
-"""Simulated seconds between bulk reads of the kernel log; bounds its memory, costs nothing measurable."""
+LOG_DRAIN_INTERVAL_S = 120.0
+"""Simulated seconds between bulk reads of the kernel log: bounds its memory (about 10 MB at 1000 robots), and
+each read costs a fixed few numpy calls, which at 30 s was 2 % of a 20-robot run."""
 
 
 def _params(cls: type, choice: PluginChoice) -> Any:
