@@ -12,21 +12,22 @@ class TimeShares:
     def __init__(self, n_robots: int, since: float = 0.0) -> None:
         self._task: list[tuple[Enum | None, float]] = [(None, since)] * n_robots
         self._step: list[tuple[Enum | None, float]] = [(None, since)] * n_robots
-        self.task_seconds: defaultdict[str, float] = defaultdict(float)
-        self.step_seconds: defaultdict[str, float] = defaultdict(float)
+        # Keyed by the kind itself: an enum's ``.value`` is a descriptor call, too slow for every event.
+        self.task_seconds: defaultdict[Enum, float] = defaultdict(float)
+        self.step_seconds: defaultdict[Enum, float] = defaultdict(float)
 
     def task_started(self, robot: int, kind: Enum, now: float) -> None:
         """Close the robot's previous task interval and open one of ``kind``."""
         previous, since = self._task[robot]
         if previous is not None:
-            self.task_seconds[previous.value] += now - since
+            self.task_seconds[previous] += now - since
         self._task[robot] = (kind, now)
 
     def step_started(self, robot: int, kind: Enum, now: float) -> None:
         """Close the robot's previous step interval and open one of ``kind``."""
         previous, since = self._step[robot]
         if previous is not None:
-            self.step_seconds[previous.value] += now - since
+            self.step_seconds[previous] += now - since
         self._step[robot] = (kind, now)
 
     def restart(self, now: float) -> None:
@@ -49,5 +50,6 @@ class TimeShares:
         out: dict[str, dict[str, float]] = {}
         for name, table in (("task", self.task_seconds), ("step", self.step_seconds)):
             total = sum(table.values())
-            out[name] = {k: (v / total if total > 0 else 0.0) for k, v in sorted(table.items())}
+            by_name = sorted((kind.value, seconds) for kind, seconds in table.items())
+            out[name] = {k: (v / total if total > 0 else 0.0) for k, v in by_name}
         return out
