@@ -147,12 +147,22 @@ Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const R
 // the buckets they carry (which lie up to carry_offset from their centres): the cone's look-ahead, the
 // gap-seeking circle plus a radius, and the touching distance from where the robot moves to this step.
 double Fleet::core_reach(double carry_offset) const {
-  const double step = params_.max_speed * params_.dt * (1.0 + 1e-9) + 1e-9;
+  const double step = step_travel();
   const double lookahead = params_.cone.lookahead, circle = params_.best_evade.radius;
   return std::max({lookahead, circle + max_robot_radius_, 2.0 * max_robot_radius_ + step,
                    lookahead + carry_offset, circle + max_bucket_radius_ + carry_offset,
                    2.0 * max_bucket_radius_ + step + 2.0 * carry_offset});
 }
+
+// The centre distance within which a carrier's own queries look for stored buckets: the same three
+// queries, measured from the carrier to bucket centres, its own bucket lying up to carry_offset off.
+double Fleet::bucket_core_reach(double carry_offset) const {
+  return std::max({params_.cone.lookahead, params_.best_evade.radius + max_bucket_radius_,
+                   2.0 * max_bucket_radius_ + step_travel() + carry_offset});
+}
+
+// How far a robot can move in one step, with a margin over rounding.
+double Fleet::step_travel() const { return params_.max_speed * params_.dt * (1.0 + 1e-9) + 1e-9; }
 
 // ---------------------------------------------------------------- commands
 
@@ -489,9 +499,7 @@ void Fleet::rebuild_neighbours() const {
     near_[static_cast<std::size_t>(cursor_near_[static_cast<std::size_t>(j)]++)] = i;
   }
   // Carriers list the stored buckets around them (bucket_list_of); a wider carry offset widens that reach.
-  const double bucket_core = std::max({params_.cone.lookahead, params_.best_evade.radius + max_bucket_radius_,
-                                       2.0 * max_bucket_radius_ + params_.max_speed * params_.dt * (1.0 + 1e-9) +
-                                           1e-9 + max_carry_offset_});
+  const double bucket_core = bucket_core_reach(max_carry_offset_);
   if (bucket_core != bucket_core_reach_) {
     bucket_core_reach_ = bucket_core;
     ++bucket_generation_;

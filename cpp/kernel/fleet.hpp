@@ -214,6 +214,8 @@ class Fleet {
   }
   void rebuild_neighbours() const;
   double core_reach(double carry_offset) const;
+  double bucket_core_reach(double carry_offset) const;
+  double step_travel() const;
   template <class Predicate>
   bool any_stored_bucket(const Vec2& p, double reach, Predicate&& pred) const;
   template <class Predicate>
