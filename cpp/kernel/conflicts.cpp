@@ -59,10 +59,7 @@ ConeSearch::ConeSearch(const Vec2& p, double heading, const Vec2& direction, dou
 
 // Called for every candidate of every moving robot each step, so it avoids sqrt and trigonometry until an
 // object is near enough (most searches meet none): |bearing| <= half_angle is d.h >= |d| cos(half_angle).
-void ConeSearch::offer_disc(ObjectKind kind, std::int32_t index, const Vec2& centre) {
-  const Vec2 d = centre - p_;
-  const double squared = d.squaredNorm();
-  if (!(squared < lookahead_squared_)) return;
+void ConeSearch::offer_near_disc(ObjectKind kind, std::int32_t index, const Vec2& d, double squared) {
   if (!trig_ready_) {
     direction_ = Vec2(std::cos(heading_), std::sin(heading_));
     cos_half_angle_ = std::cos(rule_.half_angle);

@@ -53,11 +53,18 @@ class ConeSearch {
   /// The same with the heading's unit vector (cos, sin) and cos(rule.half_angle) already at hand, as the
   /// fleet keeps them: saves the trigonometry of every search that meets an object.
   ConeSearch(const Vec2& p, double heading, const Vec2& direction, double cos_half_angle, const ConeRule& rule);
-  void offer_disc(ObjectKind kind, std::int32_t index, const Vec2& centre);
+  /// Inline because it runs for every listed object of every searching robot each step, and most are
+  /// rejected by the distance test alone; the rest of the test stays out of line.
+  void offer_disc(ObjectKind kind, std::int32_t index, const Vec2& centre) {
+    const Vec2 d = centre - p_;
+    const double squared = d.squaredNorm();
+    if (squared < lookahead_squared_) offer_near_disc(kind, index, d, squared);
+  }
   void offer_walls(const MapRect& map);
   const Obstacle& best() const { return best_; }
 
  private:
+  void offer_near_disc(ObjectKind kind, std::int32_t index, const Vec2& d, double squared);
   void offer(const Obstacle& candidate);
 
   Vec2 p_;

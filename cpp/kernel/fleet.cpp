@@ -84,13 +84,13 @@ Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const R
   for (Eigen::Index i = 0; i < n; ++i) {
     require(finite(robot_radii_[i]) && robot_radii_[i] > 0.0, "robot_radii must be finite and > 0");
     require(positions_.row(i).allFinite(), "robot_centres must be finite");
-    require(disc_inside_map(positions_.row(i).transpose(), robot_radii_[i], params_.map),
+    require(disc_inside_map(row_of(positions_, i), robot_radii_[i], params_.map),
             "robot_centres: robot " + std::to_string(i) + " lies (partly) outside the map");
   }
   for (Eigen::Index b = 0; b < m; ++b) {
     require(finite(bucket_radii_[b]) && bucket_radii_[b] > 0.0, "bucket_radii must be finite and > 0");
     require(bucket_positions_.row(b).allFinite(), "bucket_centres must be finite");
-    require(disc_inside_map(bucket_positions_.row(b).transpose(), bucket_radii_[b], params_.map),
+    require(disc_inside_map(row_of(bucket_positions_, b), bucket_radii_[b], params_.map),
             "bucket_centres: bucket " + std::to_string(b) + " lies (partly) outside the map");
   }
   max_robot_radius_ = n > 0 ? robot_radii_.maxCoeff() : 0.0;
@@ -352,8 +352,8 @@ bool Fleet::pickup(int robot, int bucket, double reach) {
   require(finite(reach) && reach >= 0.0, "pickup reach must be finite and >= 0");
   if (carrying_[robot] >= 0 || bucket_carrier_[bucket] >= 0) return false;
   if (!velocities_.row(robot).isZero(0.0)) return false;
-  const Vec2 p = positions_.row(robot).transpose();
-  const Vec2 b = bucket_positions_.row(bucket).transpose();
+  const Vec2 p = row_of(positions_, robot);
+  const Vec2 b = row_of(bucket_positions_, bucket);
   if ((p - b).norm() > reach) return false;
   if (is_position_free(robot, b)) {
     positions_.row(robot) = b.transpose();
@@ -410,14 +410,26 @@ std::optional<Event> Fleet::advance(double until) {
         ++cursor_;
         continue;
       }
-      if (run && run_controller(i) == Outcome::kStop) return pending_;
+      turn_carrier_ = -1;
+      if (carrying_[i] >= 0 && params_.bucket_interaction) {
+        bucket_list_of(i);
+        turn_carrier_ = i;
+      }
+      // Between calls the caller may pick up or set down buckets and query any robot: no turn is running.
+      if (run && run_controller(i) == Outcome::kStop) return end_turn();
       ++cursor_;
-      if (integrate(i) == Outcome::kStop) return pending_;
+      if (integrate(i) == Outcome::kStop) return end_turn();
     }
+    turn_carrier_ = -1;
     step_open_ = false;
     ++steps_;
     time_ = static_cast<double>(steps_) * params_.dt;
   }
+}
+
+Event Fleet::end_turn() {
+  turn_carrier_ = -1;
+  return pending_;
 }
 
 std::vector<Event> Fleet::drain_log() {
@@ -521,12 +533,12 @@ bool Fleet::any_stored_bucket(const Vec2& p, double reach, Predicate&& pred) con
 // queue keep theirs for long), or until the grid is refiled or the reach grows (a new generation).
 const std::vector<std::int32_t>& Fleet::bucket_list_of(int robot) const {
   BucketList& list = bucket_lists_[static_cast<std::size_t>(robot)];
-  const Vec2 p = positions_.row(robot).transpose();
+  const Vec2 p = row_of(positions_, robot);
   if (list.generation == bucket_generation_ && (p - list.origin).squaredNorm() <= pad_ * pad_) return list.buckets;
   const double reach = bucket_core_reach_ + pad_, reach_squared = reach * reach;
   list.buckets.clear();
   bucket_grid_.for_each_candidate(p, reach, [&](std::int32_t k) {
-    if ((bucket_positions_.row(k).transpose() - p).squaredNorm() <= reach_squared) list.buckets.push_back(k);
+    if ((row_of(bucket_positions_, k) - p).squaredNorm() <= reach_squared) list.buckets.push_back(k);
   });
   list.origin = p;
   list.generation = bucket_generation_;
@@ -537,7 +549,9 @@ const std::vector<std::int32_t>& Fleet::bucket_list_of(int robot) const {
 // down since the grid was filed. Covers every stored bucket within bucket_core_reach_ of the carrier.
 template <class Predicate>
 bool Fleet::any_listed_bucket(int robot, Predicate&& pred) const {
-  for (const std::int32_t k : bucket_list_of(robot))
+  const std::vector<std::int32_t>& listed =
+      robot == turn_carrier_ ? bucket_lists_[static_cast<std::size_t>(robot)].buckets : bucket_list_of(robot);
+  for (const std::int32_t k : listed)
     if (bucket_carrier_[k] < 0 && pred(k)) return true;
   for (const std::int32_t b : loose_buckets_)
     if (bucket_carrier_[b] < 0 && pred(b)) return true;
@@ -619,8 +633,8 @@ Fleet::Outcome Fleet::run_task(int robot, bool suppress_conflicts) {
 // Reference section 7, evaluated every unblocked step.
 Fleet::Outcome Fleet::controller_move_to(int robot, bool suppress_conflicts) {
   const double t = time_;
-  const Vec2 p = positions_.row(robot).transpose();
-  const double speed = velocities_.row(robot).norm();
+  const Vec2 p = row_of(positions_, robot);
+  const double speed = row_of(velocities_, robot).norm();
   const double radius = robot_radii_[robot];
   const double a = params_.max_accel;
 
@@ -653,7 +667,7 @@ Fleet::Outcome Fleet::controller_move_to(int robot, bool suppress_conflicts) {
   }
 
   // 5: arrival.
-  const Vec2 goal = goal_.row(robot).transpose();
+  const Vec2 goal = row_of(goal_, robot);
   const Vec2 to_goal = goal - p;
   const double distance = to_goal.norm();
   if (distance < params_.arrival_tolerance && speed == 0.0) {
@@ -664,7 +678,7 @@ Fleet::Outcome Fleet::controller_move_to(int robot, bool suppress_conflicts) {
   }
 
   // 6: aiming -- stop, turn, go.
-  const Vec2 heading_vec = heading_dir_.row(robot).transpose();
+  const Vec2 heading_vec = row_of(heading_dir_, robot);
   const Vec2 aim = p + distance * heading_vec;
   const bool aim_on_map =
       aim.x() >= 0.0 && aim.x() <= params_.map.width && aim.y() >= 0.0 && aim.y() <= params_.map.height;
@@ -730,7 +744,7 @@ void Fleet::decide_by_learner(int robot, EventKind trigger, const Obstacle& obst
   const double previous = last_conflict_[robot];
   const double resumed = last_resume_[robot];
   last_conflict_[robot] = time_;
-  const int state = combined_state(k.features, positions_.row(robot).transpose(), headings_[robot],
+  const int state = combined_state(k.features, row_of(positions_, robot), headings_[robot],
                                    task_state_[static_cast<std::size_t>(robot)]);
   const int action = k.table.decide(robot, state, resumed - previous, time_ - resumed);
   log_.push_back(Event{time_, robot, trigger, obstacle.kind, obstacle.index, static_cast<std::int16_t>(action)});
@@ -788,7 +802,7 @@ void Fleet::apply_reflex(int robot, const Reflex& reflex, const Obstacle& obstac
 Fleet::Outcome Fleet::controller_evade(int robot) {
   if (time_ < cruise_until_[robot] - kTimeSlack) return Outcome::kContinue;
   const bool moving_to = task_kind_[robot] == static_cast<std::int8_t>(TaskKind::kMoveTo);
-  const bool target_free = !moving_to || is_position_free(robot, goal_.row(robot).transpose());
+  const bool target_free = !moving_to || is_position_free(robot, row_of(goal_, robot));
   if (!target_free && random_.bernoulli(wait_probability_)) return Outcome::kContinue;
   target_speed_[robot] = params_.max_speed;
   point(robot, best_evade_heading_of(robot));
@@ -799,7 +813,7 @@ Fleet::Outcome Fleet::controller_evade(int robot) {
 ObjectKind Fleet::move_blocker(int robot, const Vec2& centre, std::int32_t* other) const {
   const double radius = robot_radii_[robot];
   const int bucket = carrying_[robot];
-  const Vec2 bucket_centre = centre + carry_offset_.row(robot).transpose();
+  const Vec2 bucket_centre = centre + row_of(carry_offset_, robot);
   auto wall_hit = [&](const Vec2& c, double r) -> std::int32_t {
     if (c.x() - r < 0.0) return static_cast<std::int32_t>(Wall::kWest);
     if (c.x() + r > params_.map.width) return static_cast<std::int32_t>(Wall::kEast);
@@ -817,7 +831,7 @@ ObjectKind Fleet::move_blocker(int robot, const Vec2& centre, std::int32_t* othe
   // reported is deterministic. Robots count before buckets, as in the reference.
   std::int32_t hit = -1;
   if (params_.robot_interaction && any_near(robot, [&](std::int32_t j) {
-        if (!discs_overlap(centre, radius, positions_.row(j).transpose(), robot_radii_[j])) return false;
+        if (!discs_overlap(centre, radius, row_of(positions_, j), robot_radii_[j])) return false;
         hit = j;
         return true;
       })) {
@@ -827,7 +841,7 @@ ObjectKind Fleet::move_blocker(int robot, const Vec2& centre, std::int32_t* othe
   if (bucket >= 0 && params_.bucket_interaction) {
     const double br = bucket_radii_[bucket];
     auto touches = [&](std::int32_t k) {
-      if (!discs_overlap(bucket_centre, br, bucket_positions_.row(k).transpose(), bucket_radii_[k])) return false;
+      if (!discs_overlap(bucket_centre, br, row_of(bucket_positions_, k), bucket_radii_[k])) return false;
       hit = k;
       return true;
     };
@@ -845,20 +859,20 @@ ObjectKind Fleet::move_blocker(int robot, const Vec2& centre, std::int32_t* othe
 Fleet::Outcome Fleet::integrate(int robot) {
   // A robot at rest that is told to stay at rest: the common case of waiting robots, and a no-op below.
   if (target_speed_[robot] == 0.0 && velocities_(robot, 0) == 0.0 && velocities_(robot, 1) == 0.0) {
-    velocities_.row(robot).setZero();  // -0.0 becomes +0.0, as the full path does
+    set_row(velocities_, robot, Vec2::Zero());  // -0.0 becomes +0.0, as the full path does
     return Outcome::kContinue;
   }
   const double dt = params_.dt;
   // Both limits below are tested on squared norms first, with a margin far above rounding: a square root
   // is taken only near or over a limit, where the exact test decides as before.
   constexpr double kSafelyBelow = 1.0 - 1e-12;
-  Vec2 target = target_speed_[robot] * heading_dir_.row(robot).transpose();
+  Vec2 target = target_speed_[robot] * row_of(heading_dir_, robot);
   const double speed_floor = params_.max_speed * kSafelyBelow;
   if (target.squaredNorm() >= speed_floor * speed_floor) {
     const double target_norm = target.norm();
     if (target_norm > params_.max_speed) target *= params_.max_speed / target_norm;
   }
-  Vec2 velocity = velocities_.row(robot).transpose();
+  Vec2 velocity = row_of(velocities_, robot);
   const Vec2 change = target - velocity;
   const double change_limit = params_.max_accel * dt;
   // A change over the limit by rounding alone reaches the target exactly: braking must end at speed 0
@@ -873,15 +887,15 @@ Fleet::Outcome Fleet::integrate(int robot) {
     velocity = target;
   }
   if (velocity.isZero(0.0)) {
-    velocities_.row(robot).setZero();
+    set_row(velocities_, robot, Vec2::Zero());
     return Outcome::kContinue;
   }
-  const Vec2 from = positions_.row(robot).transpose();
+  const Vec2 from = row_of(positions_, robot);
   const Vec2 to = from + velocity * dt;
   std::int32_t other = -1;
   const ObjectKind blocker = move_blocker(robot, to, &other);
   if (blocker != ObjectKind::kNone) {
-    velocities_.row(robot).setZero();
+    set_row(velocities_, robot, Vec2::Zero());
     target_speed_[robot] = 0.0;
     frozen_until_[robot] = time_ + params_.collision_penalty;
     const int cause = blocker == ObjectKind::kRobot ? 0 : blocker == ObjectKind::kBucket ? 1 : 2;
@@ -891,11 +905,11 @@ Fleet::Outcome Fleet::integrate(int robot) {
     if (outcome == Outcome::kStop) suspended_ = -1;
     return outcome;
   }
-  velocities_.row(robot) = velocity.transpose();
-  positions_.row(robot) = to.transpose();
+  set_row(velocities_, robot, velocity);
+  set_row(positions_, robot, to);
   distance_[robot] += (to - from).norm();
   const int bucket = carrying_[robot];
-  if (bucket >= 0) bucket_positions_.row(bucket) = (to + carry_offset_.row(robot).transpose()).transpose();
+  if (bucket >= 0) set_row(bucket_positions_, bucket, to + row_of(carry_offset_, robot));
   return Outcome::kContinue;
 }
 
@@ -909,17 +923,17 @@ bool Fleet::is_position_free(int robot, const Vec2& p) const {
   if (!disc_inside_map(p, radius, params_.map)) return false;
   // `p` may be anywhere, so this asks the grids rather than the robot's list.
   if (params_.robot_interaction && robot_grid_.any_candidate(p, radius + max_robot_radius_ + pad_, [&](std::int32_t j) {
-        return j != robot && discs_overlap(p, radius, positions_.row(j).transpose(), robot_radii_[j]);
+        return j != robot && discs_overlap(p, radius, row_of(positions_, j), robot_radii_[j]);
       })) {
     return false;
   }
   const int bucket = carrying_[robot];
   if (bucket < 0 || !params_.bucket_interaction) return true;
-  const Vec2 c = p + carry_offset_.row(robot).transpose();
+  const Vec2 c = p + row_of(carry_offset_, robot);
   const double br = bucket_radii_[bucket];
   if (!disc_inside_map(c, br, params_.map)) return false;
   auto touches = [&](std::int32_t k) {
-    return discs_overlap(c, br, bucket_positions_.row(k).transpose(), bucket_radii_[k]);
+    return discs_overlap(c, br, row_of(bucket_positions_, k), bucket_radii_[k]);
   };
   if (any_stored_bucket(c, br + max_bucket_radius_, touches)) return false;
   return !robot_grid_.any_candidate(c, br + max_bucket_radius_ + max_carry_offset_ + pad_, [&](std::int32_t j) {
@@ -928,18 +942,18 @@ bool Fleet::is_position_free(int robot, const Vec2& p) const {
 }
 
 bool Fleet::anything_visible(int robot, double radius) const {
-  const Vec2 p = positions_.row(robot).transpose();
+  const Vec2 p = row_of(positions_, robot);
   const int own = carrying_[robot];
   const bool buckets = own >= 0 && params_.bucket_interaction;
   auto within = [&](const Vec2& c, double r) { return (c - p).squaredNorm() < (radius + r) * (radius + r); };
   auto robot_seen = [&](std::int32_t j) {
-    return params_.robot_interaction && within(positions_.row(j).transpose(), robot_radii_[j]);
+    return params_.robot_interaction && within(row_of(positions_, j), robot_radii_[j]);
   };
   auto carried_seen = [&](std::int32_t j) {
     const int b = buckets ? carrying_[j] : -1;
-    return b >= 0 && within(bucket_positions_.row(b).transpose(), bucket_radii_[b]);
+    return b >= 0 && within(row_of(bucket_positions_, b), bucket_radii_[b]);
   };
-  auto stored_seen = [&](std::int32_t k) { return within(bucket_positions_.row(k).transpose(), bucket_radii_[k]); };
+  auto stored_seen = [&](std::int32_t k) { return within(row_of(bucket_positions_, k), bucket_radii_[k]); };
   // The list holds every robot within core_reach_, and in a crowd something is nearly always there: look
   // at it first, and beyond it only when the look reaches further.
   if (any_near(robot, [&](std::int32_t j) { return robot_seen(j) || carried_seen(j); })) return true;
@@ -966,7 +980,7 @@ bool Fleet::anything_visible(int robot, double radius) const {
 double Fleet::best_evade_heading_of(int robot) const {
   check_robot(robot);
   ensure_neighbours();
-  const Vec2 p = positions_.row(robot).transpose();
+  const Vec2 p = row_of(positions_, robot);
   const double radius = params_.best_evade.radius;
   std::vector<RankedGap>& ranked = scratch_ranked_;
   ranked.clear();
@@ -981,14 +995,14 @@ double Fleet::best_evade_heading_of(int robot) const {
   const int own = carrying_[robot];
   const bool buckets = own >= 0 && params_.bucket_interaction;
   any_near(robot, [&](std::int32_t j) {
-    if (params_.robot_interaction) consider(0, j, positions_.row(j).transpose(), robot_radii_[j]);
+    if (params_.robot_interaction) consider(0, j, row_of(positions_, j), robot_radii_[j]);
     const int b = buckets ? carrying_[j] : -1;
-    if (b >= 0) consider(1, b, bucket_positions_.row(b).transpose(), bucket_radii_[b]);
+    if (b >= 0) consider(1, b, row_of(bucket_positions_, b), bucket_radii_[b]);
     return false;
   });
   if (buckets) {
     any_listed_bucket(robot, [&](std::int32_t k) {
-      consider(1, k, bucket_positions_.row(k).transpose(), bucket_radii_[k]);
+      consider(1, k, row_of(bucket_positions_, k), bucket_radii_[k]);
       return false;
     });
   }
@@ -1019,19 +1033,19 @@ double Fleet::best_evade_heading_of(int robot) const {
 Obstacle Fleet::cone_obstacle_of(int robot) const {
   check_robot(robot);
   ensure_neighbours();
-  ConeSearch search(positions_.row(robot).transpose(), headings_[robot], heading_dir_.row(robot).transpose(),
+  ConeSearch search(row_of(positions_, robot), headings_[robot], row_of(heading_dir_, robot),
                     cos_half_angle_, params_.cone);
   const int own = carrying_[robot];
   const bool buckets = own >= 0 && params_.bucket_interaction;
   any_near(robot, [&](std::int32_t j) {
-    if (params_.robot_interaction) search.offer_disc(ObjectKind::kRobot, j, positions_.row(j).transpose());
+    if (params_.robot_interaction) search.offer_disc(ObjectKind::kRobot, j, row_of(positions_, j));
     const int b = buckets ? carrying_[j] : -1;
-    if (b >= 0) search.offer_disc(ObjectKind::kBucket, b, bucket_positions_.row(b).transpose());
+    if (b >= 0) search.offer_disc(ObjectKind::kBucket, b, row_of(bucket_positions_, b));
     return false;
   });
   if (buckets) {
     any_listed_bucket(robot, [&](std::int32_t k) {
-      search.offer_disc(ObjectKind::kBucket, k, bucket_positions_.row(k).transpose());
+      search.offer_disc(ObjectKind::kBucket, k, row_of(bucket_positions_, k));
       return false;
     });
   }

@@ -230,6 +230,7 @@ class Fleet {
       if (visit(*k)) return true;
     return false;
   }
+  Event end_turn();  ///< a stopping event ends the running turn: returns pending_
   Outcome run_controller(int robot);
   Outcome controller_move_to(int robot, bool suppress_conflicts);
   Outcome controller_evade(int robot);
@@ -311,6 +312,9 @@ class Fleet {
     std::uint64_t generation = 0;  // bucket_generation_ starts at 1: a new list is stale
   };
   mutable std::vector<BucketList> bucket_lists_;  // per robot; used while it carries
+  // The carrier whose turn of the step is running, its bucket list checked at the start of the turn: its
+  // position, the grid and the reach hold still until its move, so its queries skip the check (-1 = none).
+  int turn_carrier_ = -1;
   mutable std::uint64_t bucket_generation_ = 1;
   mutable double bucket_core_reach_ = 0.0;
   mutable std::vector<std::array<std::int32_t, 2>> pairs_;

@@ -15,6 +15,19 @@ using CentresRef = Eigen::Ref<const Centres>;
 using Radii = Eigen::VectorXd;
 using RadiiRef = Eigen::Ref<const Radii>;
 
+/// Row i of a centres matrix, and writing one: the two doubles directly. Eigen's row blocks test the data
+/// pointer for null each time one is made, which in the stepper's per-robot loops cost about a tenth of
+/// all its instructions.
+inline Vec2 row_of(const Centres& centres, Eigen::Index i) {
+  const double* xy = centres.data() + 2 * i;
+  return Vec2(xy[0], xy[1]);
+}
+inline void set_row(Centres& centres, Eigen::Index i, const Vec2& value) {
+  double* xy = centres.data() + 2 * i;
+  xy[0] = value.x();
+  xy[1] = value.y();
+}
+
 /// The warehouse floor: the rectangle [0, width] x [0, height] in map units.
 struct MapRect {
   double width = 200.0;
