@@ -457,6 +457,15 @@ void Fleet::rebuild_neighbours() const {
     if (carrying_[i] >= 0) max_carry_offset_ = std::max(max_carry_offset_, carry_offset_.row(i).norm());
   core_reach_ = core_reach(max_carry_offset_);
   const double reach = core_reach_ + skin_, reach_squared = reach * reach;
+  // The bands' outer reaches: robots or carried buckets touching after this step's move, and the cone's
+  // look-ahead (to a robot, or to the bucket it carries up to the largest offset away).
+  const double touch = std::max(2.0 * max_robot_radius_, 2.0 * max_bucket_radius_ + 2.0 * max_carry_offset_) +
+                       step_travel() + skin_;
+  const double cone = std::max(touch, params_.cone.lookahead + max_carry_offset_ + skin_);
+  const double touch_squared = touch * touch, cone_squared = cone * cone;
+  auto band = [&](double squared) {
+    return static_cast<std::int32_t>(squared > touch_squared) + static_cast<std::int32_t>(squared > cone_squared);
+  };
   // The pair sweep needs cells at least as wide as the reach; a bucket carried off-centre can widen it.
   if (robot_grid_.cell_size() < reach) robot_grid_ = NeighbourGrid(params_.map, reach);
   robot_grid_.rebuild(positions_);
@@ -475,8 +484,9 @@ void Fleet::rebuild_neighbours() const {
       for (std::size_t j = i + 1; j < n; ++j) {
         const double dx = xi - positions_(static_cast<Eigen::Index>(j), 0);
         const double dy = yi - positions_(static_cast<Eigen::Index>(j), 1);
-        pairs_[count] = {static_cast<std::int32_t>(i), static_cast<std::int32_t>(j)};
-        count += static_cast<std::size_t>(dx * dx + dy * dy <= reach_squared);
+        const double squared = dx * dx + dy * dy;
+        pairs_[count] = {static_cast<std::int32_t>(i), static_cast<std::int32_t>(j), band(squared)};
+        count += static_cast<std::size_t>(squared <= reach_squared);
       }
     }
   } else {
@@ -490,25 +500,31 @@ void Fleet::rebuild_neighbours() const {
       for (std::int32_t b = same_cell ? a + 1 : b0; b < b1; ++b) {
         const std::int32_t j = first[b];
         const double dx = xi - positions_(j, 0), dy = yi - positions_(j, 1);
-        pairs_[count] = {i, j};
-        count += static_cast<std::size_t>(dx * dx + dy * dy <= reach_squared);
+        const double squared = dx * dx + dy * dy;
+        pairs_[count] = {i, j, band(squared)};
+        count += static_cast<std::size_t>(squared <= reach_squared);
       }
     }
   });
   }
-  near_start_.assign(n + 1, 0);
+  // Segment (robot, band) is slot kNearBands * robot + band.
+  const std::size_t slots = static_cast<std::size_t>(kNearBands) * n;
+  auto slot = [](std::int32_t robot, std::int32_t b) {
+    return static_cast<std::size_t>(kNearBands) * static_cast<std::size_t>(robot) + static_cast<std::size_t>(b);
+  };
+  near_start_.assign(slots + 1, 0);
   for (std::size_t k = 0; k < count; ++k) {
-    const auto [i, j] = pairs_[k];
-    ++near_start_[static_cast<std::size_t>(i) + 1];
-    ++near_start_[static_cast<std::size_t>(j) + 1];
+    const NearPair& pair = pairs_[k];
+    ++near_start_[slot(pair.i, pair.band) + 1];
+    ++near_start_[slot(pair.j, pair.band) + 1];
   }
-  for (std::size_t i = 0; i < n; ++i) near_start_[i + 1] += near_start_[i];
-  near_.resize(static_cast<std::size_t>(near_start_[n]));
+  for (std::size_t c = 0; c < slots; ++c) near_start_[c + 1] += near_start_[c];
+  near_.resize(static_cast<std::size_t>(near_start_[slots]));
   cursor_near_.assign(near_start_.begin(), near_start_.end() - 1);
   for (std::size_t k = 0; k < count; ++k) {
-    const auto [i, j] = pairs_[k];
-    near_[static_cast<std::size_t>(cursor_near_[static_cast<std::size_t>(i)]++)] = j;
-    near_[static_cast<std::size_t>(cursor_near_[static_cast<std::size_t>(j)]++)] = i;
+    const NearPair& pair = pairs_[k];
+    near_[static_cast<std::size_t>(cursor_near_[slot(pair.i, pair.band)]++)] = pair.j;
+    near_[static_cast<std::size_t>(cursor_near_[slot(pair.j, pair.band)]++)] = pair.i;
   }
   // Carriers list the stored buckets around them (bucket_list_of); a wider carry offset widens that reach.
   const double bucket_core = bucket_core_reach(max_carry_offset_);
@@ -830,11 +846,15 @@ ObjectKind Fleet::move_blocker(int robot, const Vec2& centre, std::int32_t* othe
   // The first overlap found ends the test; lists and cells are visited in a fixed order, so which disc is
   // reported is deterministic. Robots count before buckets, as in the reference.
   std::int32_t hit = -1;
-  if (params_.robot_interaction && any_near(robot, [&](std::int32_t j) {
-        if (!discs_overlap(centre, radius, row_of(positions_, j), robot_radii_[j])) return false;
-        hit = j;
-        return true;
-      })) {
+  if (params_.robot_interaction && any_near(
+                                       robot,
+                                       [&](std::int32_t j) {
+                                         if (!discs_overlap(centre, radius, row_of(positions_, j), robot_radii_[j]))
+                                           return false;
+                                         hit = j;
+                                         return true;
+                                       },
+                                       kTouchBand)) {
     *other = hit;
     return ObjectKind::kRobot;
   }
@@ -845,7 +865,7 @@ ObjectKind Fleet::move_blocker(int robot, const Vec2& centre, std::int32_t* othe
       hit = k;
       return true;
     };
-    if (any_near(robot, [&](std::int32_t j) { return carrying_[j] >= 0 && touches(carrying_[j]); }) ||
+    if (any_near(robot, [&](std::int32_t j) { return carrying_[j] >= 0 && touches(carrying_[j]); }, kTouchBand) ||
         any_listed_bucket(robot, touches)) {
       *other = hit;
       return ObjectKind::kBucket;
@@ -1037,12 +1057,15 @@ Obstacle Fleet::cone_obstacle_of(int robot) const {
                     cos_half_angle_, params_.cone);
   const int own = carrying_[robot];
   const bool buckets = own >= 0 && params_.bucket_interaction;
-  any_near(robot, [&](std::int32_t j) {
-    if (params_.robot_interaction) search.offer_disc(ObjectKind::kRobot, j, row_of(positions_, j));
-    const int b = buckets ? carrying_[j] : -1;
-    if (b >= 0) search.offer_disc(ObjectKind::kBucket, b, row_of(bucket_positions_, b));
-    return false;
-  });
+  any_near(
+      robot,
+      [&](std::int32_t j) {
+        if (params_.robot_interaction) search.offer_disc(ObjectKind::kRobot, j, row_of(positions_, j));
+        const int b = buckets ? carrying_[j] : -1;
+        if (b >= 0) search.offer_disc(ObjectKind::kBucket, b, row_of(bucket_positions_, b));
+        return false;
+      },
+      kConeBand);
   if (buckets) {
     any_listed_bucket(robot, [&](std::int32_t k) {
       search.offer_disc(ObjectKind::kBucket, k, row_of(bucket_positions_, k));

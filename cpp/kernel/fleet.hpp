@@ -222,10 +222,12 @@ class Fleet {
   bool any_listed_bucket(int robot, Predicate&& pred) const;
   const std::vector<std::int32_t>& bucket_list_of(int robot) const;
   /// Calls visit(j) for every robot j on robot's neighbour list; stops early when visit returns true.
+  /// `bands` limits the scan to the nearest bands (kTouchBand: move validation; kConeBand: the cone test).
   template <class Visit>
-  bool any_near(int robot, Visit&& visit) const {
-    const std::int32_t* k = near_.data() + near_start_[static_cast<std::size_t>(robot)];
-    const std::int32_t* end = near_.data() + near_start_[static_cast<std::size_t>(robot) + 1];
+  bool any_near(int robot, Visit&& visit, int bands = kNearBands) const {
+    const auto first = static_cast<std::size_t>(kNearBands) * static_cast<std::size_t>(robot);
+    const std::int32_t* k = near_.data() + near_start_[first];
+    const std::int32_t* end = near_.data() + near_start_[first + static_cast<std::size_t>(bands)];
     for (; k != end; ++k)
       if (visit(*k)) return true;
     return false;
@@ -317,7 +319,14 @@ class Fleet {
   int turn_carrier_ = -1;
   mutable std::uint64_t bucket_generation_ = 1;
   mutable double bucket_core_reach_ = 0.0;
-  mutable std::vector<std::array<std::int32_t, 2>> pairs_;
+  // Each robot's list is stored in bands by the distance at the build: within the touching reach (what move
+  // validation needs), within the cone's look-ahead, and the rest. A query scans only the bands it needs;
+  // each band keeps the order of the pairs, so the first overlap a move finds is the same as in one list.
+  static constexpr int kTouchBand = 1, kConeBand = 2, kNearBands = 3;
+  struct NearPair {
+    std::int32_t i, j, band;
+  };
+  mutable std::vector<NearPair> pairs_;
   mutable double max_carry_offset_ = 0.0;  // largest |bucket centre - robot centre| among carriers
   mutable double core_reach_ = 0.0;
   double skin_ = 0.0;
