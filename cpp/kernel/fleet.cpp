@@ -27,6 +27,9 @@ bool finite(double x) { return std::isfinite(x); }
 // enough, paid for by a slightly wider query reach.
 constexpr int kGridRebuildSteps = 4;
 
+// A carrier's list of stored buckets is remade once it has moved this many grid pads (bucket_list_of).
+constexpr double kBucketListSlack = 2.0;
+
 // Converts a per-step probability defined at reference_dt into the probability for a step of dt, so that
 // the expected waiting time in seconds does not depend on the step length.
 double rescale_probability(double p, double dt, double reference_dt) {
@@ -544,14 +547,17 @@ bool Fleet::any_stored_bucket(const Vec2& p, double reach, Predicate&& pred) con
          bucket_grid_.any_candidate(p, reach, stored);
 }
 
-// The stored buckets within bucket_core_reach_ + pad_ of where the carrier stood when its list was made.
-// Stored buckets stay put, so the list serves until the carrier has moved pad_ away (robots waiting in a
-// queue keep theirs for long), or until the grid is refiled or the reach grows (a new generation).
+// The stored buckets within bucket_core_reach_ + kBucketListSlack of where the carrier stood when its list
+// was made. Stored buckets stay put, so the list serves until the carrier has moved the slack away (robots
+// waiting in a queue keep theirs for long), or until the grid is refiled or the reach grows (a new
+// generation). The slack trades a remake every few steps for longer lists; buckets are sparse (a few per
+// list), and twice the grids' pad measured 2-3 % faster runs than one pad at 20 and 100 robots.
 const std::vector<std::int32_t>& Fleet::bucket_list_of(int robot) const {
   BucketList& list = bucket_lists_[static_cast<std::size_t>(robot)];
   const Vec2 p = row_of(positions_, robot);
-  if (list.generation == bucket_generation_ && (p - list.origin).squaredNorm() <= pad_ * pad_) return list.buckets;
-  const double reach = bucket_core_reach_ + pad_, reach_squared = reach * reach;
+  const double slack = kBucketListSlack * pad_;
+  if (list.generation == bucket_generation_ && (p - list.origin).squaredNorm() <= slack * slack) return list.buckets;
+  const double reach = bucket_core_reach_ + slack, reach_squared = reach * reach;
   list.buckets.clear();
   bucket_grid_.for_each_candidate(p, reach, [&](std::int32_t k) {
     if ((row_of(bucket_positions_, k) - p).squaredNorm() <= reach_squared) list.buckets.push_back(k);
