@@ -24,8 +24,12 @@ void require(bool ok, const std::string& message) {
 bool finite(double x) { return std::isfinite(x); }
 
 // Rebuilding the grids costs about as much as all queries of a step for small fleets; every few steps is
-// enough, paid for by a slightly wider query reach.
+// enough, paid for by a slightly wider query reach. A fleet small enough that a rebuild tests every pair of
+// robots pays n^2 / 2 tests per rebuild however short its lists are, so it rebuilds half as often (2-3 %
+// faster at 20 robots); a grid sweep's cost follows the lists, and 4 steps cost the fewest instructions at
+// 100 robots.
 constexpr int kGridRebuildSteps = 4;
+constexpr int kAllPairsRebuildSteps = 8;
 
 // A carrier's list of stored buckets is remade once it has moved this many grid pads (bucket_list_of).
 constexpr double kBucketListSlack = 2.0;
@@ -133,14 +137,23 @@ Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const R
   wait_probability_ = rescale_probability(params_.evade_wait_probability, params_.dt, params_.reference_dt);
   exit_probability_ = rescale_probability(params_.evade_exit_probability, params_.dt, params_.reference_dt);
 
-  // The robot grid and lists are rebuilt every kGridRebuildSteps steps (or after a pickup); in between a
-  // robot moves at most that many steps at full speed (pad_), and two robots close in by twice that (skin_).
+  // The robot grid and lists are rebuilt every rebuild_steps_ steps (or after a pickup); in between a robot
+  // moves at most that many steps at full speed (pad_), and two robots close in by twice that (skin_).
   cos_half_angle_ = std::cos(params_.cone.half_angle);
-  pad_ = kGridRebuildSteps * params_.max_speed * params_.dt * 1.001 + 1e-9;
-  skin_ = 2.0 * pad_;
-  // Cells as wide as a list's reach keep each list build to a 3 x 3 block. Stored buckets do not move, so
-  // their cells need only cover the widest bucket query, without padding.
-  robot_grid_ = NeighbourGrid(params_.map, core_reach(0.0) + skin_);
+  auto rebuild_every = [&](int steps) {
+    rebuild_steps_ = steps;
+    pad_ = steps * params_.max_speed * params_.dt * 1.001 + 1e-9;
+    skin_ = 2.0 * pad_;
+    // Cells as wide as a list's reach keep each list build to a 3 x 3 block.
+    robot_grid_ = NeighbourGrid(params_.map, core_reach(0.0) + skin_);
+  };
+  rebuild_every(kGridRebuildSteps);
+  // A small fleet on a big map: testing every pair is cheaper than sweeping mostly empty cells.
+  const auto robots = static_cast<std::size_t>(n);
+  const std::size_t all_pairs = robots * (robots - std::min<std::size_t>(robots, 1)) / 2;
+  all_pairs_ = all_pairs <= 4 * static_cast<std::size_t>(robot_grid_.columns()) * static_cast<std::size_t>(robot_grid_.rows());
+  if (all_pairs_) rebuild_every(kAllPairsRebuildSteps);
+  // Stored buckets do not move, so their cells need only cover the widest bucket query, without padding.
   bucket_grid_ = NeighbourGrid(params_.map, std::max({params_.cone.lookahead,
                                                       params_.best_evade.radius + max_bucket_radius_,
                                                       2.0 * max_bucket_radius_, 1e-6}));
@@ -399,7 +412,7 @@ std::optional<Event> Fleet::advance(double until) {
       if (time_ >= until - kTimeSlack) return std::nullopt;
       step_open_ = true;
       cursor_ = 0;
-      if (++steps_since_rebuild_ >= kGridRebuildSteps) robots_valid_ = false;
+      if (++steps_since_rebuild_ >= rebuild_steps_) robots_valid_ = false;
     }
     ensure_neighbours();
     while (cursor_ < n) {
@@ -478,9 +491,8 @@ void Fleet::rebuild_neighbours() const {
   // The test's outcome is unpredictable, so a candidate is always written and only counted if it passes;
   // pairs_ keeps its size between builds and holds `count` pairs.
   std::size_t count = 0;
-  // A small fleet on a big map: testing every pair is cheaper than sweeping mostly empty cells.
-  const std::size_t all_pairs = n * (n - std::min<std::size_t>(n, 1)) / 2;
-  if (all_pairs <= 4 * static_cast<std::size_t>(robot_grid_.columns()) * static_cast<std::size_t>(robot_grid_.rows())) {
+  if (all_pairs_) {
+    const std::size_t all_pairs = n * (n - std::min<std::size_t>(n, 1)) / 2;
     if (all_pairs > pairs_.size()) pairs_.resize(all_pairs);
     for (std::size_t i = 0; i < n; ++i) {
       const double xi = positions_(static_cast<Eigen::Index>(i), 0), yi = positions_(static_cast<Eigen::Index>(i), 1);

@@ -269,6 +269,8 @@ class Fleet {
   double pad_ = 0.0;  // map units a disc may have moved since the grids were built
   double wait_probability_ = 0.0, exit_probability_ = 0.0;  // per step of dt
   mutable int steps_since_rebuild_ = 0;
+  int rebuild_steps_ = 1;    // steps between list rebuilds
+  bool all_pairs_ = false;   // lists are built by testing every pair of robots, not by a grid sweep
 
   Eigen::VectorXd robot_radii_, bucket_radii_;
   double max_robot_radius_ = 0.0, max_bucket_radius_ = 0.0;
@@ -296,7 +298,7 @@ class Fleet {
   std::vector<int> task_state_;
 
   // Neighbour search. Every robot keeps a list of the robots that were within core_reach_ + skin_ of it when
-  // the lists were built (every kGridRebuildSteps steps, or after a pickup moved a robot): two robots close
+  // the lists were built (every rebuild_steps_ steps, or after a pickup moved a robot): two robots close
   // in by at most skin_ in that time, so every robot within core_reach_ now is on the list. A robot's own
   // per-step queries (cone test, gap seeking, move validation, near visibility) stay within core_reach_ and
   // only scan its list. Carried buckets ride with their robots and are found through the same lists. Stored
