@@ -20,10 +20,15 @@ Columns:
   the run; it is the floor the run cannot go below;
 * overhead: loop wall / kernel-alone wall, i.e. what the Python warehouse costs on top of the stepping.
 
+Each seed's run and its kernel-alone baseline are timed ``--repeats`` times (default 3) and the fastest is
+kept: the runs are deterministic, so on this shared machine the spread between repeats (5-10 %, more when
+another job runs) is other processes' doing, and the fastest repeat is the least disturbed measurement. The
+table is the median of those over ``--seeds`` seeds. ``ei-run`` is timed once per seed.
+
 Targets (loop only, this project's 2-core machine): >= 10 000 sim-s per wall-s at 20 robots, >= 2 000 at
 100 and >= 100 at 1000.
 
-Usage: python benchmarks/bench_sim.py [--quick] [--seeds K]
+Usage: python benchmarks/bench_sim.py [--quick] [--seeds K] [--repeats R]
 """
 
 from __future__ import annotations
@@ -169,17 +174,34 @@ def ei_run_wall(case: Case, seed: int) -> tuple[float, dict]:
     return wall, record
 
 
-def measure(case: Case, seeds: int) -> Measurement:
-    """Run every seed of a row; return the medians."""
-    letters, conflicts, steps, loop, kernel, process = [], [], [], [], [], []
-    for seed in range(seeds):
+def fastest_run(case: Case, seed: int, repeats: int) -> tuple[Simulation, dict]:
+    """The seed's run ``repeats`` times: the last simulation and the summary of the fastest loop.
+
+    Runs are deterministic, so the repeats differ only in how much else the shared machine was doing; the
+    fastest is the least disturbed measurement of the same work. Each repeat's results must agree.
+    """
+    best: dict | None = None
+    for _ in range(repeats):
         sim = Simulation(run_spec(case, seed))
         summary = sim.run()
+        if best is not None and summary["letters_placed_window"] != best["letters_placed_window"]:
+            raise RuntimeError(f"{case.robots} robots, seed {seed}: a repeated run gave other results")
+        if best is None or summary["wall_seconds"] < best["wall_seconds"]:
+            best = summary
+    assert best is not None
+    return sim, best
+
+
+def measure(case: Case, seeds: int, repeats: int) -> Measurement:
+    """Run every seed of a row (the fastest of ``repeats`` runs each); return the medians over seeds."""
+    letters, conflicts, steps, loop, kernel, process = [], [], [], [], [], []
+    for seed in range(seeds):
+        sim, summary = fastest_run(case, seed, repeats)
         letters.append(summary["letters_placed_window"])
         conflicts.append(summary["conflicts"])
         steps.append(summary["kernel_steps"])
         loop.append(summary["wall_seconds"])
-        kernel.append(kernel_alone_wall(sim, case.duration_s, seed))
+        kernel.append(min(kernel_alone_wall(sim, case.duration_s, seed) for _ in range(repeats)))
         if case.ei_run:
             wall, record = ei_run_wall(case, seed)
             if record["letters_placed_window"] != summary["letters_placed_window"]:
@@ -236,6 +258,13 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true", help="fewer sizes, shorter runs")
     parser.add_argument("--seeds", type=int, default=1, help="median over this many seeds (default 1)")
+    parser.add_argument(
+        "--repeats",
+        type=int,
+        default=3,
+        help="time each seed's run and its kernel-alone baseline this many times and keep the fastest "
+        "(default 3)",
+    )
     parser.add_argument("--learning-only", action="store_true", help="print only the learning-overhead table")
     parser.add_argument(
         "--learning-repeats", type=int, default=3, help="median over this many runs per learning row"
@@ -243,6 +272,8 @@ def main() -> int:
     args = parser.parse_args()
     if args.seeds < 1:
         parser.error("--seeds must be >= 1")
+    if args.repeats < 1:
+        parser.error("--repeats must be >= 1")
     if args.learning_repeats < 1:
         parser.error("--learning-repeats must be >= 1")
 
@@ -277,12 +308,12 @@ def main() -> int:
         print("\n".join(learning_lines))
         return 0
     for case in cases(args.quick):
-        lines.append(row(case, measure(case, args.seeds)))
+        lines.append(row(case, measure(case, args.seeds, args.repeats)))
         print(f"  {case.robots} robots done ({time.perf_counter() - started:.0f} s)", file=sys.stderr)
 
     print(
         f"Simulation benchmark: original method, simple allocator, dt 1/60 s, window = last half of the run, "
-        f"median of {args.seeds} seed(s)."
+        f"median of {args.seeds} seed(s), each the fastest of {args.repeats} run(s) (loop and kernel alone)."
     )
     print()
     print("\n".join(lines))
