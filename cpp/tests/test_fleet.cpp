@@ -596,6 +596,81 @@ TEST(FleetRandomRun, InvariantsHoldAfterEveryStep) {
   EXPECT_GT(count_events(all_events, EventKind::kArrived), 50);
 }
 
+// A robot's own queries read neighbour lists rebuilt every few steps (stored in distance bands) and, when it
+// carries, its list of stored buckets; queries at other places read grids filed at the rebuilds. A scan of
+// every disc must give the same answers at every step, for a fleet that builds its lists from all pairs
+// (12 robots on a quarter of the reference map, rebuilt every 8 steps) and one that sweeps the grid (60 on
+// the reference map, every 4 steps).
+bool free_by_scan(const Fleet& f, int robot, const Vec2& p) {
+  const MapRect map = f.params().map;
+  if (!disc_inside_map(p, f.robot_radii()[robot], map)) return false;
+  for (int j = 0; j < f.robot_count(); ++j) {
+    if (j != robot && discs_overlap(p, f.robot_radii()[robot], pos(f, j), f.robot_radii()[j])) return false;
+  }
+  const int own = f.carrying()[robot];
+  if (own < 0) return true;
+  const Vec2 c = p + (f.bucket_positions().row(own) - f.positions().row(robot)).transpose();
+  if (!disc_inside_map(c, f.bucket_radii()[own], map)) return false;
+  for (int k = 0; k < f.bucket_count(); ++k) {
+    if (k != own && discs_overlap(c, f.bucket_radii()[own], f.bucket_positions().row(k).transpose(), f.bucket_radii()[k]))
+      return false;
+  }
+  return true;
+}
+
+class FleetListQueries : public ::testing::TestWithParam<int> {};
+
+TEST_P(FleetListQueries, AgreeWithAScanOfEveryDiscAtEveryStep) {
+  const int n = GetParam(), m = 68, carriers = n / 2;
+  const double w = n < 20 ? 100.0 : 200.0, h = n < 20 ? 150.0 : 300.0;
+  const Scene s = random_scene(17, n, m, carriers, w, h);
+  FleetParams params;
+  params.map = MapRect{w, h};
+  params.seed = 23;
+  params.stop_mask = bit(EventKind::kArrived) | bit(EventKind::kCommandDone);
+  Fleet f = make_fleet(params, s.robots, s.buckets);
+  for (int i = 0; i < carriers; ++i) ASSERT_TRUE(f.pickup(i, i, 2.5));
+  f.set_reflex(-1, EventKind::kConflict, Reflex{ReflexKind::kEvade, 0.25});
+  f.set_reflex(-1, EventKind::kBlocked, Reflex{ReflexKind::kEvade, 0.0});
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> offset(-12.0, 12.0);
+  for (int i = 0; i < n; ++i) reissue(f, i, rng, w, h);
+  const InteractionMask mask{params.robot_interaction, params.bucket_interaction};
+  int seen = 0, blocked_spots = 0, setdowns = 0;
+  for (int step = 0; step < 1500; ++step) {
+    while (const auto event = f.advance(f.time() + params.dt)) reissue(f, event->robot, rng, w, h);
+    // Now and then a carrier at rest sets its bucket down, so the stored-bucket grid gains a bucket between
+    // its refilings and every carrier's list is remade while the run goes on.
+    if (step % 300 == 150) {
+      for (int i = 0; i < n; ++i) {
+        if (f.carrying()[i] >= 0 && f.setdown(i)) {
+          ++setdowns;
+          break;
+        }
+      }
+    }
+    const ei::Scene scene{f.positions(), f.robot_radii(), f.bucket_positions(), f.bucket_radii(), params.map};
+    for (int i = 0; i < n; ++i) {
+      const Obstacle want = nearest_in_cone(scene, i, f.headings()[i], f.carrying()[i], params.cone, mask);
+      const Obstacle got = f.cone_obstacle_of(i);
+      ASSERT_EQ(got.kind, want.kind) << "robot " << i << " step " << step;
+      ASSERT_EQ(got.index, want.index) << "robot " << i << " step " << step;
+      ASSERT_EQ(got.distance, want.distance) << "robot " << i << " step " << step;
+      if (got.kind != ObjectKind::kNone) ++seen;
+      const Vec2 spot = pos(f, i) + Vec2(offset(rng), offset(rng));
+      const bool free = free_by_scan(f, i, spot);
+      ASSERT_EQ(f.is_position_free(i, spot), free) << "robot " << i << " step " << step;
+      if (!free) ++blocked_spots;
+    }
+  }
+  // The checks must have met obstacles and occupied spots for the agreement to mean something.
+  EXPECT_GT(seen, 200);
+  EXPECT_GT(blocked_spots, 1000);
+  EXPECT_GE(setdowns, 3);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllPairsAndGridSweep, FleetListQueries, ::testing::Values(12, 60));
+
 std::vector<Centres> trajectory(std::uint64_t seed, int steps) {
   const Scene s = random_scene(11, 40, 20, 0, 80.0, 120.0);
   FleetParams params;
