@@ -23,6 +23,9 @@ void require(bool ok, const std::string& message) {
 
 bool finite(double x) { return std::isfinite(x); }
 
+// Unordered pairs of n robots.
+std::size_t pair_count(std::size_t n) { return n * (n - std::min<std::size_t>(n, 1)) / 2; }
+
 // Rebuilding the grids costs about as much as all queries of a step for small fleets; every few steps is
 // enough, paid for by a slightly wider query reach. A fleet small enough that a rebuild tests every pair of
 // robots pays n^2 / 2 tests per rebuild however short its lists are, so it rebuilds half as often (2-3 %
@@ -149,9 +152,8 @@ Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const R
   };
   rebuild_every(kGridRebuildSteps);
   // A small fleet on a big map: testing every pair is cheaper than sweeping mostly empty cells.
-  const auto robots = static_cast<std::size_t>(n);
-  const std::size_t all_pairs = robots * (robots - std::min<std::size_t>(robots, 1)) / 2;
-  all_pairs_ = all_pairs <= 4 * static_cast<std::size_t>(robot_grid_.columns()) * static_cast<std::size_t>(robot_grid_.rows());
+  all_pairs_ = pair_count(static_cast<std::size_t>(n)) <=
+               4 * static_cast<std::size_t>(robot_grid_.columns()) * static_cast<std::size_t>(robot_grid_.rows());
   if (all_pairs_) rebuild_every(kAllPairsRebuildSteps);
   // Stored buckets do not move, so their cells need only cover the widest bucket query, without padding.
   bucket_grid_ = NeighbourGrid(params_.map, std::max({params_.cone.lookahead,
@@ -163,11 +165,16 @@ Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const R
 // the buckets they carry (which lie up to carry_offset from their centres): the cone's look-ahead, the
 // gap-seeking circle plus a radius, and the touching distance from where the robot moves to this step.
 double Fleet::core_reach(double carry_offset) const {
-  const double step = step_travel();
   const double lookahead = params_.cone.lookahead, circle = params_.best_evade.radius;
-  return std::max({lookahead, circle + max_robot_radius_, 2.0 * max_robot_radius_ + step,
-                   lookahead + carry_offset, circle + max_bucket_radius_ + carry_offset,
-                   2.0 * max_bucket_radius_ + step + 2.0 * carry_offset});
+  return std::max({lookahead, circle + max_robot_radius_, lookahead + carry_offset,
+                   circle + max_bucket_radius_ + carry_offset, touch_reach(carry_offset)});
+}
+
+// The centre distance within which another robot, or the bucket it carries, can touch a robot or its bucket
+// after this step's move.
+double Fleet::touch_reach(double carry_offset) const {
+  const double step = step_travel();
+  return std::max(2.0 * max_robot_radius_ + step, 2.0 * max_bucket_radius_ + step + 2.0 * carry_offset);
 }
 
 // The centre distance within which a carrier's own queries look for stored buckets: the same three
@@ -473,11 +480,11 @@ void Fleet::rebuild_neighbours() const {
     if (carrying_[i] >= 0) max_carry_offset_ = std::max(max_carry_offset_, carry_offset_.row(i).norm());
   core_reach_ = core_reach(max_carry_offset_);
   const double reach = core_reach_ + skin_, reach_squared = reach * reach;
-  // The bands' outer reaches: robots or carried buckets touching after this step's move, and the cone's
-  // look-ahead (to a robot, or to the bucket it carries up to the largest offset away).
-  const double touch = std::max(2.0 * max_robot_radius_, 2.0 * max_bucket_radius_ + 2.0 * max_carry_offset_) +
-                       step_travel() + skin_;
-  const double cone = std::max(touch, params_.cone.lookahead + max_carry_offset_ + skin_);
+  // The bands' outer reaches: touching after this step's move, and the cone's look-ahead (to a robot, or to
+  // the bucket it carries up to the largest offset away).
+  const double touch_core = touch_reach(max_carry_offset_);
+  const double touch = touch_core + skin_;
+  const double cone = std::max(touch_core, params_.cone.lookahead + max_carry_offset_) + skin_;
   const double touch_squared = touch * touch, cone_squared = cone * cone;
   auto band = [&](double squared) {
     return static_cast<std::int32_t>(squared > touch_squared) + static_cast<std::int32_t>(squared > cone_squared);
@@ -492,8 +499,7 @@ void Fleet::rebuild_neighbours() const {
   // pairs_ keeps its size between builds and holds `count` pairs.
   std::size_t count = 0;
   if (all_pairs_) {
-    const std::size_t all_pairs = n * (n - std::min<std::size_t>(n, 1)) / 2;
-    if (all_pairs > pairs_.size()) pairs_.resize(all_pairs);
+    if (pair_count(n) > pairs_.size()) pairs_.resize(pair_count(n));
     for (std::size_t i = 0; i < n; ++i) {
       const double xi = positions_(static_cast<Eigen::Index>(i), 0), yi = positions_(static_cast<Eigen::Index>(i), 1);
       for (std::size_t j = i + 1; j < n; ++j) {

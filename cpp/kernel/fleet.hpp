@@ -214,6 +214,7 @@ class Fleet {
   }
   void rebuild_neighbours() const;
   double core_reach(double carry_offset) const;
+  double touch_reach(double carry_offset) const;
   double bucket_core_reach(double carry_offset) const;
   double step_travel() const;
   template <class Predicate>
