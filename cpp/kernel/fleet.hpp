@@ -305,8 +305,9 @@ class Fleet {
   // only scan its list. Carried buckets ride with their robots and are found through the same lists. Stored
   // buckets do not move: they sit in a grid rebuilt with the lists when any was set down meanwhile; queries
   // skip the ones picked up since and scan the few set down since (loose_buckets_). Carriers also keep a list
-  // of the stored buckets around them for their own queries, remade once they have moved kBucketListSlack pads away. The robot grid serves
-  // queries at other places (is_position_free) and far looks, with reach widened by pad_.
+  // of the stored buckets around them for their own queries, remade once they have moved kBucketListSlack
+  // pads away. The robot grid serves queries at other places (is_position_free) and far looks, with reach
+  // widened by pad_.
   mutable NeighbourGrid robot_grid_, bucket_grid_;
   mutable bool robots_valid_ = false, buckets_valid_ = false;
   mutable std::vector<std::int32_t> near_start_, near_, cursor_near_, stored_buckets_;

@@ -16,8 +16,7 @@ using Radii = Eigen::VectorXd;
 using RadiiRef = Eigen::Ref<const Radii>;
 
 /// Row i of a centres matrix, and writing one: the two doubles directly. Eigen's row blocks test the data
-/// pointer for null each time one is made, which in the stepper's per-robot loops cost about a tenth of
-/// all its instructions.
+/// pointer for null each time one is made, a branch in every per-robot loop of the stepper.
 inline Vec2 row_of(const Centres& centres, Eigen::Index i) {
   const double* xy = centres.data() + 2 * i;
   return Vec2(xy[0], xy[1]);
