@@ -174,6 +174,11 @@ def ei_run_wall(case: Case, seed: int) -> tuple[float, dict]:
     return wall, record
 
 
+def _results(summary: dict) -> str:
+    """Everything a run reports except its timing, as JSON (so NaN fields compare equal to themselves)."""
+    return json.dumps({k: v for k, v in summary.items() if k != "wall_seconds"}, sort_keys=True, default=str)
+
+
 def fastest_run(case: Case, seed: int, repeats: int) -> tuple[Simulation, dict]:
     """The seed's run ``repeats`` times: the last simulation and the summary of the fastest loop.
 
@@ -184,7 +189,7 @@ def fastest_run(case: Case, seed: int, repeats: int) -> tuple[Simulation, dict]:
     for _ in range(repeats):
         sim = Simulation(run_spec(case, seed))
         summary = sim.run()
-        if best is not None and summary["letters_placed_window"] != best["letters_placed_window"]:
+        if best is not None and _results(summary) != _results(best):
             raise RuntimeError(f"{case.robots} robots, seed {seed}: a repeated run gave other results")
         if best is None or summary["wall_seconds"] < best["wall_seconds"]:
             best = summary
