@@ -107,7 +107,10 @@ class FleetParams:
 
     width: float  # map units
     height: float  # map units
-    dt: float  # seconds per step
+    dt: float  # seconds per step, when reference_steps is False
+    reference_steps: bool  # the reference's time advance: to the earliest event, in [min_step, max_step]
+    min_step: float  # seconds (reference: tolerance / 3 / max speed)
+    max_step: float  # seconds (reference: 1.8 robot radii / max speed)
     max_speed: float  # map units / s
     max_accel: float  # map units / s^2
     collision_penalty: float  # seconds frozen after a rejected move
@@ -117,12 +120,12 @@ class FleetParams:
     cone_walls: bool  # walls count in the conflict test (off in the reference)
     evade_radius: float  # map units, gap-seeking neighbourhood
     south_wall_quirk: bool  # reference bug: y = 0 wall at bearing 3*pi/2
-    evade_wait_probability: float  # per reference step
-    evade_exit_probability: float  # per reference step
-    reference_dt: float  # seconds; the step the probabilities are defined at
-    stuck_time: float  # seconds at speed 0 before BLOCKED
+    evade_wait_probability: float  # per evade evaluation (a fixed dt rescales it from reference_dt)
+    evade_exit_probability: float  # per evade evaluation (a fixed dt rescales it from reference_dt)
+    reference_dt: float  # seconds; the fixed step the probabilities are defined at
+    stuck_evaluations: int  # move evaluations in a row at speed 0 before BLOCKED
     cruise_estimate_quirk: bool  # reference bug in the cruise commitment estimate
-    robot_interaction: bool  # False = GoThru
+    robot_interaction: bool  # False = GoThru (robots, and the buckets they carry, pass through each other)
     bucket_interaction: bool  # False with robot_interaction False = nothing interacts but walls
     seed: int
     stop_mask: int  # bit k set = event kind k stops advance(); others are only logged
@@ -222,8 +225,12 @@ class Fleet:
         """Reference setdown rule; True if the bucket was set down."""
     def place_bucket(self, bucket: int, x: float, y: float) -> None: ...
 
-    def advance(self, until: float) -> Event | None:
-        """Step until a stopping event (returned) or until time >= until (None)."""
+    def advance(self, until: float, wake: float = ..., checkpoint: float = ...) -> Event | None:
+        """Step until a stopping event (returned) or until time >= min(until, wake, checkpoint) (None).
+
+        ``until`` cuts the last step; ``wake`` (a station's next event) ends a reference step as a robot
+        event does; ``checkpoint`` returns control at the first step end after it without shaping steps.
+        """
     def drain_log(self) -> npt.NDArray[np.void]:
         """Every event since the last drain, as an EVENT_DTYPE array; empties the log."""
 

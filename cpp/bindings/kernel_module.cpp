@@ -222,6 +222,9 @@ PYBIND11_MODULE(_kernel, m) {
           "height", [](const ei::FleetParams& p) { return p.map.height; },
           [](ei::FleetParams& p, double v) { p.map.height = v; })
       .def_readwrite("dt", &ei::FleetParams::dt)
+      .def_readwrite("reference_steps", &ei::FleetParams::reference_steps)
+      .def_readwrite("min_step", &ei::FleetParams::min_step)
+      .def_readwrite("max_step", &ei::FleetParams::max_step)
       .def_readwrite("max_speed", &ei::FleetParams::max_speed)
       .def_readwrite("max_accel", &ei::FleetParams::max_accel)
       .def_readwrite("collision_penalty", &ei::FleetParams::collision_penalty)
@@ -244,7 +247,7 @@ PYBIND11_MODULE(_kernel, m) {
       .def_readwrite("evade_wait_probability", &ei::FleetParams::evade_wait_probability)
       .def_readwrite("evade_exit_probability", &ei::FleetParams::evade_exit_probability)
       .def_readwrite("reference_dt", &ei::FleetParams::reference_dt)
-      .def_readwrite("stuck_time", &ei::FleetParams::stuck_time)
+      .def_readwrite("stuck_evaluations", &ei::FleetParams::stuck_evaluations)
       .def_readwrite("cruise_estimate_quirk", &ei::FleetParams::cruise_estimate_quirk)
       .def_readwrite("robot_interaction", &ei::FleetParams::robot_interaction)
       .def_readwrite("bucket_interaction", &ei::FleetParams::bucket_interaction)
@@ -349,20 +352,23 @@ PYBIND11_MODULE(_kernel, m) {
           py::arg("bucket"), py::arg("x"), py::arg("y"))
       .def(
           "advance",
-          [](ei::Fleet& f, double until) -> py::object {
-            // Advance in slices of simulated time so that Ctrl-C interrupts even advance(inf).
+          [](ei::Fleet& f, double until, double wake, double checkpoint) -> py::object {
+            // Advance in slices of simulated time so that Ctrl-C interrupts even advance(inf); a slice ends at
+            // a checkpoint, which shapes no step.
             constexpr double kSlice = 60.0;
+            const double stop = std::min({until, wake, checkpoint});
             std::optional<ei::Event> event;
             for (;;) {
-              event = f.advance(std::min(until, f.time() + kSlice));
-              if (event || f.time() >= until - ei::kTimeSlack) break;
+              event = f.advance(until, wake, std::min(checkpoint, f.time() + kSlice));
+              if (event || f.time() >= stop - ei::kTimeSlack) break;
               if (PyErr_CheckSignals() != 0) throw py::error_already_set();
             }
             if (!event) return py::none();
             return py::make_tuple(event->time, event->robot, static_cast<int>(event->kind),
                                   static_cast<int>(event->other_kind), event->other);
           },
-          py::arg("until"))
+          py::arg("until"), py::arg("wake") = std::numeric_limits<double>::infinity(),
+          py::arg("checkpoint") = std::numeric_limits<double>::infinity())
       .def("drain_log",
            [](ei::Fleet& f) {
              py::array events = events_to_array(f.log());

@@ -48,7 +48,12 @@ double rescale_probability(double p, double dt, double reference_dt) {
 const FleetParams& validated(const FleetParams& p) {
   require(finite(p.map.width) && p.map.width > 0.0, "width must be a finite number > 0");
   require(finite(p.map.height) && p.map.height > 0.0, "height must be a finite number > 0");
-  require(finite(p.dt) && p.dt > 0.0, "dt must be a finite number > 0 (seconds)");
+  if (p.reference_steps) {
+    require(finite(p.min_step) && p.min_step > 0.0, "min_step must be a finite number > 0 (seconds)");
+    require(finite(p.max_step) && p.max_step >= p.min_step, "max_step must be finite and >= min_step (seconds)");
+  } else {
+    require(finite(p.dt) && p.dt > 0.0, "dt must be a finite number > 0 (seconds)");
+  }
   require(finite(p.max_speed) && p.max_speed > 0.0, "max_speed must be a finite number > 0");
   require(finite(p.max_accel) && p.max_accel > 0.0, "max_accel must be a finite number > 0");
   require(finite(p.collision_penalty) && p.collision_penalty >= 0.0, "collision_penalty must be >= 0");
@@ -62,7 +67,7 @@ const FleetParams& validated(const FleetParams& p) {
   require(p.evade_exit_probability > 0.0 && p.evade_exit_probability <= 1.0,
           "evade_exit_probability must be in (0, 1] (0 would trap robots in evade forever)");
   require(finite(p.reference_dt) && p.reference_dt > 0.0, "reference_dt must be > 0");
-  require(finite(p.stuck_time) && p.stuck_time >= 0.0, "stuck_time must be >= 0");
+  require(p.stuck_evaluations >= 0, "stuck_evaluations must be >= 0");
   require(p.stop_mask < (1u << kEventKinds), "stop_mask has bits beyond the event kinds");
   return p;
 }
@@ -128,7 +133,7 @@ Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const R
   task_end_ = Eigen::VectorXd::Zero(n);
   frustration_ = Eigen::VectorXd::Zero(n);
   cruise_until_ = Eigen::VectorXd::Zero(n);
-  zero_speed_time_ = Eigen::VectorXd::Zero(n);
+  stuck_count_.assign(static_cast<std::size_t>(n), 0);
   man_heading_ = Eigen::VectorXd::Zero(n);
   man_speed_ = Eigen::VectorXd::Zero(n);
   man_end_ = Eigen::VectorXd::Zero(n);
@@ -137,16 +142,20 @@ Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const R
   bucket_lists_.resize(static_cast<std::size_t>(n));
   task_state_.assign(static_cast<std::size_t>(n), 0);
 
-  wait_probability_ = rescale_probability(params_.evade_wait_probability, params_.dt, params_.reference_dt);
-  exit_probability_ = rescale_probability(params_.evade_exit_probability, params_.dt, params_.reference_dt);
+  if (params_.reference_steps) {
+    wait_probability_ = params_.evade_wait_probability;
+    exit_probability_ = params_.evade_exit_probability;
+  } else {
+    wait_probability_ = rescale_probability(params_.evade_wait_probability, params_.dt, params_.reference_dt);
+    exit_probability_ = rescale_probability(params_.evade_exit_probability, params_.dt, params_.reference_dt);
+  }
+  nominal_step_ = params_.reference_steps ? params_.min_step : params_.dt;
+  step_ = nominal_step_;
 
-  // The robot grid and lists are rebuilt every rebuild_steps_ steps (or after a pickup); in between a robot
-  // moves at most that many steps at full speed (pad_), and two robots close in by twice that (skin_).
   cos_half_angle_ = std::cos(params_.cone.half_angle);
   auto rebuild_every = [&](int steps) {
     rebuild_steps_ = steps;
-    pad_ = steps * params_.max_speed * params_.dt * 1.001 + 1e-9;
-    skin_ = 2.0 * pad_;
+    set_list_budget(nominal_step_);
     // Cells as wide as a list's reach keep each list build to a 3 x 3 block.
     robot_grid_ = NeighbourGrid(params_.map, core_reach(0.0) + skin_);
   };
@@ -184,8 +193,18 @@ double Fleet::bucket_core_reach(double carry_offset) const {
                    2.0 * max_bucket_radius_ + step_travel() + carry_offset});
 }
 
-// How far a robot can move in one step, with a margin over rounding.
-double Fleet::step_travel() const { return params_.max_speed * params_.dt * (1.0 + 1e-9) + 1e-9; }
+// How far a robot can move in one step the lists cover, with a margin over rounding.
+double Fleet::step_travel() const { return params_.max_speed * list_step_ * (1.0 + 1e-9) + 1e-9; }
+
+// The lists are rebuilt every rebuild_steps_ nominal steps (or after a pickup); in between a robot moves at
+// most that long at full speed (pad_), and two robots close in by twice that (skin_). A reference step
+// longer than that budget gets lists of its own, covering its whole travel.
+void Fleet::set_list_budget(double step) const {
+  list_step_ = std::max(nominal_step_, step);
+  list_time_ = std::max(rebuild_steps_ * nominal_step_, step);
+  pad_ = list_time_ * params_.max_speed * 1.001 + 1e-9;
+  skin_ = 2.0 * pad_;
+}
 
 // ---------------------------------------------------------------- commands
 
@@ -208,7 +227,6 @@ void Fleet::move_to(int robot, const Vec2& goal, bool detect_conflicts) {
   goal_.row(robot) = goal.transpose();
   detect_conflicts_[static_cast<std::size_t>(robot)] = detect_conflicts;
   frustration_[robot] = 0.0;
-  zero_speed_time_[robot] = 0.0;
   cruise_until_[robot] = time_;
 }
 
@@ -236,9 +254,9 @@ void Fleet::idle(int robot) {
 }
 
 void Fleet::clear_manoeuvre_state(int robot) {
-  // A manoeuvre replaces the cruise commitment: when the task resumes it re-evaluates from scratch.
+  // A manoeuvre replaces the cruise commitment: when the task resumes it re-evaluates from scratch. The
+  // stuck count is the robot's and survives (reference section 7 step 4).
   cruise_until_[robot] = time_;
-  zero_speed_time_[robot] = 0.0;
 }
 
 void Fleet::begin_evade(int robot, double commit) {
@@ -411,15 +429,24 @@ void Fleet::place_bucket(int bucket, const Vec2& centre) {
 
 // ---------------------------------------------------------------- stepping
 
-std::optional<Event> Fleet::advance(double until) {
-  require(!std::isnan(until), "until must not be NaN");
+std::optional<Event> Fleet::advance(double until, double wake, double checkpoint) {
+  require(!std::isnan(until) && !std::isnan(wake) && !std::isnan(checkpoint),
+          "until, wake and checkpoint must not be NaN");
   const int n = robot_count();
   for (;;) {
     if (!step_open_) {
-      if (time_ >= until - kTimeSlack) return std::nullopt;
+      if (time_ >= std::min({until, wake, checkpoint}) - kTimeSlack) return std::nullopt;
       step_open_ = true;
       cursor_ = 0;
-      if (++steps_since_rebuild_ >= rebuild_steps_) robots_valid_ = false;
+      step_end_ = params_.reference_steps ? std::min(time_ + step_length(until, wake), until) : time_ + params_.dt;
+      step_ = step_end_ - time_;
+      const bool stale = ++steps_since_rebuild_ >= rebuild_steps_ || step_ > list_step_ ||
+                         since_rebuild_ + step_ > list_time_ * (1.0 + 1e-9);
+      if (stale) {
+        robots_valid_ = false;
+      } else {
+        since_rebuild_ += step_;
+      }
     }
     ensure_neighbours();
     while (cursor_ < n) {
@@ -446,8 +473,43 @@ std::optional<Event> Fleet::advance(double until) {
     turn_carrier_ = -1;
     step_open_ = false;
     ++steps_;
-    time_ = static_cast<double>(steps_) * params_.dt;
+    time_ = params_.reference_steps ? step_end_ : static_cast<double>(steps_) * params_.dt;
   }
+}
+
+// Reference section 3: the earliest event of any robot or of the caller, clamped so that a step neither
+// tunnels (max_step) nor crawls (min_step).
+double Fleet::step_length(double until, double wake) const {
+  double next = std::min(until, wake);
+  for (int i = 0; i < robot_count(); ++i) next = std::min(next, next_event_of(i));
+  return std::max(std::min(params_.max_step, next - time_), params_.min_step);
+}
+
+// When the velocity reaches the target at full acceleration; the current time if it already has. Computed
+// from the state rather than stored when the target is set: a constant acceleration towards a fixed target
+// ends at the same moment either way.
+double Fleet::acceleration_end(int robot) const {
+  Vec2 target = target_speed_[robot] * row_of(heading_dir_, robot);
+  const double target_norm = target.norm();
+  if (target_norm > params_.max_speed) target *= params_.max_speed / target_norm;
+  return time_ + (target - row_of(velocities_, robot)).norm() / params_.max_accel;
+}
+
+double Fleet::next_event_of(int robot) const {
+  const double t = time_ + kTimeSlack;
+  double next = std::numeric_limits<double>::infinity();
+  auto fold = [&](double at) {
+    if (at > t) next = std::min(next, at);
+  };
+  fold(frozen_until_[robot]);
+  fold(cruise_until_[robot]);
+  fold(acceleration_end(robot));
+  const auto manoeuvre = static_cast<ManoeuvreKind>(manoeuvre_kind_[robot]);
+  if (manoeuvre == ManoeuvreKind::kDrive || manoeuvre == ManoeuvreKind::kHold || manoeuvre == ManoeuvreKind::kProceed)
+    fold(man_end_[robot]);
+  const auto task = static_cast<TaskKind>(task_kind_[robot]);
+  if (task == TaskKind::kDrive || task == TaskKind::kHold) fold(task_end_[robot]);
+  return next;
 }
 
 Event Fleet::end_turn() {
@@ -475,6 +537,11 @@ void Fleet::rebuild_neighbours() const {
   }
   if (robots_valid_) return;
   steps_since_rebuild_ = 0;
+  // The open step counts whole: robots after the cursor have all of it still to travel.
+  since_rebuild_ = step_;
+  const double old_pad = pad_;
+  set_list_budget(step_);
+  if (pad_ != old_pad) ++bucket_generation_;  // carriers' bucket lists were made with the old slack
   max_carry_offset_ = 0.0;
   for (int i = 0; i < robot_count(); ++i)
     if (carrying_[i] >= 0) max_carry_offset_ = std::max(max_carry_offset_, carry_offset_.row(i).norm());
@@ -674,14 +741,18 @@ Fleet::Outcome Fleet::run_task(int robot, bool suppress_conflicts) {
 Fleet::Outcome Fleet::controller_move_to(int robot, bool suppress_conflicts) {
   const double t = time_;
   const Vec2 p = row_of(positions_, robot);
-  const double speed = row_of(velocities_, robot).norm();
+  const Vec2 velocity = row_of(velocities_, robot);
+  const double speed = velocity.norm();
   const double radius = robot_radii_[robot];
   const double a = params_.max_accel;
 
-  // 1-2: while cruising with nothing in sight, the commitment stands.
-  const double committed = std::max(0.0, cruise_until_[robot] - t);
-  if (speed > 0.0 && committed > kTimeSlack) {
-    const double look = std::max(3.0 * radius, speed * committed + 2.0 * radius);
+  // 1-2: a moving robot keeps its commitment while nothing is in sight of where it can be by its next event.
+  if (speed > 0.0 && cruise_until_[robot] > t + kTimeSlack) {
+    const double accelerating_until = acceleration_end(robot);
+    double next = cruise_until_[robot];
+    if (accelerating_until > t + kTimeSlack) next = std::min(next, accelerating_until);
+    const double horizon = std::max(next - t, 0.001);
+    const double look = std::max(3.0 * radius, std::max(speed, target_speed_[robot]) * horizon + 2.0 * radius);
     if (!anything_visible(robot, look)) return Outcome::kContinue;
   }
 
@@ -690,20 +761,18 @@ Fleet::Outcome Fleet::controller_move_to(int robot, bool suppress_conflicts) {
     const Obstacle obstacle = cone_obstacle_of(robot);
     if (obstacle.kind != ObjectKind::kNone) {
       frustration_[robot] = 0.0;
-      zero_speed_time_[robot] = 0.0;
       return decide(robot, EventKind::kConflict, obstacle);
     }
   }
 
-  // 4: stuck rule.
-  if (speed == 0.0) {
-    zero_speed_time_[robot] += params_.dt;
-    if (zero_speed_time_[robot] > params_.stuck_time + kTimeSlack) {
-      zero_speed_time_[robot] = 0.0;
-      return decide(robot, EventKind::kBlocked, Obstacle{});
-    }
-  } else {
-    zero_speed_time_[robot] = 0.0;
+  // 4: stuck rule. The count is the robot's: it outlives moves and evades, and firing does not reset it, so
+  // a robot that still cannot move is stuck again at its next evaluation.
+  int& stuck = stuck_count_[static_cast<std::size_t>(robot)];
+  if (speed > 0.0) {
+    stuck = 0;
+  } else if (++stuck > params_.stuck_evaluations) {
+    frustration_[robot] = 0.0;
+    return decide(robot, EventKind::kBlocked, Obstacle{});
   }
 
   // 5: arrival.
@@ -717,44 +786,54 @@ Fleet::Outcome Fleet::controller_move_to(int robot, bool suppress_conflicts) {
     return raise(robot, EventKind::kArrived, ObjectKind::kNone, -1);
   }
 
-  // 6: aiming -- stop, turn, go.
+  // 6: aiming. A robot off its line, or whose disc would leave the map at the aimed-at point, turns to the
+  // goal; if moving it brakes, committed until at rest, and a robot at rest sets off along the new heading
+  // at the speed it already wanted (stop, turn, go).
   const Vec2 heading_vec = row_of(heading_dir_, robot);
   const Vec2 aim = p + distance * heading_vec;
-  const bool aim_on_map =
-      aim.x() >= 0.0 && aim.x() <= params_.map.width && aim.y() >= 0.0 && aim.y() <= params_.map.height;
+  const bool aim_on_map = aim.x() - radius >= 0.0 && aim.x() + radius <= params_.map.width &&
+                          aim.y() - radius >= 0.0 && aim.y() + radius <= params_.map.height;
   // Squared distances decide unless within rounding of the tolerance, where the exact test decides.
   const double miss_squared = (aim - goal).squaredNorm(), tolerance = params_.arrival_tolerance;
   const bool off_aim = miss_squared > tolerance * tolerance * (1.0 + 1e-12) ||
                        (miss_squared >= tolerance * tolerance * (1.0 - 1e-12) && std::sqrt(miss_squared) >= tolerance);
   if (off_aim || !aim_on_map) {
     if (distance > 0.0) point(robot, std::atan2(to_goal.y(), to_goal.x()));
-    target_speed_[robot] = 0.0;
-    cruise_until_[robot] = t;
+    if (speed > 0.0) target_speed_[robot] = 0.0;
+    cruise_until_[robot] = acceleration_end(robot);
     return Outcome::kContinue;
   }
 
-  // 7: braking. Frustration grows when the robot decides to brake, not on every step it keeps braking:
-  // otherwise each approach would end with frustration near 1 and a crawl at 1/128 of top speed.
-  if (speed * speed / (2.0 * a) > distance) {
-    if (target_speed_[robot] > 0.0) frustration_[robot] = (frustration_[robot] + 1.0) / 2.0;
+  // 7: braking, committed until at rest. Every evaluation that brakes again (one with something in sight
+  // during the commitment) halves frustration's distance to 1, so a robot in a crowd creeps in slowly.
+  if (speed > 0.0 && speed * speed / (2.0 * a) > distance) {
     target_speed_[robot] = 0.0;
-    cruise_until_[robot] = t;
+    cruise_until_[robot] = acceleration_end(robot);
+    frustration_[robot] = (frustration_[robot] + 1.0) / 2.0;
     return Outcome::kContinue;
   }
 
-  // 8: cruise towards the goal, committed until the end of acceleration or the estimated braking point.
+  // 8: cruise towards the goal. The robot commits to the end of its acceleration if accelerating and then
+  // braking fit into the distance left (at full speed both are 0: no commitment, braking is checked every
+  // evaluation); otherwise to the switching time of a triangular speed profile along the heading's dominant
+  // axis, which the reference's formula puts in the past (no commitment) when that component is negative.
   const double cruise = params_.max_speed * std::max(1.0 - frustration_[robot], 1.0 / 128.0);
   target_speed_[robot] = cruise;
-  const double accel_time = std::max(0.0, (cruise - speed) / a);
-  const double accel_distance = 0.5 * (speed + cruise) * accel_time;
+  const double accel_time = acceleration_end(robot) - t;
+  const double accel_distance = speed * accel_time + 0.5 * a * accel_time * accel_time;
   // The reference estimates the braking distance with the acceleration time (quirk); the clean estimate
-  // uses the deceleration time cruise / a. Both agree when starting from rest.
+  // uses the braking time cruise / a. Both agree when starting from rest.
   const double decel_time = params_.cruise_estimate_quirk ? accel_time : cruise / a;
-  const double brake_distance = 0.5 * cruise * decel_time;
-  if (accel_time > kTimeSlack) {
-    cruise_until_[robot] = accel_distance + brake_distance <= distance ? t + accel_time : t;
+  const double brake_distance = 0.5 * a * decel_time * decel_time;
+  if (accel_distance + brake_distance <= distance) {
+    cruise_until_[robot] = t + accel_time;
   } else {
-    cruise_until_[robot] = t + std::max(0.0, distance - brake_distance) / cruise;
+    const bool along_x = std::abs(heading_vec.x()) > std::abs(heading_vec.y());
+    const double component = along_x ? heading_vec.x() : heading_vec.y();
+    const double axis_speed = along_x ? velocity.x() : velocity.y();
+    const double axis_accel = a * component;
+    const double root = std::sqrt(2.0 * axis_accel * distance * component + axis_speed * axis_speed);
+    cruise_until_[robot] = t + M_SQRT2 * (root - M_SQRT2 * axis_speed) / (2.0 * axis_accel);
   }
   return Outcome::kContinue;
 }
@@ -889,7 +968,9 @@ ObjectKind Fleet::move_blocker(int robot, const Vec2& centre, std::int32_t* othe
       hit = k;
       return true;
     };
-    if (any_near(robot, [&](std::int32_t j) { return carrying_[j] >= 0 && touches(carrying_[j]); }, kTouchBand) ||
+    // Under GoThru a carried bucket rides with its robot through the others, and through their buckets.
+    if ((params_.robot_interaction &&
+         any_near(robot, [&](std::int32_t j) { return carrying_[j] >= 0 && touches(carrying_[j]); }, kTouchBand)) ||
         any_listed_bucket(robot, touches)) {
       *other = hit;
       return ObjectKind::kBucket;
@@ -906,7 +987,7 @@ Fleet::Outcome Fleet::integrate(int robot) {
     set_row(velocities_, robot, Vec2::Zero());  // -0.0 becomes +0.0, as the full path does
     return Outcome::kContinue;
   }
-  const double dt = params_.dt;
+  const double dt = step_;
   // Both limits below are tested on squared norms first, with a margin far above rounding: a square root
   // is taken only near or over a limit, where the exact test decides as before.
   constexpr double kSafelyBelow = 1.0 - 1e-12;
@@ -980,7 +1061,7 @@ bool Fleet::is_position_free(int robot, const Vec2& p) const {
     return discs_overlap(c, br, row_of(bucket_positions_, k), bucket_radii_[k]);
   };
   if (any_stored_bucket(c, br + max_bucket_radius_, touches)) return false;
-  return !robot_grid_.any_candidate(c, br + max_bucket_radius_ + max_carry_offset_ + pad_, [&](std::int32_t j) {
+  return !params_.robot_interaction || !robot_grid_.any_candidate(c, br + max_bucket_radius_ + max_carry_offset_ + pad_, [&](std::int32_t j) {
     return j != robot && carrying_[j] >= 0 && touches(carrying_[j]);
   });
 }
@@ -989,12 +1070,12 @@ bool Fleet::anything_visible(int robot, double radius) const {
   const Vec2 p = row_of(positions_, robot);
   const int own = carrying_[robot];
   const bool buckets = own >= 0 && params_.bucket_interaction;
-  auto within = [&](const Vec2& c, double r) { return (c - p).squaredNorm() < (radius + r) * (radius + r); };
+  auto within = [&](const Vec2& c, double r) { return (c - p).squaredNorm() <= (radius + r) * (radius + r); };
   auto robot_seen = [&](std::int32_t j) {
     return params_.robot_interaction && within(row_of(positions_, j), robot_radii_[j]);
   };
   auto carried_seen = [&](std::int32_t j) {
-    const int b = buckets ? carrying_[j] : -1;
+    const int b = buckets && params_.robot_interaction ? carrying_[j] : -1;
     return b >= 0 && within(row_of(bucket_positions_, b), bucket_radii_[b]);
   };
   auto stored_seen = [&](std::int32_t k) { return within(row_of(bucket_positions_, k), bucket_radii_[k]); };
@@ -1039,7 +1120,8 @@ double Fleet::best_evade_heading_of(int robot) const {
   const int own = carrying_[robot];
   const bool buckets = own >= 0 && params_.bucket_interaction;
   any_near(robot, [&](std::int32_t j) {
-    if (params_.robot_interaction) consider(0, j, row_of(positions_, j), robot_radii_[j]);
+    if (!params_.robot_interaction) return false;
+    consider(0, j, row_of(positions_, j), robot_radii_[j]);
     const int b = buckets ? carrying_[j] : -1;
     if (b >= 0) consider(1, b, row_of(bucket_positions_, b), bucket_radii_[b]);
     return false;
@@ -1084,7 +1166,8 @@ Obstacle Fleet::cone_obstacle_of(int robot) const {
   any_near(
       robot,
       [&](std::int32_t j) {
-        if (params_.robot_interaction) search.offer_disc(ObjectKind::kRobot, j, row_of(positions_, j));
+        if (!params_.robot_interaction) return false;
+        search.offer_disc(ObjectKind::kRobot, j, row_of(positions_, j));
         const int b = buckets ? carrying_[j] : -1;
         if (b >= 0) search.offer_disc(ObjectKind::kBucket, b, row_of(bucket_positions_, b));
         return false;

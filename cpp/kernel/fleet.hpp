@@ -86,25 +86,34 @@ struct Reflex {
 
 struct FleetParams {
   MapRect map;
-  double dt = 1.0 / 60.0;               ///< seconds per step
+  double dt = 1.0 / 60.0;               ///< seconds per step, when reference_steps is false
+  /// The reference's time advance (section 3): each step runs to the earliest robot event (end of a block,
+  /// of an acceleration, of a commitment, of a timed command) or the caller's wake time, clamped to
+  /// [min_step, max_step] and cut at advance()'s until; dt is then unused.
+  bool reference_steps = false;
+  double min_step = 1.0 / 60.0;         ///< seconds (reference: tolerance / 3 / max speed)
+  double max_step = 0.144;              ///< seconds (reference: 1.8 robot radii / max speed)
   double max_speed = 50.0;              ///< map units per second
   double max_accel = 100.0;             ///< map units per second squared
   double collision_penalty = 0.5;       ///< seconds frozen after a rejected move
   double arrival_tolerance = 2.5 / 3.0; ///< map units (reference: tolerance / 3)
   ConeRule cone;                        ///< conflict test of move_to
   BestEvadeOptions best_evade;          ///< gap seeking used by evade
-  /// Per-step probabilities of the reference, defined at reference_dt; converted to rates so that halving dt
-  /// leaves the per-second behaviour unchanged: p(dt) = 1 - (1 - p_ref)^(dt / reference_dt).
+  /// Probabilities of the reference, drawn once per evade evaluation. With reference_steps they are used as
+  /// they are; a fixed dt converts them to rates defined at reference_dt, so that halving dt leaves the
+  /// per-second behaviour unchanged: p(dt) = 1 - (1 - p_ref)^(dt / reference_dt).
   double evade_wait_probability = 0.7;
   double evade_exit_probability = 0.5;
   double reference_dt = 1.0 / 60.0;
-  /// A move_to whose speed has been exactly 0 for longer than this raises kBlocked (reference: 3 evaluations
-  /// of 1/60 s).
-  double stuck_time = 3.0 / 60.0;
+  /// A move_to evaluated at speed exactly 0 more than this many times in a row raises kBlocked (reference
+  /// section 7 step 4). The count belongs to the robot: only an evaluation at non-zero speed resets it.
+  int stuck_evaluations = 3;
   /// Reproduce the reference's cruise-commitment estimate, which uses the acceleration time where the
   /// deceleration time belongs (reference section 7 step 8).
   bool cruise_estimate_quirk = true;
-  bool robot_interaction = true;   ///< false = GoThru: robots neither block nor perceive each other
+  /// false = GoThru: robots neither block nor perceive each other, nor do the buckets they carry; carried
+  /// buckets still meet stored ones.
+  bool robot_interaction = true;
   bool bucket_interaction = true;  ///< false (with robot_interaction false) = nothing interacts but walls
   std::uint64_t seed = 0;
   /// Which event kinds suspend the stepper; the others are only logged. Bit k is EventKind k.
@@ -162,7 +171,11 @@ class Fleet {
   // ---- stepping ----
   /// Steps until a stopping event (returned) or until time >= until (returns nullopt). Every event, stopping
   /// or not, is also appended to the log.
-  std::optional<Event> advance(double until);
+  /// `wake` is a moment the caller must see (a station's next event): it shapes reference steps as a robot
+  /// event does, and the call returns at the first step end at or after it. `checkpoint` only returns
+  /// control at the first step end at or after it, without shaping any step (log drains, interrupts).
+  std::optional<Event> advance(double until, double wake = std::numeric_limits<double>::infinity(),
+                               double checkpoint = std::numeric_limits<double>::infinity());
   /// Moves the log out (the fleet's log is empty afterwards).
   std::vector<Event> drain_log();
   /// The log so far, and emptying it while keeping its storage: a caller that copies the events out every
@@ -176,6 +189,10 @@ class Fleet {
   bool is_position_free(int robot, const Vec2& p) const;
   double best_evade_heading_of(int robot) const;
   Obstacle cone_obstacle_of(int robot) const;
+  /// The earliest of the robot's own pending events after the current time, s; +inf if none.
+  double next_event_of(int robot) const;
+  /// The length of the step that would start now, s, given the caller's until and wake times.
+  double step_length(double until, double wake) const;
   std::uint64_t steps_taken() const { return steps_; }
 
   // ---- state (read by the bindings as numpy views) ----
@@ -217,6 +234,8 @@ class Fleet {
   double touch_reach(double carry_offset) const;
   double bucket_core_reach(double carry_offset) const;
   double step_travel() const;
+  void set_list_budget(double step) const;
+  double acceleration_end(int robot) const;
   template <class Predicate>
   bool any_stored_bucket(const Vec2& p, double reach, Predicate&& pred) const;
   template <class Predicate>
@@ -267,7 +286,13 @@ class Fleet {
   Event pending_{};
   std::vector<Event> log_;
   double cos_half_angle_ = 1.0;  // of the cone rule, for every cone test
-  double pad_ = 0.0;  // map units a disc may have moved since the grids were built
+  mutable double pad_ = 0.0;  // map units a disc may have moved since the grids were built
+  double nominal_step_ = 0.0;      // dt, or min_step with reference steps: what the list budget counts in
+  double step_ = 0.0;              // length of the open (or last) step, s
+  double step_end_ = 0.0;          // when the open step ends, s
+  mutable double list_step_ = 0.0; // the longest step the current lists cover, s
+  mutable double list_time_ = 0.0; // simulated time the current lists' pad covers, s
+  mutable double since_rebuild_ = 0.0;  // simulated time since the lists were built, s
   double wait_probability_ = 0.0, exit_probability_ = 0.0;  // per step of dt
   mutable int steps_since_rebuild_ = 0;
   int rebuild_steps_ = 1;    // steps between list rebuilds
@@ -284,7 +309,8 @@ class Fleet {
   Int8Vector task_kind_, manoeuvre_kind_;
   // task command state
   std::vector<bool> detect_conflicts_;
-  Eigen::VectorXd task_heading_, task_speed_, task_end_, frustration_, cruise_until_, zero_speed_time_;
+  Eigen::VectorXd task_heading_, task_speed_, task_end_, frustration_, cruise_until_;
+  std::vector<int> stuck_count_;  // consecutive move_to evaluations at speed 0 (reference section 7 step 4)
   // manoeuvre state
   Eigen::VectorXd man_heading_, man_speed_, man_end_;
   Eigen::VectorXd aggression_;
@@ -333,7 +359,7 @@ class Fleet {
   mutable std::vector<NearPair> pairs_;
   mutable double max_carry_offset_ = 0.0;  // largest |bucket centre - robot centre| among carriers
   mutable double core_reach_ = 0.0;
-  double skin_ = 0.0;
+  mutable double skin_ = 0.0;
   /// Gap-seeking obstacles with the rank that breaks bearing ties: robots, then buckets, each by index,
   /// then walls west, east, south, north.
   struct RankedGap {

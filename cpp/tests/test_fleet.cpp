@@ -157,16 +157,10 @@ TEST(FleetMoveTo, ReachesAGoalInOpenSpaceAndArrivesAtRest) {
     EXPECT_EQ(f.task_kinds()[0], static_cast<std::int8_t>(TaskKind::kIdle));
     EXPECT_EQ(f.collisions().sum(), 0);
     EXPECT_GT(event->time, straight);
-    if (!quirk) {
-      // 211 map units at 50/s plus a stop-turn-go and the braking phases.
-      EXPECT_LT(event->time, straight + 3.0);
-      EXPECT_LT(farthest_past, 2.5 / 3.0);
-    } else {
-      // The quirky estimate puts the braking point at the goal itself when already at full speed, so a lone
-      // robot overshoots by about the braking distance v^2 / 2a = 12.5 and then creeps back (frustration).
-      EXPECT_GT(farthest_past, 10.0);
-      EXPECT_LT(farthest_past, 12.5 + 50.0 * kDt);
-    }
+    // 211 map units at 50/s plus a stop-turn-go and the braking phases. At full speed nothing is committed,
+    // so braking starts at the braking point and the robot never passes the goal, quirk or not.
+    EXPECT_LT(event->time, straight + 3.0) << "quirk " << quirk;
+    EXPECT_LT(farthest_past, 2.5 / 3.0) << "quirk " << quirk;
   }
 }
 
@@ -370,11 +364,11 @@ TEST(FleetConflicts, EvadeReflexKeepsConflictsInTheKernelButLogsThem) {
   EXPECT_GT(count_events(log, EventKind::kManoeuvreDone), 0);
 }
 
-TEST(FleetConflicts, BlockedAfterTheStuckTime) {
+TEST(FleetConflicts, BlockedAfterTheStuckEvaluations) {
   // A goal beyond the east wall makes the aim leave the map every step, so the robot brakes and stands.
   for (const int stuck_steps : {3, 10}) {
     FleetParams params;
-    params.stuck_time = stuck_steps * kDt;
+    params.stuck_evaluations = stuck_steps;
     Fleet f = make_fleet(params, {{100.0, 100.0}});
     f.move_to(0, Vec2(250.0, 100.0));
     const auto event = f.advance(10.0);

@@ -50,7 +50,25 @@ TOP_LEVEL_KEYS = frozenset(
     }
 )
 RENDER_CHOICES = ("none", "png", "gif")
+REFERENCE_DT = "reference"
 HEX_PACKING_DENSITY = math.pi / (2 * math.sqrt(3))
+
+
+def _time_step(value: Any, world: WorldConfig) -> float | None:
+    """``dt``: ``reference`` (None, the reference's variable step) or a fixed step in seconds.
+
+    A robot at full speed must not cross more than 0.9 of a diameter per step, or it could tunnel through
+    a disc between two collision tests (the reference's upper step bound).
+    """
+    if value == REFERENCE_DT:
+        return None
+    max_dt = 1.8 * world.robot_radius / world.max_velocity
+    if isinstance(value, bool) or not isinstance(value, int | float) or not (0 < value <= max_dt):
+        raise ConfigError(
+            f"dt={value!r} is invalid: must be {REFERENCE_DT!r} (the reference's time advance) or a fixed step "
+            f"in (0, {max_dt:g}] seconds (anti-tunnelling bound)"
+        )
+    return float(value)
 
 
 def _number(cfg: dict[str, Any], key: str, kind: type) -> Any:
@@ -170,7 +188,7 @@ def specs_from_config(cfg: dict[str, Any]) -> list[RunSpec]:
     jobs = _number(cfg, "jobs", int)
     duration = _number(cfg, "duration", float)
     window = _number(cfg, "window", float)
-    dt = _number(cfg, "dt", float)
+    dt = _time_step(cfg["dt"], world)
     if robots < 1:
         raise ConfigError(f"robots={robots} is invalid: must be >= 1")
     footprint = robots * math.pi * world.robot_radius**2
@@ -189,11 +207,6 @@ def specs_from_config(cfg: dict[str, Any]) -> list[RunSpec]:
         raise ConfigError(f"duration={duration} is invalid: must be a finite number of seconds > 0")
     if not (0 < window <= duration):
         raise ConfigError(f"window={window} is invalid: must be in (0, duration={duration}] seconds")
-    # A robot at full speed must not cross more than 0.9 of a diameter per step, or it could tunnel
-    # through a disc between two collision tests (the reference's upper step bound).
-    max_dt = 1.8 * world.robot_radius / world.max_velocity
-    if not (0 < dt <= max_dt):
-        raise ConfigError(f"dt={dt} is invalid: must be in (0, {max_dt:g}] seconds (anti-tunnelling bound)")
     if cfg["render"] not in RENDER_CHOICES:
         raise ConfigError(f"render={cfg['render']!r} is invalid; allowed: {', '.join(RENDER_CHOICES)}")
     for flag in ("use_reflexes", "use_kernel_learner"):

@@ -23,10 +23,12 @@ class MotionConfig:
         cone_half_angle_rad: Half-angle of the forward conflict cone (reference: pi/4 + 0.5).
         lookahead_radii: Conflict distance in robot radii (reference: 3, i.e. 12 map units).
         evade_radius_radii: Gap-seeking neighbourhood in robot radii (reference: 3).
-        evade_wait_probability: Per reference step, chance to keep waiting while the goal is occupied.
-        evade_exit_probability: Per reference step, chance to leave evade once it may.
-        reference_dt_s: The step the probabilities above are defined at (the reference's 1/60 s).
-        stuck_evaluations: Move evaluations at speed 0 tolerated before the stuck rule fires (reference 3).
+        evade_wait_probability: Per evade evaluation, chance to keep waiting while the goal is occupied.
+        evade_exit_probability: Per evade evaluation, chance to leave evade once it may.
+        reference_dt_s: With a fixed ``dt``, the step the probabilities above are defined at (the
+            reference's 1/60 s): they are rescaled so that their per-second effect does not depend on dt.
+        stuck_evaluations: Move evaluations in a row at speed 0 tolerated before the stuck rule fires
+            (reference 3); the count is the robot's and only motion resets it.
         cruise_estimate_quirk: Reproduce the reference's braking-point estimate bug.
         south_wall_quirk: Reproduce the reference's y = 0 wall bearing of 3*pi/2 in gap seeking.
         conflict_walls: Count walls in the conflict test (the reference does not).
@@ -70,12 +72,23 @@ class MotionConfig:
                 raise ConfigError(f"motion.{key}={getattr(self, key)!r} is invalid: must be {allowed}")
 
 
-def fleet_params(world: WorldConfig, motion: MotionConfig, *, dt: float, seed: int) -> _kernel.FleetParams:
-    """Kernel parameters for one run; the single place where config names meet kernel names."""
+def fleet_params(
+    world: WorldConfig, motion: MotionConfig, *, dt: float | None, seed: int
+) -> _kernel.FleetParams:
+    """Kernel parameters for one run; the single place where config names meet kernel names.
+
+    ``dt`` None selects the reference's time advance, whose bounds the reference derives from the world:
+    a step is at least the time to cover a third of the tolerance at full speed and at most the time to
+    cover 0.9 of a robot diameter (so that no robot tunnels through another).
+    """
     params = _kernel.FleetParams()
     params.width = world.map_width
     params.height = world.map_height
-    params.dt = dt
+    params.reference_steps = dt is None
+    params.min_step = world.tolerance / 3.0 / world.max_velocity
+    params.max_step = 1.8 * world.robot_radius / world.max_velocity
+    if dt is not None:
+        params.dt = dt
     params.max_speed = world.max_velocity
     params.max_accel = world.max_acceleration
     params.collision_penalty = world.collision_penalty_time
@@ -88,7 +101,7 @@ def fleet_params(world: WorldConfig, motion: MotionConfig, *, dt: float, seed: i
     params.evade_wait_probability = motion.evade_wait_probability
     params.evade_exit_probability = motion.evade_exit_probability
     params.reference_dt = motion.reference_dt_s
-    params.stuck_time = motion.stuck_evaluations * motion.reference_dt_s
+    params.stuck_evaluations = motion.stuck_evaluations
     params.cruise_estimate_quirk = motion.cruise_estimate_quirk
     params.robot_interaction = not (world.gothru or world.no_interaction)
     params.bucket_interaction = not world.no_interaction

@@ -26,7 +26,8 @@ class RunSpec:
         seed: Seeds every random stream of the run (world, placement, kernel, plugins).
         duration_s: Simulated seconds.
         window_s: The last ``window_s`` seconds are the measurement window.
-        dt_s: Kernel step.
+        dt_s: A fixed kernel step in seconds, or None for the reference's time advance (each step runs to
+            the earliest robot or station event, clamped to [1/60, 0.144] s for the default world).
         use_reflexes: Let the kernel apply fixed methods' answers itself (a speed-up; results are equal).
             False sends every conflict to Python, learning included.
         use_kernel_learner: Let the kernel run a learner that has a kernel backend (stateless_q,
@@ -49,7 +50,7 @@ class RunSpec:
     seed: int = 0
     duration_s: float = 600.0
     window_s: float = 300.0
-    dt_s: float = 1.0 / 60.0
+    dt_s: float | None = None
     use_reflexes: bool = True
     use_kernel_learner: bool = True
     record: dict[str, Any] = field(default_factory=dict)  # the resolved config, echoed into results

@@ -128,14 +128,14 @@ class Simulation:
         self.executor.start(0.0)
         if window_start <= 0.0:
             self._open_window(0.0)
-        # The stops other than station events (end, next drain, window opening) move only at such a stop,
-        # so their earliest is recomputed there instead of at every event.
-        next_stop = min(end, next_drain, window_start if self._window_snapshot is None else math.inf)
+        # The hard stops (end, window opening) cut a step; a station's next event ends one as a robot event
+        # does; log drains only take control back. They move only when reached, so they are recomputed there.
+        next_stop = min(end, window_start if self._window_snapshot is None else math.inf)
         while True:
             if self._stations_dirty:
                 self._station_wake = self._agenda.next_time()
                 self._stations_dirty = False
-            event = fleet.advance(min(self._station_wake, next_stop))
+            event = fleet.advance(next_stop, self._station_wake, next_drain)
             if event is not None:
                 t, robot, kind, other_kind, other = event
                 if kind in ends_step:
@@ -159,7 +159,7 @@ class Simulation:
                 observer(self)
             if reached >= end:
                 break
-            next_stop = min(end, next_drain, window_start if self._window_snapshot is None else math.inf)
+            next_stop = min(end, window_start if self._window_snapshot is None else math.inf)
         wall = time.perf_counter() - started
         self.intervals.record(fleet.drain_log())
         self.shares.close(fleet.time)

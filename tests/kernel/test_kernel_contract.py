@@ -136,7 +136,7 @@ def test_fleet_rejects_zero_radius_and_discs_outside_the_map():
         ("evade_wait_probability", 1.5),
         ("evade_exit_probability", 0.0),
         ("reference_dt", 0.0),
-        ("stuck_time", -1.0),
+        ("stuck_evaluations", -1),
         ("stop_mask", 1 << 6),
     ],
 )
@@ -313,7 +313,8 @@ def test_params_defaults_are_the_reference_constants():
     assert p.cone_lookahead == 12.0
     assert p.evade_radius == 12.0
     assert (p.evade_wait_probability, p.evade_exit_probability) == (0.7, 0.5)
-    assert p.stuck_time == pytest.approx(3 / 60)
+    assert p.stuck_evaluations == 3
+    assert (p.min_step, p.max_step) == (pytest.approx(1 / 60), 0.144)
     assert p.robot_interaction and p.bucket_interaction
     assert p.stop_mask == (1 << k.ARRIVED) | (1 << k.COMMAND_DONE) | (1 << k.CONFLICT) | (1 << k.BLOCKED)
 

@@ -153,6 +153,10 @@ def test_short_run_invariants(rng, place, gothru):
         bp = fleet.bucket_positions
         gap = np.hypot(*(bp[carried, None, :] - bp[None, :, :]).transpose(2, 0, 1))
         gap[np.arange(len(carried)), carried] = np.inf
+        # Under GoThru a carried bucket rides with its robot through the other carried buckets, but never
+        # through a stored one (reference section 11).
+        if gothru:
+            gap[:, carried] = np.inf
         assert np.all(gap > 2 * R)
         prev_pos, prev_vel = pos.copy(), vel.copy()
 

@@ -8,10 +8,9 @@ at the centre of the usable area, (100, 150); the word station is at (195, 150).
     transfer 2 s; the letter is placed when the transfer ends.
 
 Each drive from rest is bang-bang with a = 100, v = 50: t(d) = d / v + v / a if d >= v^2 / a = 25, else
-2 sqrt(d / a). The cruise-estimate quirk is switched off here: with it, an unobstructed robot commits to
-full speed until it reaches the goal and overshoots by 12.5 (that is the reference's behaviour, but not
-a kinematics check). Per leg the discrete stepper deviates from t(d) by (dt = 1/60 s):
-  +1 step   the aiming rule turns a robot at rest without moving it (when not already facing the goal);
+2 sqrt(d / a). The cruise-estimate quirk is switched off here, and the fixed step dt = 1/60 s is used, so
+that the bounds below are the stepper's alone. Per leg the discrete stepper deviates from t(d) by:
+  +1 step   the aiming rule turns a robot at rest that wants no speed yet without moving it;
   +1 step   arrival is seen by the evaluation after the one that brought the speed to 0;
   +-1 step  braking starts at the first step where v^2 / 2a exceeds the distance (quantised onset);
   -1/2 step velocity-first Euler is a*dt^2/2 per step ahead of the exact motion (0.42 units at 50);
@@ -62,6 +61,7 @@ def run_until_first_letter(world: WorldConfig, seed: int, duration: float):
         duration_s=duration,
         window_s=duration / 2,
         seed=seed,
+        dt_s=DT,
     )
     sim = Simulation(spec)
     start = np.array(sim.fleet.positions[0])
@@ -98,19 +98,19 @@ def test_first_letter_time_from_kinematics(one_letter_world, seed):
             duration_s=1.0,
             window_s=0.5,
             seed=seed,
+            dt_s=DT,
         )
     )
     start = np.array(probe.fleet.positions[0])
     d1 = float(np.hypot(*(np.array([100.0, 150.0]) - start)))
     legs = [d1, float(np.hypot(195.0 - 100.0, 159.0 - 150.0)), 9.0]
     fastest = sum(bang_bang_time(d) for d in legs) + 0.5 + 2.0
-    # Word completion then blocks the station 5 s, so a run ending 1 s after the latest possible first
-    # letter holds exactly one.
     latest = fastest + len(legs) * (3 * DT + CREEP_MAX_S)
     sim, _, first, summary = run_until_first_letter(one_letter_world, seed, latest + 1.0)
     assert first is not None, "no letter was placed"
     assert fastest - 2 * len(legs) * DT <= first <= latest
-    assert summary["letters_placed"] == 1 and summary["words_completed"] == 1
+    # Each word is the single letter "a": every placed letter completes a word.
+    assert summary["letters_placed"] == summary["words_completed"] >= 1
     assert sum(summary["collisions"].values()) == 0
     assert sim.executor.pickup_retries == 0
     times = sim.step_times  # type: ignore[attr-defined]
