@@ -221,6 +221,7 @@ class Fleet {
   const Int32Vector& bucket_carriers() const { return bucket_carrier_; }
   const Eigen::VectorXd& robot_radii() const { return robot_radii_; }
   const Eigen::VectorXd& aggression() const { return aggression_; }  ///< latest draws, NaN before the first
+  const Eigen::VectorXd& frustrations() const { return frustration_; }  ///< move_to frustration, in [0, 1)
   const Eigen::VectorXd& bucket_radii() const { return bucket_radii_; }
 
  private:
