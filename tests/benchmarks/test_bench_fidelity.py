@@ -1,0 +1,176 @@
+"""benchmarks/bench_fidelity.py: its verdicts on hand-computed cases, its tables, and a tiny grid end to end.
+
+The Java numbers here come from ``fixtures/FAKE_*.csv``: invented for these tests, not measurements. The real
+ones belong in ``benchmarks/reference/``.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import math
+import sys
+from pathlib import Path
+
+import pytest
+from hydra import initialize_config_dir
+
+from ei_framework.cli.conf_dir import conf_dir
+
+FIXTURES = Path(__file__).resolve().parent / "fixtures"
+FAKE_WORLD_CSV = FIXTURES / "FAKE_java_simple_world.csv"
+FAKE_LEGS_CSV = FIXTURES / "FAKE_java_lone_robot_legs.csv"
+BENCH = Path(__file__).resolve().parents[2] / "benchmarks" / "bench_fidelity.py"
+
+
+def _load_bench():
+    spec = importlib.util.spec_from_file_location("bench_fidelity", BENCH)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["bench_fidelity"] = module  # dataclasses look their module up while the class is built
+    spec.loader.exec_module(module)
+    return module
+
+
+bench = _load_bench()
+
+
+def _result(world, robots, seed, delivered, wall, robot, bucket):
+    return bench.RunResult(
+        world=world,
+        robots=robots,
+        seed=seed,
+        delivered=delivered,
+        words=0,
+        collisions={"wall": wall, "robot": robot, "bucket": bucket},
+        conflicts=0,
+        stuck_evades=0,
+        pressed_at_end=0,
+        loop_wall_s=0.1,
+    )
+
+
+def test_delivered_verdict_hand_computed():
+    S = bench.Sample
+    # 100 +- 10 vs 112 +- 10, n = 10 each: 12 apart is 10.7 % of 112 (over 10 %, i.e. 11.2), and
+    # 2 SE = 2 sqrt(100/10 + 100/10) = 8.94 < 12: FAIL.
+    assert bench.delivered_verdict(S(100, 10, 10), S(112, 10, 10)) == "FAIL"
+    # The same means with sd 20: 2 SE = 2 sqrt(400/10 + 400/10) = 17.9 >= 12: PASS on the standard error.
+    assert bench.delivered_verdict(S(100, 20, 10), S(112, 20, 10)) == "PASS"
+    # 102 vs 112 without spread: 10 apart is 8.9 % of 112: PASS on the 10 % rule.
+    assert bench.delivered_verdict(S(102, 0, 10), S(112, 0, 10)) == "PASS"
+    # One run a side has no standard error, so only the 10 % rule can pass it: 10.7 % off fails.
+    assert bench.delivered_verdict(S(100, math.nan, 1), S(112, math.nan, 1)) == "FAIL"
+    assert bench.delivered_verdict(S(100, 10, 10), None) == "-"
+
+
+def test_collision_verdict_hand_computed():
+    assert bench.collision_verdict(120, 100) == "PASS"  # 20 % off
+    assert bench.collision_verdict(130, 100) == "FAIL"  # 30 % off
+    assert bench.collision_verdict(5, 15) == "PASS"  # both below 20 per run: tiny counts
+    assert bench.collision_verdict(19.9, 0) == "PASS"
+    assert bench.collision_verdict(25, 10) == "FAIL"  # ours is not tiny, and 150 % off
+    assert bench.collision_verdict(30, 0) == "FAIL"
+    assert bench.collision_verdict(30, None) == "-"
+
+
+def test_leg_verdict_hand_computed():
+    assert bench.leg_verdict(1.04, 1.0) == "PASS"
+    assert bench.leg_verdict(0.94, 1.0) == "FAIL"
+    assert bench.leg_verdict(None, 1.0) == "FAIL"  # never arrived
+    assert bench.leg_verdict(1.0, None) == "-"
+
+
+def test_table_against_the_fake_fixture():
+    java = bench.read_java_world(FAKE_WORLD_CSV)
+    assert sorted(java) == [("original", 5), ("original", 10)]
+    results = [
+        _result("original", 5, 1, delivered=90, wall=15, robot=160, bucket=230),
+        _result("original", 5, 2, delivered=96, wall=17, robot=170, bucket=250),
+        _result("gothru", 5, 1, delivered=50, wall=1, robot=0, bucket=9),
+    ]
+    lines, counts = bench.fidelity_table(results, java)
+    original, gothru = lines[2].split(" | "), lines[3].split(" | ")
+    # Delivered: ours 93 +- 4.24, Java (100, 120) 110 +- 14.14. 17 apart is 15 % of 110, but
+    # 2 SE = 2 sqrt(18/2 + 200/2) = 20.9 >= 17: PASS.
+    assert original[2:6] == ["93.0 ± 4.2 (n=2)", "110.0 ± 14.1 (n=2)", "0.85", "PASS"]
+    # Wall 16 vs 11: 45 % off, but both below 20 per run: PASS. Robot 165 vs 120: 37.5 % off: FAIL.
+    # Bucket 240 vs 200: 20 % off: PASS.
+    assert original[6:12] == [
+        "16.0 / 11.0 (1.45)",
+        "PASS",
+        "165.0 / 120.0 (1.38)",
+        "FAIL",
+        "240.0 / 200.0 (1.20)",
+        "PASS",
+    ]
+    assert original[12:16] == [
+        "0.0 / 310.0 (0.00)",
+        "0.0 / 4.0 (0.00)",
+        "0.0 / 0.5 (0.00)",
+        "0.0 / 0.0 (n/a) |",
+    ]
+    # No Java rows for GoThru: its Java cells and verdicts are "-" and count neither way.
+    assert gothru[3:6] == ["-", "-", "-"]
+    assert gothru[6:8] == ["1.0 / -", "-"]
+    assert counts == (3, 1)
+    assert lines[-1].startswith("Table 1: PASS 3, FAIL 1")
+    assert "1 points with Java data, 1 without" in lines[-1]
+
+
+def test_legs_table_against_the_fake_fixture():
+    java = bench.read_java_legs(FAKE_LEGS_CSV)
+    assert java[(30.0, "toward")] == (2.0, 40.0)
+    assert java[(30.0, "perpendicular")] == pytest.approx((2.1, 42.0))  # the mean of a repeated case
+    legs = {
+        (30.0, "toward"): bench.Leg(2.08, 125),  # 4 % over 2.0: PASS
+        (30.0, "perpendicular"): bench.Leg(2.3, 138),  # 9.5 % over 2.1: FAIL
+        (9.0, "toward"): bench.Leg(0.6, 36),  # no Java row: "-"
+        (9.0, "perpendicular"): None,  # no arrival and no Java row: "-"
+    }
+    lines, counts = bench.legs_table(legs, java)
+    assert counts == (1, 1)
+    assert lines[2].split(" | ")[-1] == "PASS |"
+    assert lines[3].split(" | ")[-1] == "FAIL |"
+    assert "no arrival" in lines[5]
+
+
+def test_lone_robot_legs_arrive_in_whole_steps():
+    with initialize_config_dir(config_dir=str(conf_dir()), version_base="1.3"):
+        spec = bench.specs_from_config(bench.composed_config("original", []))[0]
+    for case in bench.HEADING_CASES:
+        leg = bench.lone_robot_leg(spec.world, spec.motion, spec.dt_s, 30.0, case, seed=1)
+        assert leg is not None
+        assert leg.seconds == pytest.approx(leg.steps * spec.dt_s)
+
+
+def test_composed_runs_take_the_configs_dt_and_overrides():
+    with initialize_config_dir(config_dir=str(conf_dir()), version_base="1.3"):
+        default = bench.point_specs("gothru", 5, 1, 2, 60.0, [])
+        varied = bench.point_specs("gothru_all", 5, 1, 2, 60.0, ["dt=0.01"])
+    assert [s.seed for s in default] == [1, 2]
+    assert default[0].dt_s == default[0].record["dt"]
+    assert default[0].world.gothru and not default[0].world.no_interaction
+    assert varied[0].dt_s == 0.01 and varied[0].world.no_interaction
+    with pytest.raises(SystemExit):
+        bench.check_overrides(["robots=3"])
+
+
+def test_tiny_grid_end_to_end(capsys):
+    """2 seeds, 5 robots, 60 s in the three worlds, against the fake fixtures, in process."""
+    argv = ["--robots", "5", "--seeds", "2", "--duration", "60", "--jobs", "1"]
+    argv += ["--java-csv", str(FAKE_WORLD_CSV), "--java-legs-csv", str(FAKE_LEGS_CSV)]
+    assert bench.main(argv) == 0
+    out = capsys.readouterr().out
+    rows = [line for line in out.splitlines() if line.startswith(("| original", "| gothru"))]
+    assert [r.split(" | ")[:2] for r in rows] == [
+        ["| original", "5"],
+        ["| gothru", "5"],
+        ["| gothru_all", "5"],
+        ["| original", "2"],  # the wall-time table: runs per world
+        ["| gothru", "2"],
+        ["| gothru_all", "2"],
+    ]
+    assert "(n=2)" in rows[0]
+    robots_and_buckets = rows[2].split(" | ")[8:12]
+    assert robots_and_buckets == ["0.0 / -", "-", "0.0 / -", "-"]  # GoThruAll: nothing but walls collides
+    assert out.rstrip().splitlines()[-1].startswith("PASS ")
