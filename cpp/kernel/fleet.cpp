@@ -478,24 +478,39 @@ std::optional<Event> Fleet::advance(double until, double wake, double checkpoint
 }
 
 // Reference section 3: the earliest event of any robot or of the caller, clamped so that a step neither
-// tunnels (max_step) nor crawls (min_step).
+// tunnels (max_step) nor crawls (min_step). Accelerations are compared by the squared velocity gap, so that
+// one square root serves the whole fleet.
 double Fleet::step_length(double until, double wake) const {
   double next = std::min(until, wake);
-  for (int i = 0; i < robot_count(); ++i) next = std::min(next, next_event_of(i));
+  double smallest_gap = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < robot_count(); ++i) {
+    next = std::min(next, timed_event_of(i));
+    const double gap = acceleration_gap_squared(i);
+    if (gap > 0.0) smallest_gap = std::min(smallest_gap, gap);
+  }
+  if (smallest_gap < std::numeric_limits<double>::infinity())
+    next = std::min(next, time_ + std::sqrt(smallest_gap) / params_.max_accel);
   return std::max(std::min(params_.max_step, next - time_), params_.min_step);
 }
 
-// When the velocity reaches the target at full acceleration; the current time if it already has. Computed
-// from the state rather than stored when the target is set: a constant acceleration towards a fixed target
-// ends at the same moment either way.
-double Fleet::acceleration_end(int robot) const {
+// The squared gap between the (speed-limited) target velocity and the velocity; gaps below what the
+// time slack can resolve count as none. A constant acceleration towards a fixed target ends at the same
+// moment whether measured when the target was set or now, so nothing needs storing.
+double Fleet::acceleration_gap_squared(int robot) const {
   Vec2 target = target_speed_[robot] * row_of(heading_dir_, robot);
-  const double target_norm = target.norm();
-  if (target_norm > params_.max_speed) target *= params_.max_speed / target_norm;
-  return time_ + (target - row_of(velocities_, robot)).norm() / params_.max_accel;
+  const double target_squared = target.squaredNorm();
+  if (target_squared > params_.max_speed * params_.max_speed) target *= params_.max_speed / std::sqrt(target_squared);
+  const double gap = (target - row_of(velocities_, robot)).squaredNorm();
+  const double resolvable = kTimeSlack * params_.max_accel;
+  return gap > resolvable * resolvable ? gap : 0.0;
 }
 
-double Fleet::next_event_of(int robot) const {
+double Fleet::acceleration_end(int robot) const {
+  return time_ + std::sqrt(acceleration_gap_squared(robot)) / params_.max_accel;
+}
+
+// The robot's events other than the end of its acceleration: a block, a commitment, a timed command.
+double Fleet::timed_event_of(int robot) const {
   const double t = time_ + kTimeSlack;
   double next = std::numeric_limits<double>::infinity();
   auto fold = [&](double at) {
@@ -503,13 +518,18 @@ double Fleet::next_event_of(int robot) const {
   };
   fold(frozen_until_[robot]);
   fold(cruise_until_[robot]);
-  fold(acceleration_end(robot));
   const auto manoeuvre = static_cast<ManoeuvreKind>(manoeuvre_kind_[robot]);
   if (manoeuvre == ManoeuvreKind::kDrive || manoeuvre == ManoeuvreKind::kHold || manoeuvre == ManoeuvreKind::kProceed)
     fold(man_end_[robot]);
   const auto task = static_cast<TaskKind>(task_kind_[robot]);
   if (task == TaskKind::kDrive || task == TaskKind::kHold) fold(task_end_[robot]);
   return next;
+}
+
+double Fleet::next_event_of(int robot) const {
+  const double accelerating_until = acceleration_end(robot);
+  return accelerating_until > time_ + kTimeSlack ? std::min(timed_event_of(robot), accelerating_until)
+                                                 : timed_event_of(robot);
 }
 
 Event Fleet::end_turn() {
@@ -1022,7 +1042,8 @@ Fleet::Outcome Fleet::integrate(int robot) {
   if (blocker != ObjectKind::kNone) {
     set_row(velocities_, robot, Vec2::Zero());
     target_speed_[robot] = 0.0;
-    frozen_until_[robot] = time_ + params_.collision_penalty;
+    // The reference detects the collision when the step ends, and blocks from then.
+    frozen_until_[robot] = step_end_ + params_.collision_penalty;
     const int cause = blocker == ObjectKind::kRobot ? 0 : blocker == ObjectKind::kBucket ? 1 : 2;
     ++collisions_(robot, cause);
     const Outcome outcome = raise(robot, EventKind::kCollided, blocker, other);

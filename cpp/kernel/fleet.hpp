@@ -236,7 +236,9 @@ class Fleet {
   double bucket_core_reach(double carry_offset) const;
   double step_travel() const;
   void set_list_budget(double step) const;
+  double acceleration_gap_squared(int robot) const;
   double acceleration_end(int robot) const;
+  double timed_event_of(int robot) const;
   template <class Predicate>
   bool any_stored_bucket(const Vec2& p, double reach, Predicate&& pred) const;
   template <class Predicate>

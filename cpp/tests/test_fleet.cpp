@@ -177,7 +177,8 @@ TEST(FleetCollisions, MoveIntoAWallIsRejectedAndFreezesTheRobot) {
   EXPECT_EQ(pos(f, 0), before);
   EXPECT_EQ(vel(f, 0).norm(), 0.0);
   EXPECT_EQ(f.target_speeds()[0], 0.0);
-  EXPECT_NEAR(f.frozen_until()[0], 20 * kDt + 0.5, 1e-12);
+  // The reference sees the collision when the step ends (21 dt) and blocks from then.
+  EXPECT_NEAR(f.frozen_until()[0], 21 * kDt + 0.5, 1e-12);
   EXPECT_EQ(f.collisions()(0, 0), 0);
   EXPECT_EQ(f.collisions()(0, 1), 0);
   EXPECT_EQ(f.collisions()(0, 2), 1);
@@ -187,13 +188,13 @@ TEST(FleetCollisions, MoveIntoAWallIsRejectedAndFreezesTheRobot) {
   EXPECT_EQ(log[0].other_kind, ObjectKind::kWall);
   EXPECT_EQ(log[0].other, static_cast<std::int32_t>(Wall::kEast));
   EXPECT_NEAR(log[0].time, 20 * kDt, 1e-12);
-  // Frozen for the penalty: steps 21..49 are skipped.
-  for (int k = 22; k <= 50; ++k) {
+  // Frozen for the penalty: steps 21..50 are skipped.
+  for (int k = 22; k <= 51; ++k) {
     ASSERT_FALSE(f.advance(k * kDt).has_value());
     EXPECT_EQ(pos(f, 0), before) << "step " << k;
   }
-  // Step 50 starts at 20/60 + 0.5 s: the drive resumes from rest.
-  ASSERT_FALSE(f.advance(51 * kDt).has_value());
+  // Step 51 starts at 21/60 + 0.5 s: the drive resumes from rest.
+  ASSERT_FALSE(f.advance(52 * kDt).has_value());
   EXPECT_NEAR(pos(f, 0).x(), before.x() + accel_distance(1), 1e-9);
 }
 
