@@ -7,6 +7,8 @@ sent for the same bucket, request or bundle.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import numpy.typing as npt
 
@@ -103,14 +105,34 @@ class WarehouseState:
             raise ValueError(f"storage spot {spot} is not free")
         return StoreBucket(bucket, spot)
 
-    def roam(self, rng: np.random.Generator, margin: float = 0.0) -> Roam:
-        """A uniformly random point at least ``margin`` map units inside the map, to get out of the way.
+    def release_bucket(self, bucket: int) -> None:
+        """A bucket is back in storage and free for any task; it goes to the back of the idle order."""
+        self.bucket_busy[bucket] = False
+        self._idle_since[bucket] = self._releases
+        self._releases += 1
 
-        With margin 0 (the reference) about 6.6 % of the points lie within a robot radius of a wall, where
-        no robot centre can ever arrive: such a robot presses on the wall until the end of the run.
+    def roam(
+        self,
+        rng: np.random.Generator,
+        near: npt.ArrayLike | None = None,
+        within: float = math.inf,
+    ) -> Roam:
+        """A point to get out of the way: uniform over where a robot centre can be, [r, W - r] x [r, H - r].
+
+        The reference draws its roam points over exactly that rectangle (r = robot radius), so every goal
+        is one a robot can arrive at. ``near`` and ``within`` (map units, per axis) narrow the draw to the
+        part of the rectangle within that distance of a point, for allocators that make small moves; the
+        draw stays uniform there rather than clipping, which would pile goals onto the wall line.
+        x is drawn before y, as in the reference.
         """
-        x = float(rng.uniform(margin, self.config.map_width - margin))
-        y = float(rng.uniform(margin, self.config.map_height - margin))
+        r = self.config.robot_radius
+        low = np.array([r, r])
+        high = np.array([self.config.map_width - r, self.config.map_height - r])
+        if near is not None:
+            centre = np.asarray(near, dtype=np.float64)
+            low, high = np.maximum(low, centre - within), np.minimum(high, centre + within)
+        x = float(rng.uniform(low[0], high[0]))
+        y = float(rng.uniform(low[1], high[1]))
         return Roam(x, y)
 
     def _hold_spot_for_carried(self, robot: int) -> int | None:

@@ -205,6 +205,24 @@ def test_with_nothing_to_do_the_robot_makes_a_small_move():
     assert abs(task.y - 150.0) <= 10.0
 
 
+def test_small_moves_near_a_corner_are_uniform_over_the_reachable_part_of_the_square():
+    # At (10, 290) the square of half-side 20 reaches past the west and north walls; a robot centre can
+    # only be in [4, 30] x [270, 296] of it, and goals must be uniform there, not piled on x = 4 or y = 296.
+    state, allocator = scene([(10.0, 290.0)], roam_distance=20.0)
+    requested = {r.letter for r in state.warehouse.word_manager.open_requests}
+    unrequested = next(letter for letter in range(416) if letter not in requested)
+    stock_only(state, {b: [unrequested] * 13 for b in range(state.config.n_buckets)})  # full, useless
+    goals = []
+    for _ in range(3000):
+        task = allocator.next_task(0)
+        assert isinstance(task, Roam)
+        goals.append((task.x, task.y))
+    x, y = np.array(goals).T
+    assert x.min() >= 4.0 and x.max() <= 30.0 and y.min() >= 270.0 and y.max() <= 296.0
+    assert not np.any(x == 4.0) and not np.any(y == 296.0)
+    assert x.mean() == pytest.approx(17.0, abs=0.5) and y.mean() == pytest.approx(283.0, abs=0.5)
+
+
 @pytest.mark.parametrize(("key", "value"), [("replenish_threshold_s", -1.0), ("roam_distance", float("inf"))])
 def test_bad_params_are_rejected_naming_the_key(key, value):
     cls = ALLOCATORS.get("greedy")

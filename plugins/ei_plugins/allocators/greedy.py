@@ -223,10 +223,5 @@ class GreedyAllocator(TaskAllocator):
         return int(free[int(np.argmin(np.hypot(*(xy - here).T)))])
 
     def _roam(self, here: FloatArray) -> Roam:
-        """A random point near ``here``, inside the map by a robot radius."""
-        config = self.warehouse.config
-        d = self.params.roam_distance
-        r = config.robot_radius
-        x = float(np.clip(here[0] + self.rng.uniform(-d, d), r, config.map_width - r))
-        y = float(np.clip(here[1] + self.rng.uniform(-d, d), r, config.map_height - r))
-        return Roam(x, y)
+        """A point uniform over where a robot centre can be, within ``roam_distance`` per axis of ``here``."""
+        return self.warehouse.roam(self.rng, near=here, within=self.params.roam_distance)

@@ -18,19 +18,10 @@ class SimpleAllocator(TaskAllocator):
 
     @dataclass(frozen=True)
     class Params:
-        """Parameters of the reference allocator.
-
-        Attributes:
-            reachable_roam_goals: Draw roam points only where a robot centre can arrive (at least a robot
-                radius from every wall). False reproduces the reference, whose uniform points near the
-                walls strand the robots sent there.
-        """
-
-        reachable_roam_goals: bool = False
+        """The reference allocator has no parameters: every rule of it is the reference's."""
 
     def _roam(self) -> Task:
-        margin = self.warehouse.config.robot_radius if self.params.reachable_roam_goals else 0.0
-        return self.warehouse.roam(self.rng, margin)
+        return self.warehouse.roam(self.rng)
 
     def next_task(self, robot: int) -> Task:
         """Try the reference's four options in order."""
