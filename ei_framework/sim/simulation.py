@@ -125,7 +125,10 @@ class Simulation:
         step_finished = self.executor.step_finished
         ends_step = (_kernel.ARRIVED, _kernel.COMMAND_DONE)
         started = time.perf_counter()
+        # The reference's first step runs the robots before the word and letter managers, so every robot
+        # asks for its first task while no station has a word or a bundle, and roams.
         self.executor.start(0.0)
+        self.warehouse.settle()
         if window_start <= 0.0:
             self._open_window(0.0)
         # The stops other than station events (end, next drain, window opening) move only at such a stop,

@@ -86,7 +86,11 @@ class Warehouse:
 def build_warehouse(
     config: WorldConfig, rng: np.random.Generator, dictionary: Dictionary | None = None
 ) -> Warehouse:
-    """Build a warehouse in its initial state, with the managers already settled (stations stocked)."""
+    """Build a warehouse in its initial state: buckets stocked, the backlog drawn, stations still empty.
+
+    The managers have not run yet: in the reference they first run after the robots in the first step, so
+    the robots' first task requests find no word and no bundle. Call :meth:`Warehouse.settle` to run them.
+    """
     config.validate()
     words = load_dictionary() if dictionary is None else dictionary
     inventory = initial_inventory(config, words, rng)
@@ -99,7 +103,7 @@ def build_warehouse(
     backlog = WordBacklog(words, colour_law(config), config.number_of_words, rng)
     letter_manager = LetterManager(letter_stations, config.bundle_size, rng)
     word_manager = WordOrderManager(backlog, word_stations, letter_manager, rng)
-    warehouse = Warehouse(
+    return Warehouse(
         config,
         inventory,
         initial_bucket_positions(config),
@@ -111,5 +115,3 @@ def build_warehouse(
         letter_manager,
         inventory.total_letters(),
     )
-    warehouse.settle()
-    return warehouse

@@ -25,9 +25,11 @@ STATION = 3
 
 
 def scene(robot_xy: list[tuple[float, float]], seed: int = 3, **params: object):
-    """A reference warehouse with robots where the test puts them, and a greedy allocator on it."""
+    """A reference warehouse after its first manager round, robots where the test puts them, and a greedy
+    allocator on it."""
     world = WorldConfig()
     warehouse = build_warehouse(world, np.random.default_rng(seed))
+    warehouse.settle()  # the words and bundles of the managers' first round
     robots = np.array(robot_xy, dtype=np.float64)
     fleet = _kernel.Fleet(
         fleet_params(world, MotionConfig(), dt=1 / 60, seed=seed),

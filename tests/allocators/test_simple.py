@@ -20,9 +20,11 @@ R, W, H = 4.0, 200.0, 300.0
 
 
 def scene(seed: int = 0):
-    """A reference warehouse with one robot at the map centre and the simple allocator on it."""
+    """A reference warehouse after its first manager round, one robot at the map centre, and the simple
+    allocator on it."""
     world = WorldConfig()
     warehouse = build_warehouse(world, np.random.default_rng(seed))
+    warehouse.settle()  # the words and bundles of the managers' first round
     robots = np.array([[100.0, 150.0]])
     fleet = _kernel.Fleet(
         fleet_params(world, MotionConfig(), dt=1 / 60, seed=seed),

@@ -1,11 +1,12 @@
 """One robot, one bucket, one word station: the first letter's time from the kinematics by hand.
 
 World: a dictionary of the single word "a" and a single colour, so the bucket's whole stock (10 bundles of
-'a') is requested and the first task is a delivery. One bucket means a 1 x 1 storage grid: the bucket sits
-at the centre of the usable area, (100, 150); the word station is at (195, 150). The trip is
+'a') is requested. One bucket means a 1 x 1 storage grid: the bucket sits at the centre of the usable
+area, (100, 150); the word station is at (195, 150). As in the reference, no word exists when the robot
+asks for its first task, so that task is a roam to a random goal; the delivery comes next. The trip is
 
-    start -> bucket (d1), pickup 0.5 s, bucket -> approach (195, 159) (d2), approach -> centre (9 units),
-    transfer 2 s; the letter is placed when the transfer ends.
+    start -> roam goal (d0), roam goal -> bucket (d1), pickup 0.5 s, bucket -> approach (195, 159) (d2),
+    approach -> centre (9 units), transfer 2 s; the letter is placed when the transfer ends.
 
 Each drive from rest is bang-bang with a = 100, v = 50: t(d) = d / v + v / a if d >= v^2 / a = 25, else
 2 sqrt(d / a). The cruise-estimate quirk is switched off here: with it, an unobstructed robot commits to
@@ -25,6 +26,7 @@ Hence each leg lies in [t(d) - 2 dt, t(d) + 3 dt + 3.2 s]. The station parts are
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -35,6 +37,7 @@ import ei_framework.world.warehouse as warehouse_module
 from ei_framework import _kernel
 from ei_framework.sim.motion import MotionConfig, fleet_params
 from ei_framework.sim.simulation import Simulation
+from ei_framework.sim.tasks import Roam
 from ei_framework.world.config import WorldConfig
 from ei_framework.world.dictionary import parse_words
 
@@ -54,7 +57,8 @@ def one_letter_world(monkeypatch):
     return WorldConfig(n_buckets=1, n_word_stations=1, n_letter_stations=1, colour_probabilities=(1.0,))
 
 
-def run_until_first_letter(world: WorldConfig, seed: int, duration: float):
+def run_recording_letters(world: WorldConfig, seed: int, duration: float):
+    """Run the scene: the simulation, the robot's start, the time of each letter placed, and the summary."""
     spec = make_spec(
         world=world,
         motion=MotionConfig(cruise_estimate_quirk=False),
@@ -65,20 +69,20 @@ def run_until_first_letter(world: WorldConfig, seed: int, duration: float):
     )
     sim = Simulation(spec)
     start = np.array(sim.fleet.positions[0])
-    first: list[float] = []
+    letters: list[float] = []
     sim.step_times = {}  # type: ignore[attr-defined]
     previous = ["Move"]
 
     def observer(s: Simulation) -> None:
-        if not first and s.warehouse.letters_placed:
-            first.append(s.fleet.time)
+        if s.warehouse.letters_placed > len(letters):
+            letters.append(s.fleet.time)
         current = type(s.executor.current[0]).__name__.removesuffix("Step")
         if current != previous[0]:
             s.step_times.setdefault(f"{previous[0]}->{current}", s.fleet.time)  # type: ignore[attr-defined]
             previous[0] = current
 
     summary = sim.run(observer=observer)
-    return sim, start, first[0] if first else None, summary
+    return sim, start, letters, summary
 
 
 def test_the_scene_is_the_one_computed_by_hand(one_letter_world):
@@ -101,16 +105,24 @@ def test_first_letter_time_from_kinematics(one_letter_world, seed):
         )
     )
     start = np.array(probe.fleet.positions[0])
-    d1 = float(np.hypot(*(np.array([100.0, 150.0]) - start)))
-    legs = [d1, float(np.hypot(195.0 - 100.0, 159.0 - 150.0)), 9.0]
+    # The run's first task is this same draw: the allocator's random stream is seeded by the run's seed.
+    probe.executor.start(0.0)
+    roam = probe.executor.tasks[0]
+    assert isinstance(roam, Roam)
+    goal = np.array([roam.x, roam.y])
+    d0 = float(np.hypot(*(goal - start)))
+    d1 = float(np.hypot(*(np.array([100.0, 150.0]) - goal)))
+    legs = [d0, d1, float(np.hypot(195.0 - 100.0, 159.0 - 150.0)), 9.0]
     fastest = sum(bang_bang_time(d) for d in legs) + 0.5 + 2.0
-    # Word completion then blocks the station 5 s, so a run ending 1 s after the latest possible first
-    # letter holds exactly one.
     latest = fastest + len(legs) * (3 * DT + CREEP_MAX_S)
-    sim, _, first, summary = run_until_first_letter(one_letter_world, seed, latest + 1.0)
-    assert first is not None, "no letter was placed"
+    sim, _, letters, summary = run_recording_letters(one_letter_world, seed, latest + 1.0)
+    assert letters, "no letter was placed"
+    first = letters[0]
     assert fastest - 2 * len(legs) * DT <= first <= latest
-    assert summary["letters_placed"] == 1 and summary["words_completed"] == 1
+    # Every word is one letter, so each letter completes a word and the station then blocks 5 s beyond
+    # the 2-s transfer: letters are at least 7 s apart.
+    assert summary["letters_placed"] == len(letters) == summary["words_completed"]
+    assert all(b - a >= 7.0 - 1e-9 for a, b in itertools.pairwise(letters))
     assert sum(summary["collisions"].values()) == 0
     assert sim.executor.pickup_retries == 0
     times = sim.step_times  # type: ignore[attr-defined]

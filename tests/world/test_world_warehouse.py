@@ -11,6 +11,13 @@ def test_built_warehouse_is_the_reference_initial_state():
     w = build_warehouse(WorldConfig(), np.random.default_rng(0))
     assert w.initial_letters == 2828 == w.inventory.total_letters()
     assert w.storage.n_spots == 69 and w.storage.free_spots() == [68]
+    # The managers have not run: the reference runs them after the robots' first task requests.
+    assert [s.n_words for s in w.word_stations] == [0] * 7
+    assert [s.n_bundles for s in w.letter_stations] == [0] * 3
+    assert not w.word_manager.has_open_requests and not w.letter_manager.available
+    assert len(w.backlog) == 10
+    assert w.letter_balance() == (2828, 2828)
+    w.settle()
     assert [s.n_words for s in w.word_stations] == [7] * 7
     assert [s.n_bundles for s in w.letter_stations] == [7] * 3
     assert len(w.backlog) == 10
@@ -23,6 +30,8 @@ def test_built_warehouse_is_the_reference_initial_state():
 def test_same_seed_same_world():
     a = build_warehouse(WorldConfig(), np.random.default_rng(11))
     b = build_warehouse(WorldConfig(), np.random.default_rng(11))
+    a.settle()
+    b.settle()
     assert (a.inventory.counts == b.inventory.counts).all()
     assert a.backlog.words == b.backlog.words
     assert a.word_manager.open_requests == b.word_manager.open_requests
@@ -33,6 +42,7 @@ def test_same_seed_same_world():
 def test_letters_are_conserved_across_random_operations(seed):
     config = WorldConfig(release_robot_on_unservable_request=True)
     w = build_warehouse(config, np.random.default_rng(seed))
+    w.settle()
     ops = np.random.default_rng(1000 + seed)
     busy: set[int] = set()  # buckets parked at a station; a bucket can be at one station only
     now = 0.0
