@@ -110,7 +110,7 @@ class TaskExecutor:
             # The reference frees a bucket's spot only once its station task is done.
             storage.release(task.bucket)
         elif isinstance(task, StoreBucket):
-            self.state.bucket_busy[task.bucket] = False
+            self.state.release_bucket(task.bucket)
         self.tasks[robot] = None
         if self.on_task_change is not None:
             self.on_task_change(robot)

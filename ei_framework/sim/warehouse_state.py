@@ -26,6 +26,10 @@ class WarehouseState:
         self.config = warehouse.config
         # A bucket is busy from the moment a task claims it until it is set down in storage again.
         self.bucket_busy = np.zeros(warehouse.config.n_buckets, dtype=bool)
+        # When each bucket last became idle, as a rank: the reference keeps its idle buckets in a set that
+        # iterates in insertion order, starts in bucket-array order, and a stored bucket rejoins at the back.
+        self._idle_since = np.arange(warehouse.config.n_buckets, dtype=np.int64)
+        self._releases = warehouse.config.n_buckets
         self.word_station_xy = np.array([s.xy for s in warehouse.word_stations])
         self.letter_station_xy = np.array([s.xy for s in warehouse.letter_stations])
         # A view into kernel memory, valid for the fleet's life; fetched once, as the property makes a new
@@ -52,6 +56,15 @@ class WarehouseState:
         # tolist() makes the Python ints in C; a comprehension over numpy scalars costs 0.3 ms per call
         # with the scaled map's 3 400 buckets, once per task assignment.
         return (~self.bucket_busy).nonzero()[0].tolist()
+
+    def idle_stored_buckets_by_release(self) -> list[int]:
+        """The same buckets in the order they last became idle, longest idle first.
+
+        This is the reference's order for choosing a bucket to refill (its idle-bucket set), not the
+        array order its delivery scan uses.
+        """
+        idle = (~self.bucket_busy).nonzero()[0]
+        return idle[np.argsort(self._idle_since[idle])].tolist()
 
     # ---- claiming
     def claim_delivery(self, bucket: int, request_index: int) -> DeliverLetter:

@@ -33,17 +33,18 @@ class SimpleAllocator(TaskAllocator):
             return store if store is not None else self._roam()
         words = state.warehouse.word_manager
         inventory = state.warehouse.inventory
-        idle = state.idle_stored_buckets()
-        # With every request claimed (common in a crowded warehouse) the scan below cannot succeed.
+        # The two scans use different orders because the reference's do: deliveries walk its inventory
+        # list, built in bucket-array order; refills walk its idle-bucket set, in the order buckets were
+        # last stored. With every request claimed (common in a crowded warehouse) the first cannot succeed.
         if words.has_open_requests:
-            for bucket in idle:
+            for bucket in state.idle_stored_buckets():
                 for letter in inventory.letters_in(bucket):
                     request = words.first_request_for(letter)
                     if request >= 0:
                         return state.claim_delivery(bucket, request)
         if state.warehouse.letter_manager.available:
             bundle_letters = state.config.bundle_size
-            for bucket in idle:
+            for bucket in state.idle_stored_buckets_by_release():
                 if inventory.has_room_for(bucket, bundle_letters):
                     return state.claim_bundle(bucket, 0)
         return self._roam()
