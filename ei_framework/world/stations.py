@@ -6,10 +6,11 @@ when that time is reached. The reference polls stations every step and starts a 
 step after the station becomes free; here a service starts exactly when the station becomes free, which
 is earlier by less than one step (at most 0.144 s).
 
-Each transfer moves goods in two halves so that letters are conserved at every instant: at the start
-the letter (or bundle) leaves its source (bucket, or station stock) and is *in transit*; at the end it
-reaches its destination (word, or bucket) and the robot is released. Nobody else can touch the bucket in
-between, because its robot is parked and held by the station.
+A word station moves the letter from the bucket into its word when the service starts, and counts it as
+placed then, as the reference does; the 2 s that follow only hold the robot, and a word the letter
+completed is cleared when they end. A letter station takes the bundle from its stock at the start and
+puts it into the bucket at the end, so the bundle is *in transit* in between and letters are conserved at
+every instant. Nobody else can touch the bucket during a service: its robot is parked and held.
 """
 
 from __future__ import annotations
@@ -182,7 +183,7 @@ class Station:
         raise NotImplementedError
 
     def _finish(self, service: _Service) -> Transfer:
-        """Deliver the goods in transit, set ``_free_at``, and describe the transfer."""
+        """End the service: deliver what is still in transit, set ``_free_at``, describe the transfer."""
         raise NotImplementedError
 
 
@@ -194,6 +195,7 @@ class WordStation(Station):
         # Per word: its letters, and the letters it still misses (a multiset as a list).
         self._words: list[tuple[tuple[Letter, ...], list[Letter]]] = []
         self._target_word = -1
+        # Letters moved into words, each counted when its transfer starts (the paper's measure).
         self.letters_placed = 0
         self.words_completed = 0
 
@@ -215,11 +217,6 @@ class WordStation(Station):
     def missing_letters(self) -> list[list[Letter]]:
         """The letters each assigned word still misses."""
         return [list(missing) for _, missing in self._words]
-
-    @property
-    def letters_in_transit(self) -> int:
-        """Letters taken from a bucket and not yet placed into a word (0 or 1)."""
-        return int(self._current is not None)
 
     def assign_word(self, letters: tuple[Letter, ...]) -> None:
         """Give the station a new word to assemble.
@@ -251,15 +248,16 @@ class WordStation(Station):
         return None
 
     def _take(self, request: _Request) -> float:
+        # As in the reference, the letter reaches its word, and counts as placed, when the transfer starts.
         self._target_word = self._first_word_needing(request.letter)
         self._inventory.remove(request.bucket, request.letter)
+        self._words[self._target_word][1].remove(request.letter)
+        self.letters_placed += 1
         return self._config.bucket_to_letter_time
 
     def _finish(self, service: _Service) -> Transfer:
         request = service.request
         _, missing = self._words[self._target_word]
-        missing.remove(request.letter)
-        self.letters_placed += 1
         completed = not missing
         self._free_at = service.ends
         if completed:

@@ -59,7 +59,7 @@ class Warehouse:
 
     @property
     def letters_placed(self) -> int:
-        """Letters moved from buckets into words so far (the paper's measure)."""
+        """Letters moved from buckets into words so far, each from its transfer's start (the paper's Y)."""
         return sum(station.letters_placed for station in self.word_stations)
 
     @property
@@ -70,13 +70,12 @@ class Warehouse:
     def letter_balance(self) -> tuple[int, int]:
         """Both sides of the conservation law: (letters present or consumed, letters ever created).
 
-        Present or consumed = in buckets + at letter stations (stock and in transit) + in transit at
-        word stations + placed into words; created = initial stock + bundle_size * bundles received.
+        Present or consumed = in buckets + at letter stations (stock and in transit) + placed into words;
+        created = initial stock + bundle_size * bundles received.
         """
         present = (
             self.inventory.total_letters()
             + sum(station.letters_held for station in self.letter_stations)
-            + sum(station.letters_in_transit for station in self.word_stations)
             + self.letters_placed
         )
         bundles = sum(station.bundles_received for station in self.letter_stations)

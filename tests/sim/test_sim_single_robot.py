@@ -6,7 +6,7 @@ area, (100, 150); the word station is at (195, 150). As in the reference, no wor
 asks for its first task, so that task is a roam to a random goal; the delivery comes next. The trip is
 
     start -> roam goal (d0), roam goal -> bucket (d1), pickup 0.5 s, bucket -> approach (195, 159) (d2),
-    approach -> centre (9 units), transfer 2 s; the letter is placed when the transfer ends.
+    approach -> centre (9 units), transfer 2 s; the letter counts as placed when the transfer starts.
 
 Each drive from rest is bang-bang with a = 100, v = 50: t(d) = d / v + v / a if d >= v^2 / a = 25, else
 2 sqrt(d / a). The cruise-estimate quirk is switched off here: with it, an unobstructed robot commits to
@@ -21,7 +21,7 @@ a kinematics check). Per leg the discrete stepper deviates from t(d) by (dt = 1/
             and it is not at rest, so it creeps on until the aiming rule stops it tolerance/6 past the
             goal: at most (tolerance/3 + tolerance/6) / (vmax/128) = 3.2 s.
 Hence each leg lies in [t(d) - 2 dt, t(d) + 3 dt + 3.2 s]. The station parts are exact: the pickup holds
-0.5 s, and the letter is placed exactly bucket_to_letter_time = 2 s after arrival at the station centre.
+0.5 s, and the letter counts when the robot arrives at the free station's centre (seen within a step).
 """
 
 from __future__ import annotations
@@ -113,21 +113,24 @@ def test_first_letter_time_from_kinematics(one_letter_world, seed):
     d0 = float(np.hypot(*(goal - start)))
     d1 = float(np.hypot(*(np.array([100.0, 150.0]) - goal)))
     legs = [d0, d1, float(np.hypot(195.0 - 100.0, 159.0 - 150.0)), 9.0]
-    fastest = sum(bang_bang_time(d) for d in legs) + 0.5 + 2.0
+    fastest = sum(bang_bang_time(d) for d in legs) + 0.5
     latest = fastest + len(legs) * (3 * DT + CREEP_MAX_S)
     sim, _, letters, summary = run_recording_letters(one_letter_world, seed, latest + 1.0)
     assert letters, "no letter was placed"
     first = letters[0]
     assert fastest - 2 * len(legs) * DT <= first <= latest
-    # Every word is one letter, so each letter completes a word and the station then blocks 5 s beyond
-    # the 2-s transfer: letters are at least 7 s apart.
-    assert summary["letters_placed"] == len(letters) == summary["words_completed"]
+    # Every word is one letter, so each letter completes a word when its 2-s transfer ends, and the station
+    # then blocks 5 s more: letters are at least 7 s apart, and a word completes 2 s after its letter.
+    assert summary["letters_placed"] == len(letters)
+    assert summary["words_completed"] == sum(t + 2.0 <= summary["sim_seconds"] + 1e-9 for t in letters)
     assert all(b - a >= 7.0 - 1e-9 for a, b in itertools.pairwise(letters))
     assert sum(summary["collisions"].values()) == 0
     assert sim.executor.pickup_retries == 0
     times = sim.step_times  # type: ignore[attr-defined]
     assert times["Move->Pickup"] + 0.5 == pytest.approx(times["Pickup->Move"], abs=1e-9)
-    assert times["Move->WordTransfer"] + 2.0 == pytest.approx(first, abs=1e-9)
+    # The transfer starts when the robot files its request at the free station; Python sees the count at
+    # the loop's next stop, at most one step later, and 2 s before the transfer ends.
+    assert 0.0 <= first - times["Move->WordTransfer"] <= DT + 1e-9
 
 
 def test_a_braked_leg_arrives_at_rest_on_time():

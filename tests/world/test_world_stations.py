@@ -27,16 +27,18 @@ def test_one_request_becomes_a_transfer_two_seconds_later():
     assert station.next_event_time() == math.inf
     station.request(robot=5, bucket=0, letter=E3, bucket_xy=CENTRE, now=10.0)
     assert station.next_event_time() == 10.0
-    assert station.advance(10.0) == []  # service starts: letter leaves the bucket, robot held
-    assert inv.count(0, E3) == 1 and station.letters_in_transit == 1
+    # The service starts: the letter leaves the bucket into its word and counts at once, as in the
+    # reference; the robot is held for the 2 s.
+    assert station.advance(10.0) == []
+    assert inv.count(0, E3) == 1 and station.letters_placed == 1
+    assert station.missing_letters() == [[A0]]
     assert station.next_event_time() == 12.0
     assert station.advance(11.99) == []
     (transfer,) = station.advance(12.0)
     assert (transfer.robot, transfer.bucket, transfer.letter) == (5, 0, E3)
     assert (transfer.started, transfer.finished, transfer.delivered) == (10.0, 12.0, True)
     assert not transfer.word_completed
-    assert station.letters_placed == 1 and station.letters_in_transit == 0
-    assert station.missing_letters() == [[A0]]
+    assert station.letters_placed == 1
     assert station.next_event_time() == math.inf
 
 
@@ -46,6 +48,8 @@ def test_word_completion_blocks_the_station_five_more_seconds():
     station.assign_word((E3,))
     station.request(1, 0, E3, CENTRE, now=0.0)
     station.request(2, 0, E3, CENTRE, now=0.5)  # queued behind the first
+    assert station.advance(1.0) == []
+    assert station.letters_placed == 1 and station.words_completed == 0  # complete, cleared at the end
     (first,) = station.advance(3.0)
     assert (first.robot, first.finished, first.word_completed) == (1, 2.0, True)
     assert station.words_completed == 1 and station.n_words == 1

@@ -84,7 +84,9 @@ def test_letters_are_conserved_across_random_operations(seed):
         assert present == created
         loads = w.inventory.counts.sum(axis=1)
         assert loads.max() <= config.bucket_capacity and w.inventory.counts.min() >= 0
-        started_word_services = letter_transfers + sum(s.letters_in_transit for s in w.word_stations)
+        # A letter counts from its transfer's start: the finished transfers plus those in service.
+        started_word_services = letter_transfers + sum(s.busy for s in w.word_stations)
+        assert w.letters_placed == started_word_services
     # Flush every transfer in progress, then check against a ledger kept independently of the world.
     for station in [*w.word_stations, *w.letter_stations]:
         for transfer in station.advance(math.inf):
