@@ -66,7 +66,7 @@ from omegaconf import OmegaConf
 from ei_framework import _kernel
 from ei_framework.api import METHODS, ConfigError
 from ei_framework.cli.conf_dir import conf_dir
-from ei_framework.cli.run_config import specs_from_config
+from ei_framework.cli.run_config import specs_from_config, time_step
 from ei_framework.sim.motion import MotionConfig, fleet_params
 from ei_framework.sim.run_spec import RunSpec
 from ei_framework.sim.simulation import Simulation
@@ -606,7 +606,7 @@ def int_list(text: str) -> list[int]:
 
 
 def dt_value(text: str) -> float | str:
-    """A step in seconds, or a named step (such as ``reference``) passed on as the string."""
+    """A step in seconds, or ``reference`` (the reference's time advance), as the ``dt`` key takes it."""
     try:
         return float(text)
     except ValueError:
@@ -695,22 +695,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
 
     if not args.no_legs:
-        dt = args.dt if args.dt is not None else base["dt"]
+        dt = time_step(args.dt if args.dt is not None else base["dt"], leg_spec.world)
         print()
         print(
             f"Lone-robot legs: one robot, no buckets, from rest at {LEG_START} to a goal due north; "
-            f"dt = {dt!r}; heading toward the goal or perpendicular (east)."
+            f"dt = {'reference' if dt is None else dt!r}; heading toward the goal or perpendicular (east)."
         )
         print()
-        try:
-            legs = measure_legs(leg_spec.world, leg_spec.motion, dt, args.first_seed)
-        except (TypeError, ValueError) as error:
-            first_line = (str(error).splitlines() or [""])[0]
-            print(f"Not measured: fleet_params rejects dt = {dt!r} ({type(error).__name__}: {first_line})")
-        else:
-            leg_lines, (leg_passed, leg_failed) = legs_table(legs, read_java_legs(args.java_legs_csv))
-            print("\n".join(leg_lines))
-            passed, failed = passed + leg_passed, failed + leg_failed
+        legs = measure_legs(leg_spec.world, leg_spec.motion, dt, args.first_seed)
+        leg_lines, (leg_passed, leg_failed) = legs_table(legs, read_java_legs(args.java_legs_csv))
+        print("\n".join(leg_lines))
+        passed, failed = passed + leg_passed, failed + leg_failed
 
     print()
     print("Wall time per world (loop = the record's wall_seconds, the simulation loop alone):")

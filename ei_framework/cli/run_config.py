@@ -54,7 +54,7 @@ REFERENCE_DT = "reference"
 HEX_PACKING_DENSITY = math.pi / (2 * math.sqrt(3))
 
 
-def _time_step(value: Any, world: WorldConfig) -> float | None:
+def time_step(value: Any, world: WorldConfig) -> float | None:
     """``dt``: ``reference`` (None, the reference's variable step) or a fixed step in seconds.
 
     A robot at full speed must not cross more than 0.9 of a diameter per step, or it could tunnel through
@@ -65,8 +65,8 @@ def _time_step(value: Any, world: WorldConfig) -> float | None:
     max_dt = 1.8 * world.robot_radius / world.max_velocity
     if isinstance(value, bool) or not isinstance(value, int | float) or not (0 < value <= max_dt):
         raise ConfigError(
-            f"dt={value!r} is invalid: must be {REFERENCE_DT!r} (the reference's time advance) or a fixed step "
-            f"in (0, {max_dt:g}] seconds (anti-tunnelling bound)"
+            f"dt={value!r} is invalid: must be {REFERENCE_DT!r} (the reference's time advance) or a fixed "
+            f"step in (0, {max_dt:g}] seconds (anti-tunnelling bound)"
         )
     return float(value)
 
@@ -188,7 +188,7 @@ def specs_from_config(cfg: dict[str, Any]) -> list[RunSpec]:
     jobs = _number(cfg, "jobs", int)
     duration = _number(cfg, "duration", float)
     window = _number(cfg, "window", float)
-    dt = _time_step(cfg["dt"], world)
+    dt = time_step(cfg["dt"], world)
     if robots < 1:
         raise ConfigError(f"robots={robots} is invalid: must be >= 1")
     footprint = robots * math.pi * world.robot_radius**2

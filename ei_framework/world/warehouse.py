@@ -59,7 +59,7 @@ class Warehouse:
 
     @property
     def letters_placed(self) -> int:
-        """Letters moved from buckets into words so far (the paper's measure)."""
+        """Letters moved from buckets into words so far, each from its transfer's start (the paper's Y)."""
         return sum(station.letters_placed for station in self.word_stations)
 
     @property
@@ -70,13 +70,12 @@ class Warehouse:
     def letter_balance(self) -> tuple[int, int]:
         """Both sides of the conservation law: (letters present or consumed, letters ever created).
 
-        Present or consumed = in buckets + at letter stations (stock and in transit) + in transit at
-        word stations + placed into words; created = initial stock + bundle_size * bundles received.
+        Present or consumed = in buckets + at letter stations (stock and in transit) + placed into words;
+        created = initial stock + bundle_size * bundles received.
         """
         present = (
             self.inventory.total_letters()
             + sum(station.letters_held for station in self.letter_stations)
-            + sum(station.letters_in_transit for station in self.word_stations)
             + self.letters_placed
         )
         bundles = sum(station.bundles_received for station in self.letter_stations)
@@ -86,7 +85,11 @@ class Warehouse:
 def build_warehouse(
     config: WorldConfig, rng: np.random.Generator, dictionary: Dictionary | None = None
 ) -> Warehouse:
-    """Build a warehouse in its initial state, with the managers already settled (stations stocked)."""
+    """Build a warehouse in its initial state: buckets stocked, the backlog drawn, stations still empty.
+
+    The managers have not run yet: in the reference they first run after the robots in the first step, so
+    the robots' first task requests find no word and no bundle. Call :meth:`Warehouse.settle` to run them.
+    """
     config.validate()
     words = load_dictionary() if dictionary is None else dictionary
     inventory = initial_inventory(config, words, rng)
@@ -99,7 +102,7 @@ def build_warehouse(
     backlog = WordBacklog(words, colour_law(config), config.number_of_words, rng)
     letter_manager = LetterManager(letter_stations, config.bundle_size, rng)
     word_manager = WordOrderManager(backlog, word_stations, letter_manager, rng)
-    warehouse = Warehouse(
+    return Warehouse(
         config,
         inventory,
         initial_bucket_positions(config),
@@ -111,5 +114,3 @@ def build_warehouse(
         letter_manager,
         inventory.total_letters(),
     )
-    warehouse.settle()
-    return warehouse

@@ -137,10 +137,14 @@ def test_legs_table_against_the_fake_fixture():
 def test_lone_robot_legs_arrive_in_whole_steps():
     with initialize_config_dir(config_dir=str(conf_dir()), version_base="1.3"):
         spec = bench.specs_from_config(bench.composed_config("original", []))[0]
+    dt = 1.0 / 60.0
     for case in bench.HEADING_CASES:
-        leg = bench.lone_robot_leg(spec.world, spec.motion, spec.dt_s, 30.0, case, seed=1)
+        leg = bench.lone_robot_leg(spec.world, spec.motion, dt, 30.0, case, seed=1)
         assert leg is not None
-        assert leg.seconds == pytest.approx(leg.steps * spec.dt_s)
+        assert leg.seconds == pytest.approx(leg.steps * dt)
+        # Reference steps are at least 1/60 s each.
+        leg = bench.lone_robot_leg(spec.world, spec.motion, None, 30.0, case, seed=1)
+        assert leg is not None and leg.seconds >= leg.steps * dt * (1 - 1e-9)
 
 
 def test_composed_runs_take_the_configs_dt_and_overrides():
@@ -148,7 +152,7 @@ def test_composed_runs_take_the_configs_dt_and_overrides():
         default = bench.point_specs("gothru", 5, 1, 2, 60.0, [])
         varied = bench.point_specs("gothru_all", 5, 1, 2, 60.0, ["dt=0.01"])
     assert [s.seed for s in default] == [1, 2]
-    assert default[0].dt_s == default[0].record["dt"]
+    assert default[0].dt_s is None and default[0].record["dt"] == "reference"
     assert default[0].world.gothru and not default[0].world.no_interaction
     assert varied[0].dt_s == 0.01 and varied[0].world.no_interaction
     with pytest.raises(SystemExit):

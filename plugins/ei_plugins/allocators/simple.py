@@ -18,19 +18,10 @@ class SimpleAllocator(TaskAllocator):
 
     @dataclass(frozen=True)
     class Params:
-        """Parameters of the reference allocator.
-
-        Attributes:
-            reachable_roam_goals: Draw roam points only where a robot centre can arrive (at least a robot
-                radius from every wall). False reproduces the reference, whose uniform points near the
-                walls strand the robots sent there.
-        """
-
-        reachable_roam_goals: bool = False
+        """The reference allocator has no parameters: every rule of it is the reference's."""
 
     def _roam(self) -> Task:
-        margin = self.warehouse.config.robot_radius if self.params.reachable_roam_goals else 0.0
-        return self.warehouse.roam(self.rng, margin)
+        return self.warehouse.roam(self.rng)
 
     def next_task(self, robot: int) -> Task:
         """Try the reference's four options in order."""
@@ -42,17 +33,18 @@ class SimpleAllocator(TaskAllocator):
             return store if store is not None else self._roam()
         words = state.warehouse.word_manager
         inventory = state.warehouse.inventory
-        idle = state.idle_stored_buckets()
-        # With every request claimed (common in a crowded warehouse) the scan below cannot succeed.
+        # The two scans use different orders because the reference's do: deliveries walk its inventory
+        # list, built in bucket-array order; refills walk its idle-bucket set, in the order buckets were
+        # last stored. With every request claimed (common in a crowded warehouse) the first cannot succeed.
         if words.has_open_requests:
-            for bucket in idle:
+            for bucket in state.idle_stored_buckets():
                 for letter in inventory.letters_in(bucket):
                     request = words.first_request_for(letter)
                     if request >= 0:
                         return state.claim_delivery(bucket, request)
         if state.warehouse.letter_manager.available:
             bundle_letters = state.config.bundle_size
-            for bucket in idle:
+            for bucket in state.idle_stored_buckets_by_release():
                 if inventory.has_room_for(bucket, bundle_letters):
                     return state.claim_bundle(bucket, 0)
         return self._roam()
