@@ -38,10 +38,11 @@ def test_wall_rejection_from_python():
     fleet = fleet_of([[190.0, 150.0]])
     fleet.drive(0, 0.0, 50.0, 10.0)
     assert fleet.advance(21 * DT) is None
-    # Move 21 would put the disc past x = 200: rejected, frozen for 0.5 s, counted under 'wall'.
+    # Move 21 would put the disc past x = 200: rejected, frozen for 0.5 s from the end of that step (when
+    # the reference detects it), counted under 'wall'.
     assert fleet.positions[0, 0] == pytest.approx(190.0 + 20 * 21 / 72)
     assert np.all(fleet.velocities[0] == 0.0)
-    assert fleet.frozen_until[0] == pytest.approx(20 * DT + 0.5)
+    assert fleet.frozen_until[0] == pytest.approx(21 * DT + 0.5)
     assert fleet.collisions[0].tolist() == [0, 0, 1]
     log = fleet.drain_log()
     assert log[["robot", "kind", "other_kind", "other"]].tolist() == [(0, k.COLLIDED, k.WALL, k.EAST)]
