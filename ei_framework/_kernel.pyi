@@ -125,6 +125,7 @@ class FleetParams:
     reference_dt: float  # seconds; the fixed step the probabilities are defined at
     stuck_evaluations: int  # move evaluations in a row at speed 0 before BLOCKED
     cruise_estimate_quirk: bool  # reference bug in the cruise commitment estimate
+    float_velocity_quirk: bool  # reference steps: single-precision rounding keeps some full-speed steps at min_step
     robot_interaction: bool  # False = GoThru (robots, and the buckets they carry, pass through each other)
     bucket_interaction: bool  # False with robot_interaction False = nothing interacts but walls
     seed: int

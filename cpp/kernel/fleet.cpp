@@ -37,6 +37,17 @@ constexpr int kAllPairsRebuildSteps = 8;
 // A carrier's list of stored buckets is remade once it has moved this many grid pads (bucket_list_of).
 constexpr double kBucketListSlack = 2.0;
 
+// The reference keeps headings in [0, 2 pi) and velocities in single precision, and rescales a velocity
+// whose rounded components exceed the speed limit. Whether full speed along `heading` does so, rounded as
+// the reference rounds.
+bool overspeeds_in_single_precision(double heading, double max_speed) {
+  const auto direction = static_cast<float>(heading < 0.0 ? heading + 2.0 * M_PI : heading);
+  const auto speed = static_cast<float>(max_speed);
+  const auto x = static_cast<float>(static_cast<double>(speed) * std::cos(static_cast<double>(direction)));
+  const auto y = static_cast<float>(static_cast<double>(speed) * std::sin(static_cast<double>(direction)));
+  return x * x + y * y > speed * speed;
+}
+
 // Converts a per-step probability defined at reference_dt into the probability for a step of dt, so that
 // the expected waiting time in seconds does not depend on the step length.
 double rescale_probability(double p, double dt, double reference_dt) {
@@ -117,6 +128,7 @@ Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const R
   headings_ = Eigen::VectorXd::Zero(n);
   heading_dir_ = Centres::Zero(n, 2);
   heading_dir_.col(0).setOnes();
+  float_overspeed_.assign(static_cast<std::size_t>(n), overspeeds_in_single_precision(0.0, params_.max_speed));
   target_speed_ = Eigen::VectorXd::Zero(n);
   frozen_until_ = Eigen::VectorXd::Constant(n, -std::numeric_limits<double>::infinity());
   distance_ = Eigen::VectorXd::Zero(n);
@@ -332,6 +344,8 @@ void Fleet::point(int robot, double heading) {
   headings_[robot] = heading;
   heading_dir_(robot, 0) = std::cos(heading);
   heading_dir_(robot, 1) = std::sin(heading);
+  if (params_.float_velocity_quirk && params_.reference_steps)
+    float_overspeed_[static_cast<std::size_t>(robot)] = overspeeds_in_single_precision(heading, params_.max_speed);
 }
 
 void Fleet::apply_reflex_now(int robot, const Reflex& reflex, const Obstacle& obstacle) {
@@ -483,7 +497,9 @@ std::optional<Event> Fleet::advance(double until, double wake, double checkpoint
 double Fleet::step_length(double until, double wake) const {
   double next = std::min(until, wake);
   double smallest_gap = std::numeric_limits<double>::infinity();
+  const bool rounding = params_.float_velocity_quirk;
   for (int i = 0; i < robot_count(); ++i) {
+    if (rounding && pending_by_rounding(i)) return params_.min_step;
     next = std::min(next, timed_event_of(i));
     const double gap = acceleration_gap_squared(i);
     if (gap > 0.0) smallest_gap = std::min(smallest_gap, gap);
@@ -507,6 +523,19 @@ double Fleet::acceleration_gap_squared(int robot) const {
 
 double Fleet::acceleration_end(int robot) const {
   return time_ + std::sqrt(acceleration_gap_squared(robot)) / params_.max_accel;
+}
+
+// Whether the robot's reference controller sets full speed this step along a heading that overspeeds in
+// single precision, which leaves an acceleration pending by rounding (float_velocity_quirk): a move or an
+// evade, unblocked and uncommitted, already at its (limited) target velocity.
+bool Fleet::pending_by_rounding(int robot) const {
+  if (!float_overspeed_[static_cast<std::size_t>(robot)] || target_speed_[robot] != params_.max_speed) return false;
+  const double t = time_ + kTimeSlack;
+  if (frozen_until_[robot] > t || cruise_until_[robot] > t) return false;
+  const auto manoeuvre = static_cast<ManoeuvreKind>(manoeuvre_kind_[robot]);
+  const bool moving_to = static_cast<TaskKind>(task_kind_[robot]) == TaskKind::kMoveTo;
+  if (!(manoeuvre == ManoeuvreKind::kEvade || (manoeuvre == ManoeuvreKind::kNone && moving_to))) return false;
+  return acceleration_gap_squared(robot) == 0.0;
 }
 
 // The robot's events other than the end of its acceleration: a block, a commitment, a timed command.

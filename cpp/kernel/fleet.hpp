@@ -111,6 +111,10 @@ struct FleetParams {
   /// Reproduce the reference's cruise-commitment estimate, which uses the acceleration time where the
   /// deceleration time belongs (reference section 7 step 8).
   bool cruise_estimate_quirk = true;
+  /// Reproduce the reference's single-precision velocities with reference steps: a robot cruising or
+  /// evading at full speed along a heading whose rounded velocity components exceed the speed limit keeps
+  /// an acceleration pending by rounding, which holds every step at min_step (reference sections 3 and 4).
+  bool float_velocity_quirk = true;
   /// false = GoThru: robots neither block nor perceive each other, nor do the buckets they carry; carried
   /// buckets still meet stored ones.
   bool robot_interaction = true;
@@ -239,6 +243,7 @@ class Fleet {
   double acceleration_gap_squared(int robot) const;
   double acceleration_end(int robot) const;
   double timed_event_of(int robot) const;
+  bool pending_by_rounding(int robot) const;
   template <class Predicate>
   bool any_stored_bucket(const Vec2& p, double reach, Predicate&& pred) const;
   template <class Predicate>
@@ -306,6 +311,7 @@ class Fleet {
   Centres positions_, velocities_, goal_, bucket_positions_;
   Centres carry_offset_;  // bucket centre minus robot centre while carrying
   Centres heading_dir_;  // (cos, sin) of headings_, kept in step by point()
+  std::vector<std::uint8_t> float_overspeed_;  // per robot: its heading overspeeds in single precision
   Eigen::VectorXd headings_, target_speed_, frozen_until_, distance_, last_conflict_, last_resume_;
   Counts collisions_;
   Int32Vector carrying_, bucket_carrier_;

@@ -30,6 +30,9 @@ class MotionConfig:
         stuck_evaluations: Move evaluations in a row at speed 0 tolerated before the stuck rule fires
             (reference 3); the count is the robot's and only motion resets it.
         cruise_estimate_quirk: Reproduce the reference's braking-point estimate bug.
+        float_velocity_quirk: Reproduce the reference's single-precision velocities, which keep the
+            reference's step at its minimum while some robot cruises at full speed along a heading whose
+            rounded velocity exceeds the limit (only with ``dt=reference``).
         south_wall_quirk: Reproduce the reference's y = 0 wall bearing of 3*pi/2 in gap seeking.
         conflict_walls: Count walls in the conflict test (the reference does not).
     """
@@ -42,6 +45,7 @@ class MotionConfig:
     reference_dt_s: float = 1.0 / 60.0
     stuck_evaluations: int = 3
     cruise_estimate_quirk: bool = True
+    float_velocity_quirk: bool = True
     south_wall_quirk: bool = True
     conflict_walls: bool = False
 
@@ -103,6 +107,7 @@ def fleet_params(
     params.reference_dt = motion.reference_dt_s
     params.stuck_evaluations = motion.stuck_evaluations
     params.cruise_estimate_quirk = motion.cruise_estimate_quirk
+    params.float_velocity_quirk = motion.float_velocity_quirk
     params.robot_interaction = not (world.gothru or world.no_interaction)
     params.bucket_interaction = not world.no_interaction
     params.seed = seed
