@@ -131,6 +131,8 @@ Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const R
   float_overspeed_.assign(static_cast<std::size_t>(n), overspeeds_in_single_precision(0.0, params_.max_speed));
   target_speed_ = Eigen::VectorXd::Zero(n);
   frozen_until_ = Eigen::VectorXd::Constant(n, -std::numeric_limits<double>::infinity());
+  interrupted_acceleration_end_ = Eigen::VectorXd::Constant(n, -std::numeric_limits<double>::infinity());
+  target_set_time_ = Eigen::VectorXd::Constant(n, -std::numeric_limits<double>::infinity());
   distance_ = Eigen::VectorXd::Zero(n);
   last_conflict_ = Eigen::VectorXd::Constant(n, -std::numeric_limits<double>::infinity());
   last_resume_ = Eigen::VectorXd::Constant(n, -std::numeric_limits<double>::infinity());
@@ -280,6 +282,7 @@ void Fleet::begin_evade(int robot, double commit) {
     // Reference section 7 step 3: turn to the best gap, full speed, drive blindly for the commitment.
     point(robot, best_evade_heading_of(robot));
     target_speed_[robot] = params_.max_speed;
+    target_set_time_[robot] = time_;
     cruise_until_[robot] = time_ + commit;
     frustration_[robot] = 0.0;
   }
@@ -410,12 +413,10 @@ bool Fleet::pickup(int robot, int bucket, double reach) {
   const Vec2 p = row_of(positions_, robot);
   const Vec2 b = row_of(bucket_positions_, bucket);
   if ((p - b).norm() > reach) return false;
-  if (is_position_free(robot, b)) {
-    positions_.row(robot) = b.transpose();
-    carry_offset_.row(robot).setZero();
-  } else {
-    carry_offset_.row(robot) = (b - p).transpose();
-  }
+  // The reference's pickup fails when the robot cannot snap onto the bucket centre.
+  if (!is_position_free(robot, b)) return false;
+  positions_.row(robot) = b.transpose();
+  carry_offset_.row(robot).setZero();
   carrying_[robot] = bucket;
   bucket_carrier_[bucket] = robot;
   robots_valid_ = false;  // the robot may have snapped onto the bucket, and its offset widens the lists
@@ -452,8 +453,12 @@ std::optional<Event> Fleet::advance(double until, double wake, double checkpoint
       if (time_ >= std::min({until, wake, checkpoint}) - kTimeSlack) return std::nullopt;
       step_open_ = true;
       cursor_ = 0;
-      step_end_ = params_.reference_steps ? std::min(time_ + step_length(until, wake), until) : time_ + params_.dt;
-      step_ = step_end_ - time_;
+      const double end = params_.reference_steps ? std::min(time_ + step_length(until, wake), until)
+                                                 : static_cast<double>(steps_ + 1) * params_.dt;
+      step_ = end - time_;
+      // Robots act at the end of the step they move in, as the reference's do: the clock is there already,
+      // and the next step's length follows from what they decide then.
+      time_ = end;
       const bool stale = ++steps_since_rebuild_ >= rebuild_steps_ || step_ > list_step_ ||
                          since_rebuild_ + step_ > list_time_ * (1.0 + 1e-9);
       if (stale) {
@@ -465,29 +470,48 @@ std::optional<Event> Fleet::advance(double until, double wake, double checkpoint
     ensure_neighbours();
     while (cursor_ < n) {
       const int i = cursor_;
-      bool run = true;
       if (suspended_ == i) {
+        // The caller has answered the robot's event: a decision ends its turn, an arrival lets the next
+        // command act at once, as the reference's state queue does.
         suspended_ = -1;
-        run = !suspended_skip_controller_;
+        if (!suspended_skip_controller_) {
+          begin_turn(i);
+          if (run_controller(i) == Outcome::kStop) return end_turn();
+        }
+        ++cursor_;
+        continue;
       }
       if (frozen_until_[i] > time_ + kTimeSlack) {
         ++cursor_;
         continue;
       }
-      turn_carrier_ = -1;
-      if (carrying_[i] >= 0 && params_.bucket_interaction) {
-        bucket_list_of(i);
-        turn_carrier_ = i;
+      // Each robot first moves with the target its last act set, then acts where it now is; a rejected move
+      // ends its turn (reference section 3).
+      begin_turn(i);
+      const Outcome moved = integrate(i);
+      if (frozen_until_[i] > time_ + kTimeSlack) {
+        ++cursor_;
+        if (moved == Outcome::kStop) return end_turn();
+        continue;
       }
+      begin_turn(i);
       // Between calls the caller may pick up or set down buckets and query any robot: no turn is running.
-      if (run && run_controller(i) == Outcome::kStop) return end_turn();
+      if (run_controller(i) == Outcome::kStop) return end_turn();
       ++cursor_;
-      if (integrate(i) == Outcome::kStop) return end_turn();
     }
     turn_carrier_ = -1;
     step_open_ = false;
     ++steps_;
-    time_ = params_.reference_steps ? step_end_ : static_cast<double>(steps_) * params_.dt;
+  }
+}
+
+// A carrier's bucket list is checked once at the start of each half of its turn (its move, its act): its
+// position, the grid and the reach hold still until the next move, so its queries skip the check.
+void Fleet::begin_turn(int robot) {
+  turn_carrier_ = -1;
+  if (carrying_[robot] >= 0 && params_.bucket_interaction) {
+    bucket_list_of(robot);
+    turn_carrier_ = robot;
   }
 }
 
@@ -530,6 +554,7 @@ double Fleet::acceleration_end(int robot) const {
 // evade, unblocked and uncommitted, already at its (limited) target velocity.
 bool Fleet::pending_by_rounding(int robot) const {
   if (!float_overspeed_[static_cast<std::size_t>(robot)] || target_speed_[robot] != params_.max_speed) return false;
+  if (target_set_time_[robot] < time_ - kTimeSlack) return false;
   const double t = time_ + kTimeSlack;
   if (frozen_until_[robot] > t || cruise_until_[robot] > t) return false;
   const auto manoeuvre = static_cast<ManoeuvreKind>(manoeuvre_kind_[robot]);
@@ -547,6 +572,7 @@ double Fleet::timed_event_of(int robot) const {
   };
   fold(frozen_until_[robot]);
   fold(cruise_until_[robot]);
+  fold(interrupted_acceleration_end_[robot]);
   const auto manoeuvre = static_cast<ManoeuvreKind>(manoeuvre_kind_[robot]);
   if (manoeuvre == ManoeuvreKind::kDrive || manoeuvre == ManoeuvreKind::kHold || manoeuvre == ManoeuvreKind::kProceed)
     fold(man_end_[robot]);
@@ -849,6 +875,7 @@ Fleet::Outcome Fleet::controller_move_to(int robot, bool suppress_conflicts) {
   if (off_aim || !aim_on_map) {
     if (distance > 0.0) point(robot, std::atan2(to_goal.y(), to_goal.x()));
     if (speed > 0.0) target_speed_[robot] = 0.0;
+    target_set_time_[robot] = t;
     cruise_until_[robot] = acceleration_end(robot);
     return Outcome::kContinue;
   }
@@ -868,6 +895,7 @@ Fleet::Outcome Fleet::controller_move_to(int robot, bool suppress_conflicts) {
   // axis, which the reference's formula puts in the past (no commitment) when that component is negative.
   const double cruise = params_.max_speed * std::max(1.0 - frustration_[robot], 1.0 / 128.0);
   target_speed_[robot] = cruise;
+  target_set_time_[robot] = t;
   const double accel_time = acceleration_end(robot) - t;
   const double accel_distance = speed * accel_time + 0.5 * a * accel_time * accel_time;
   // The reference estimates the braking distance with the acceleration time (quirk); the clean estimate
@@ -973,6 +1001,7 @@ Fleet::Outcome Fleet::controller_evade(int robot) {
   const bool target_free = !moving_to || is_position_free(robot, row_of(goal_, robot));
   if (!target_free && random_.bernoulli(wait_probability_)) return Outcome::kContinue;
   target_speed_[robot] = params_.max_speed;
+  target_set_time_[robot] = time_;
   point(robot, best_evade_heading_of(robot));
   if (random_.bernoulli(exit_probability_)) return finish_manoeuvre(robot);
   return Outcome::kContinue;
@@ -1069,10 +1098,12 @@ Fleet::Outcome Fleet::integrate(int robot) {
   std::int32_t other = -1;
   const ObjectKind blocker = move_blocker(robot, to, &other);
   if (blocker != ObjectKind::kNone) {
+    // The reference set that moment at the robot's last act, at the start of this step.
+    interrupted_acceleration_end_[robot] =
+        time_ - step_ + std::sqrt(acceleration_gap_squared(robot)) / params_.max_accel;
     set_row(velocities_, robot, Vec2::Zero());
     target_speed_[robot] = 0.0;
-    // The reference detects the collision when the step ends, and blocks from then.
-    frozen_until_[robot] = step_end_ + params_.collision_penalty;
+    frozen_until_[robot] = time_ + params_.collision_penalty;
     const int cause = blocker == ObjectKind::kRobot ? 0 : blocker == ObjectKind::kBucket ? 1 : 2;
     ++collisions_(robot, cause);
     const Outcome outcome = raise(robot, EventKind::kCollided, blocker, other);

@@ -165,7 +165,7 @@ class Fleet {
   const TabularLearner* learner() const { return learner_ ? &learner_->table : nullptr; }
 
   /// Reference pickup: no bucket, speed exactly 0, centre within `reach` of the bucket's centre, bucket not carried.
-  /// The robot snaps onto the bucket centre when that position is legal; otherwise the bucket keeps its offset.
+  /// The robot snaps onto the bucket centre; if that position is not legal (another robot there) it fails.
   bool pickup(int robot, int bucket, double reach);
   /// Reference setdown: speed exactly 0; the bucket stays where it is. Returns false if not carrying or moving.
   bool setdown(int robot);
@@ -260,6 +260,7 @@ class Fleet {
       if (visit(*k)) return true;
     return false;
   }
+  void begin_turn(int robot);
   Event end_turn();  ///< a stopping event ends the running turn: returns pending_
   Outcome run_controller(int robot);
   Outcome controller_move_to(int robot, bool suppress_conflicts);
@@ -285,7 +286,7 @@ class Fleet {
 
   FleetParams params_;
   Random random_;
-  double time_ = 0.0;         // start time of the current (or next) step: steps_ * dt
+  double time_ = 0.0;         // end of the open (or last) step: when its robots act
   std::uint64_t steps_ = 0;   // completed steps
   int cursor_ = 0;            // next robot of the open step
   bool step_open_ = false;    // a step has started and not all robots have moved
@@ -297,7 +298,6 @@ class Fleet {
   mutable double pad_ = 0.0;  // map units a disc may have moved since the grids were built
   double nominal_step_ = 0.0;      // dt, or min_step with reference steps: what the list budget counts in
   double step_ = 0.0;              // length of the open (or last) step, s
-  double step_end_ = 0.0;          // when the open step ends, s
   mutable double list_step_ = 0.0; // the longest step the current lists cover, s
   mutable double list_time_ = 0.0; // simulated time the current lists' pad covers, s
   mutable double since_rebuild_ = 0.0;  // simulated time since the lists were built, s
@@ -313,6 +313,12 @@ class Fleet {
   Centres heading_dir_;  // (cos, sin) of headings_, kept in step by point()
   std::vector<std::uint8_t> float_overspeed_;  // per robot: its heading overspeeds in single precision
   Eigen::VectorXd headings_, target_speed_, frozen_until_, distance_, last_conflict_, last_resume_;
+  // When a robot's acceleration would have ended had its move not been rejected: the reference keeps that
+  // moment as a pending event after the collision has stopped the robot.
+  Eigen::VectorXd interrupted_acceleration_end_;
+  // When the reference's controllers (move, evade) last set the robot's target velocity: only a setting
+  // recomputes the reference's acceleration event, which float_velocity_quirk depends on.
+  Eigen::VectorXd target_set_time_;
   Counts collisions_;
   Int32Vector carrying_, bucket_carrier_;
   Int8Vector task_kind_, manoeuvre_kind_;

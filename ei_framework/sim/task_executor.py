@@ -59,7 +59,7 @@ class TaskExecutor:
         self.tasks: list[Task | None] = [None] * n
         self.steps: list[deque[Step]] = [deque() for _ in range(n)]
         self.current: list[Step | None] = [None] * n
-        self.pickup_retries = 0
+        self.pickups_aborted = 0
         # Called with the robot after each change of ``tasks[robot]`` (a kernel learner's task feature).
         self.on_task_change: Callable[[int], None] | None = None
         # Offset of the approach and exit points from a station centre: station radius + robot radius.
@@ -102,6 +102,16 @@ class TaskExecutor:
         self.steps[robot] = deque(self._expand(robot, task))
         self.shares.task_started(robot, task.kind, now)
         self._advance(robot, now)
+
+    def _abort_task(self, robot: int, now: float) -> None:
+        task = self.tasks[robot]
+        if not isinstance(task, DeliverLetter | FetchBundle):
+            raise RuntimeError(f"robot {robot} failed a pickup outside a station task ({task!r})")
+        self.pickups_aborted += 1
+        self.state.abandon(task)
+        self.tasks[robot] = None
+        self.steps[robot].clear()
+        self._begin_next_task(robot, now)
 
     def _finish_task(self, robot: int, now: float) -> None:
         task = self.tasks[robot]
@@ -149,12 +159,9 @@ class TaskExecutor:
             if fleet.pickup(robot, step.bucket, self.config.tolerance):
                 fleet.hold(robot, self.config.bucket_pickup_setdown_time)
             else:
-                # Arrival leaves the robot at rest within tolerance/3 of the bucket, so this happens only
-                # if it was pushed off after arriving; drive back and try again.
-                self.pickup_retries += 1
-                bx, by = fleet.bucket_positions[step.bucket]
-                self.steps[robot].appendleft(step)
-                self._start_step(robot, MoveStep(float(bx), float(by)), now)
+                # The reference aborts the task when the robot cannot snap onto the bucket (another robot
+                # stands too close): its claims are undone and the robot asks for a new task.
+                self._abort_task(robot, now)
         elif isinstance(step, SetdownStep):
             bucket = self.state.carried_bucket(robot)
             if not fleet.setdown(robot):

@@ -118,6 +118,18 @@ class WarehouseState:
             raise ValueError(f"storage spot {spot} is not free")
         return StoreBucket(bucket, spot)
 
+    def abandon(self, task: DeliverLetter | FetchBundle) -> None:
+        """Undo the claims of a station task whose pickup failed (the reference aborts it).
+
+        Its request or bundle is offered again first in its list; its bucket stays at its spot and joins the
+        back of the idle order, as a bucket set down does.
+        """
+        if isinstance(task, DeliverLetter):
+            self.warehouse.word_manager.return_open_request(task.request)
+        else:
+            self.warehouse.letter_manager.return_available(task.bundle)
+        self.release_bucket(task.bucket)
+
     def release_bucket(self, bucket: int) -> None:
         """A bucket is back in storage and free for any task; it goes to the back of the idle order."""
         self.bucket_busy[bucket] = False

@@ -166,7 +166,7 @@ class LetterManager:
                 break
             letter = self._required.popleft()
             station.receive_bundle(letter)
-            position = int(self._rng.integers(len(self._available) + 1))
+            position = reference_insert_position(self._rng, len(self._available))
             self._available.insert(position, AvailableBundle(letter, station.index))
             handed += 1
         return handed
@@ -174,6 +174,16 @@ class LetterManager:
     def take_available(self, index: int) -> AvailableBundle:
         """Claim an offered bundle for a robot task; it stays in the station's stock until served."""
         return self._available.pop(index)
+
+    def return_available(self, bundle: AvailableBundle) -> None:
+        """Offer again a bundle whose task was aborted, first in the list, as the reference does."""
+        self._available.insert(0, bundle)
+
+
+def reference_insert_position(rng: np.random.Generator, length: int) -> int:
+    """Where the reference inserts a new entry into a list of ``length``: uniform over the existing
+    positions, so never after the last entry of a non-empty list (and at 0 into an empty one)."""
+    return int(rng.integers(length)) if length else 0
 
 
 class WordOrderManager:
@@ -228,6 +238,12 @@ class WordOrderManager:
         self._open_letters[request.letter] -= 1
         return request
 
+    def return_open_request(self, request: OpenRequest) -> None:
+        """Reopen a request whose task was aborted, first in the list, as the reference does."""
+        self._open.insert(0, request)
+        self._open_letter_list.insert(0, request.letter)
+        self._open_letters[request.letter] += 1
+
     def update(self) -> int:
         """One reference step: each word station with room gets the backlog head word.
 
@@ -239,7 +255,7 @@ class WordOrderManager:
             word = self._backlog.take()
             station.assign_word(word.letters)
             for letter in word.letters:
-                position = int(self._rng.integers(len(self._open) + 1))
+                position = reference_insert_position(self._rng, len(self._open))
                 self._open.insert(position, OpenRequest(letter, station.index))
                 self._open_letter_list.insert(position, letter)
                 self._open_letters[letter] += 1

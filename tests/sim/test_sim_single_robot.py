@@ -126,7 +126,7 @@ def test_first_letter_time_from_kinematics(one_letter_world, seed):
     assert summary["words_completed"] == sum(t + 2.0 <= summary["sim_seconds"] + 1e-9 for t in letters)
     assert all(b - a >= 7.0 - 1e-9 for a, b in itertools.pairwise(letters))
     assert sum(summary["collisions"].values()) == 0
-    assert sim.executor.pickup_retries == 0
+    assert sim.executor.pickups_aborted == 0
     times = sim.step_times  # type: ignore[attr-defined]
     assert times["Move->Pickup"] + 0.5 == pytest.approx(times["Pickup->Move"], abs=1e-9)
     # The transfer starts when the robot files its request at the free station; Python sees the count at
