@@ -1,9 +1,13 @@
 // Fleet stepper tests: hand-computed kinematics and event timing, the collision rules of reference
 // section 4, move/evade behaviour of sections 7 and 9, and invariants of long random runs.
 //
-// Kinematics with the reference constants (dt = 1/60 s, a = 100, vmax = 50): from rest the speed after
-// k steps is min(50, a dt k) = min(50, 5k/3), and explicit Euler puts the robot a dt^2 k(k+1)/2 =
-// k(k+1)/72 map units further after k steps while it accelerates.
+// Kinematics with the reference constants (dt = 1/60 s, a = 100, vmax = 50). Each step a robot first
+// moves with the target velocity its last act set, then acts at the step's end (reference section 3): a
+// command given before the first step acts at the end of step 1 (the robot has not moved: its target was
+// still 0), and motion starts in step 2. From rest, move k (made in step k + 1) is at speed
+// min(50, a dt k) = min(50, 5k/3), and explicit Euler puts the robot a dt^2 k(k+1)/2 = k(k+1)/72 map units
+// further after k moves while it accelerates; after step s a robot that was commanded at rest before step 1
+// has made s - 1 moves.
 #include "fleet.hpp"
 #include "random.hpp"
 
@@ -24,7 +28,7 @@ constexpr double kRadius = 4.0;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::uint32_t bit(EventKind k) { return 1u << static_cast<unsigned>(k); }
 
-// Distance covered in k Euler steps from rest while still accelerating (k <= 30).
+// Distance covered in k Euler moves from rest while still accelerating (k <= 30).
 double accel_distance(int k) { return k * (k + 1) / 72.0; }
 
 Centres to_centres(const std::vector<Vec2>& points) {
@@ -55,29 +59,38 @@ int count_events(const std::vector<Event>& log, EventKind kind, int robot = -1) 
 TEST(FleetKinematics, DriveFromRestFollowsTheEulerSum) {
   Fleet f = make_fleet(FleetParams{}, {{20.0, 150.0}});
   f.drive(0, 0.0, 50.0, 10.0);
+  // Step 1: no move (the target is still 0); the drive acts at its end and sets the target to 50.
+  ASSERT_FALSE(f.advance(kDt).has_value());
+  EXPECT_NEAR(f.time(), kDt, 1e-12);
+  EXPECT_EQ(pos(f, 0), Vec2(20.0, 150.0));
+  EXPECT_EQ(vel(f, 0).norm(), 0.0);
+  EXPECT_EQ(f.target_speeds()[0], 50.0);
+  // Step k (k >= 2) makes move k - 1, at speed min(50, 5(k - 1)/3).
   double x = 20.0;
-  for (int k = 1; k <= 60; ++k) {
+  for (int k = 2; k <= 61; ++k) {
     ASSERT_FALSE(f.advance(k * kDt).has_value());
-    const double v = std::min(50.0, 100.0 * kDt * k);
+    const double v = std::min(50.0, 100.0 * kDt * (k - 1));
     x += v * kDt;
     EXPECT_NEAR(f.time(), k * kDt, 1e-12);
     EXPECT_NEAR(vel(f, 0).x(), v, 1e-9) << "step " << k;
     EXPECT_EQ(vel(f, 0).y(), 0.0);
     EXPECT_NEAR(pos(f, 0).x(), x, 1e-9) << "step " << k;
     EXPECT_EQ(pos(f, 0).y(), 150.0);
-    if (k == 29) {
-      EXPECT_LT(vel(f, 0).x(), 50.0 - 1.0);
-    }
     if (k == 30) {
-      // Full speed after 0.5 s; Euler covers the continuous 12.5 plus half a step at full speed.
+      EXPECT_LT(vel(f, 0).x(), 50.0 - 1.0);  // move 29: 145/3
+    }
+    if (k == 31) {
+      // Move 30 reaches full speed, 0.5 s after the drive acted; Euler covers the continuous 12.5 plus half
+      // a step at full speed.
       EXPECT_NEAR(vel(f, 0).x(), 50.0, 1e-9);
       EXPECT_NEAR(pos(f, 0).x() - 20.0, 465.0 / 36.0, 1e-9);
       EXPECT_NEAR(pos(f, 0).x() - 20.0, 12.5 + 0.5 * 50.0 * kDt, 1e-9);
     }
   }
+  // 60 moves: 30 accelerating, then 30 at full speed (25 map units).
   EXPECT_NEAR(pos(f, 0).x(), 20.0 + 465.0 / 36.0 + 25.0, 1e-9);
   EXPECT_NEAR(f.distance_travelled()[0], 465.0 / 36.0 + 25.0, 1e-9);
-  EXPECT_EQ(f.steps_taken(), 60u);
+  EXPECT_EQ(f.steps_taken(), 61u);
 }
 
 TEST(FleetKinematics, DriveAlongADiagonalIsRateLimitedAsAVector) {
@@ -85,10 +98,13 @@ TEST(FleetKinematics, DriveAlongADiagonalIsRateLimitedAsAVector) {
   const double heading = M_PI / 4.0;
   f.drive(0, heading, 50.0, 10.0);
   ASSERT_FALSE(f.advance(1 * kDt).has_value());
+  EXPECT_EQ(vel(f, 0).norm(), 0.0);  // the drive acted at the end of step 1
+  ASSERT_FALSE(f.advance(2 * kDt).has_value());
   // |dv| <= a dt applies to the vector, not per component.
   EXPECT_NEAR(vel(f, 0).norm(), 100.0 * kDt, 1e-9);
   EXPECT_NEAR(vel(f, 0).x(), vel(f, 0).y(), 1e-12);
-  ASSERT_FALSE(f.advance(40 * kDt).has_value());
+  // Full speed after 30 moves, made in steps 2..31.
+  ASSERT_FALSE(f.advance(31 * kDt).has_value());
   EXPECT_NEAR(vel(f, 0).norm(), 50.0, 1e-9);
 }
 
@@ -99,13 +115,17 @@ TEST(FleetKinematics, DriveCommandDoneAtItsDurationThenBrakesToRest) {
   ASSERT_TRUE(event.has_value());
   EXPECT_EQ(event->kind, EventKind::kCommandDone);
   EXPECT_EQ(event->robot, 0);
-  EXPECT_NEAR(event->time, 0.5, 1e-12);  // first step starting at or after 0.5 s: step 30
+  // The first act at or after 0.5 s: the end of step 30, after 29 moves (steps 2..30).
+  EXPECT_NEAR(event->time, 0.5, 1e-12);
   EXPECT_EQ(f.task_kinds()[0], static_cast<std::int8_t>(TaskKind::kIdle));
-  EXPECT_NEAR(pos(f, 0).x(), 20.0 + accel_distance(30), 1e-9);  // 30 moves made, the 31st not yet
-  // Braking from 50 at 100: 30 steps at 50 - 5k/3, k = 1..30, adding 435/36 map units.
+  EXPECT_EQ(f.target_speeds()[0], 0.0);
+  EXPECT_NEAR(vel(f, 0).x(), 29.0 * 5.0 / 3.0, 1e-9);
+  EXPECT_NEAR(pos(f, 0).x(), 20.0 + accel_distance(29), 1e-9);  // 870/72 = 435/36
+  // Braking from 145/3 at 5/3 per step: 28 moves at 5k/3, k = 28..1, adding 406/36 map units; the 29th
+  // reaches speed 0 exactly and does not move.
   EXPECT_FALSE(f.advance(10.0).has_value());
   EXPECT_EQ(vel(f, 0).norm(), 0.0);
-  EXPECT_NEAR(pos(f, 0).x(), 20.0 + 465.0 / 36.0 + 435.0 / 36.0, 1e-9);
+  EXPECT_NEAR(pos(f, 0).x(), 20.0 + 435.0 / 36.0 + 406.0 / 36.0, 1e-9);
   EXPECT_EQ(count_events(f.drain_log(), EventKind::kCommandDone), 1);
 }
 
@@ -115,21 +135,27 @@ TEST(FleetKinematics, HoldCommandDoneTimingAndTheNextCommandActsAtOnce) {
   auto event = f.advance(10.0);
   ASSERT_TRUE(event.has_value());
   EXPECT_EQ(event->kind, EventKind::kCommandDone);
-  EXPECT_NEAR(event->time, 0.25, 1e-12);
+  EXPECT_NEAR(event->time, 0.25, 1e-12);  // the act at the end of step 15
   EXPECT_EQ(pos(f, 0), Vec2(20.0, 150.0));
-  // A command installed while suspended acts in the same step.
+  // A command installed while suspended on the robot's own event acts at once, at the end of step 15: its
+  // duration counts from 0.25 s, and moves start in step 16. The act at the end of step 45 (0.75 s) ends
+  // it, after 30 moves (steps 16..45), the last of which reached full speed.
   f.drive(0, 0.0, 50.0, 0.5);
+  EXPECT_EQ(f.target_speeds()[0], 0.0);
   event = f.advance(10.0);
   ASSERT_TRUE(event.has_value());
   EXPECT_EQ(event->kind, EventKind::kCommandDone);
   EXPECT_NEAR(event->time, 0.75, 1e-12);
+  EXPECT_NEAR(vel(f, 0).x(), 50.0, 1e-9);
   EXPECT_NEAR(pos(f, 0).x(), 20.0 + accel_distance(30), 1e-9);
 
+  // A command given before the first step acts at the end of that step: a zero hold is done at dt.
   Fleet g = make_fleet(FleetParams{}, {{20.0, 150.0}});
   g.hold(0, 0.0);
   event = g.advance(1.0);
   ASSERT_TRUE(event.has_value());
-  EXPECT_EQ(event->time, 0.0);
+  EXPECT_NEAR(event->time, kDt, 1e-12);
+  EXPECT_EQ(g.steps_taken(), 0u);  // the step is suspended at robot 0's act
   g.hold(0, kInf);
   EXPECT_FALSE(g.advance(5.0).has_value());
   EXPECT_EQ(g.task_kinds()[0], static_cast<std::int8_t>(TaskKind::kHold));
@@ -169,16 +195,18 @@ TEST(FleetMoveTo, ReachesAGoalInOpenSpaceAndArrivesAtRest) {
 TEST(FleetCollisions, MoveIntoAWallIsRejectedAndFreezesTheRobot) {
   Fleet f = make_fleet(FleetParams{}, {{190.0, 150.0}});
   f.drive(0, 0.0, 50.0, 10.0);
-  // Moves 1..20 keep the disc inside (190 + 420/72 + 4 <= 200); move 21 would reach 196.42 + 4.
-  ASSERT_FALSE(f.advance(20 * kDt).has_value());
+  // Moves 1..20 (steps 2..21) keep the disc inside (190 + 420/72 + 4 <= 200); move 21, in step 22, would
+  // reach 190 + 462/72 = 196.42, and 196.42 + 4 > 200.
+  ASSERT_FALSE(f.advance(21 * kDt).has_value());
   const Vec2 before = pos(f, 0);
   EXPECT_NEAR(before.x(), 190.0 + accel_distance(20), 1e-9);
-  ASSERT_FALSE(f.advance(21 * kDt).has_value());
+  EXPECT_EQ(f.collisions().sum(), 0);
+  ASSERT_FALSE(f.advance(22 * kDt).has_value());
   EXPECT_EQ(pos(f, 0), before);
   EXPECT_EQ(vel(f, 0).norm(), 0.0);
-  EXPECT_EQ(f.target_speeds()[0], 0.0);
-  // The reference sees the collision when the step ends (21 dt) and blocks from then.
-  EXPECT_NEAR(f.frozen_until()[0], 21 * kDt + 0.5, 1e-12);
+  EXPECT_EQ(f.target_speeds()[0], 0.0);  // and the robot does not act after a rejected move
+  // The rejection happens in step 22, whose end (22 dt) is the time: blocked from then.
+  EXPECT_NEAR(f.frozen_until()[0], 22 * kDt + 0.5, 1e-12);
   EXPECT_EQ(f.collisions()(0, 0), 0);
   EXPECT_EQ(f.collisions()(0, 1), 0);
   EXPECT_EQ(f.collisions()(0, 2), 1);
@@ -187,22 +215,32 @@ TEST(FleetCollisions, MoveIntoAWallIsRejectedAndFreezesTheRobot) {
   EXPECT_EQ(log[0].kind, EventKind::kCollided);
   EXPECT_EQ(log[0].other_kind, ObjectKind::kWall);
   EXPECT_EQ(log[0].other, static_cast<std::int32_t>(Wall::kEast));
-  EXPECT_NEAR(log[0].time, 20 * kDt, 1e-12);
-  // Frozen for the penalty: steps 21..50 are skipped.
-  for (int k = 22; k <= 51; ++k) {
+  EXPECT_NEAR(log[0].time, 22 * kDt, 1e-12);
+  // Frozen while frozen_until = 52 dt lies beyond the step's end: steps 23..51 are skipped.
+  for (int k = 23; k <= 51; ++k) {
     ASSERT_FALSE(f.advance(k * kDt).has_value());
     EXPECT_EQ(pos(f, 0), before) << "step " << k;
+    EXPECT_EQ(f.target_speeds()[0], 0.0) << "step " << k;
   }
-  // Step 51 starts at 21/60 + 0.5 s: the drive resumes from rest.
+  // Step 52 ends at 22/60 + 0.5 s: the robot runs again, its move has target 0 (no motion), and the drive
+  // acts at the step's end, setting the target to 50 again.
   ASSERT_FALSE(f.advance(52 * kDt).has_value());
+  EXPECT_EQ(pos(f, 0), before);
+  EXPECT_EQ(f.target_speeds()[0], 50.0);
+  // Step 53: the drive resumes from rest.
+  ASSERT_FALSE(f.advance(53 * kDt).has_value());
   EXPECT_NEAR(pos(f, 0).x(), before.x() + accel_distance(1), 1e-9);
+  EXPECT_EQ(f.collisions().sum(), 1);
 }
 
 TEST(FleetCollisions, RobotRobotRejectionCountsOnlyForTheMover) {
   Fleet f = make_fleet(FleetParams{}, {{100.0, 100.0}, {120.0, 100.0}});
   f.drive(0, 0.0, 50.0, 10.0);
-  // Touching counts: the 29th move would bring the centres to 120 - 100 - 870/72 < 8.
+  // Touching counts: move 29, in step 30, would bring the centres to 120 - 100 - 870/72 < 8 apart (move 28
+  // leaves 20 - 812/72 > 8).
   ASSERT_FALSE(f.advance(29 * kDt).has_value());
+  EXPECT_EQ(f.collisions().sum(), 0);
+  ASSERT_FALSE(f.advance(30 * kDt).has_value());
   EXPECT_NEAR(pos(f, 0).x(), 100.0 + accel_distance(28), 1e-9);
   EXPECT_EQ(vel(f, 0).norm(), 0.0);
   EXPECT_EQ(f.collisions()(0, 0), 1);
@@ -215,7 +253,7 @@ TEST(FleetCollisions, RobotRobotRejectionCountsOnlyForTheMover) {
   EXPECT_EQ(log[0].robot, 0);
   EXPECT_EQ(log[0].other_kind, ObjectKind::kRobot);
   EXPECT_EQ(log[0].other, 1);
-  EXPECT_NEAR(log[0].time, 28 * kDt, 1e-12);
+  EXPECT_NEAR(log[0].time, 30 * kDt, 1e-12);  // the end of the step of the rejected move
 }
 
 TEST(FleetCollisions, CarriedBucketIsBlockedByAStoredBucketButBareRobotsDriveUnderBuckets) {
@@ -224,7 +262,8 @@ TEST(FleetCollisions, CarriedBucketIsBlockedByAStoredBucketButBareRobotsDriveUnd
   ASSERT_TRUE(f.pickup(0, 0, 2.5));
   f.drive(0, 0.0, 50.0, 1.0);
   f.drive(1, 0.0, 50.0, 1.0);
-  ASSERT_FALSE(f.advance(29 * kDt).has_value());
+  // The buckets' gap is the robot-robot case's: move 29, in step 30, is rejected.
+  ASSERT_FALSE(f.advance(30 * kDt).has_value());
   EXPECT_NEAR(pos(f, 0).x(), 50.0 + accel_distance(28), 1e-9);
   EXPECT_EQ(f.collisions()(0, 1), 1);
   EXPECT_EQ(f.collisions()(0, 0) + f.collisions()(0, 2), 0);
@@ -233,10 +272,22 @@ TEST(FleetCollisions, CarriedBucketIsBlockedByAStoredBucketButBareRobotsDriveUnd
   ASSERT_EQ(log.size(), 1u);
   EXPECT_EQ(log[0].other_kind, ObjectKind::kBucket);
   EXPECT_EQ(log[0].other, 1);
+  EXPECT_NEAR(log[0].time, 30 * kDt, 1e-12);
 
-  ASSERT_EQ(f.advance(10.0)->kind, EventKind::kCommandDone);
-  ASSERT_EQ(f.advance(10.0)->kind, EventKind::kCommandDone);
-  EXPECT_NEAR(pos(f, 1).x(), 50.0 + 465.0 / 36.0 + 25.0, 1e-9);  // straight through x = 70
+  // Both drives end at the act at the end of step 60 (1 s), robot 0's first: its block (30 dt + 0.5 s) has
+  // just run out, so it acts.
+  auto event = f.advance(10.0);
+  ASSERT_TRUE(event.has_value());
+  EXPECT_EQ(event->kind, EventKind::kCommandDone);
+  EXPECT_EQ(event->robot, 0);
+  EXPECT_NEAR(event->time, 1.0, 1e-12);
+  event = f.advance(10.0);
+  ASSERT_TRUE(event.has_value());
+  EXPECT_EQ(event->kind, EventKind::kCommandDone);
+  EXPECT_EQ(event->robot, 1);
+  EXPECT_NEAR(event->time, 1.0, 1e-12);
+  // Robot 1 went straight through x = 70: 59 moves (steps 2..60), 30 accelerating, 29 at full speed.
+  EXPECT_NEAR(pos(f, 1).x(), 50.0 + 465.0 / 36.0 + 29.0 * 50.0 * kDt, 1e-9);
   EXPECT_EQ(f.collisions().row(1).sum(), 0);
   EXPECT_EQ(Vec2(f.bucket_positions().row(2).transpose()), Vec2(70.0, 150.0));
 }
@@ -248,7 +299,8 @@ TEST(FleetCollisions, GoThruLetsRobotsPassThroughEachOther) {
     Fleet f = make_fleet(params, {{100.0, 100.0}, {130.0, 100.0}});
     f.drive(0, 0.0, 50.0, 10.0);
     f.drive(1, M_PI, 50.0, 10.0);
-    ASSERT_FALSE(f.advance(60 * kDt).has_value());
+    // 61 steps: the drives act at the end of step 1, then 60 moves, 30 accelerating and 30 at full speed.
+    ASSERT_FALSE(f.advance(61 * kDt).has_value());
     const double travelled = 465.0 / 36.0 + 25.0;
     if (!interaction) {
       EXPECT_NEAR(pos(f, 0).x(), 100.0 + travelled, 1e-9);
@@ -297,17 +349,31 @@ TEST(FleetBuckets, PickupAndSetdownRules) {
   EXPECT_EQ(Vec2(f.bucket_positions().row(0).transpose()), carried_at);  // the bucket stayed
 }
 
-TEST(FleetBuckets, PickupKeepsTheOffsetWhenTheBucketCentreIsNotLegal) {
-  // Robot 1 touches the bucket's centre position (distance 8), so robot 0 cannot snap onto it.
+TEST(FleetBuckets, PickupFailsWhenTheBucketCentreIsNotLegal) {
+  // Robot 1 touches the bucket's centre position (distance 8), so robot 0 cannot snap onto it: the
+  // reference's pickup fails, and nothing changes.
   Fleet f = make_fleet(FleetParams{}, {{50.0, 50.0}, {60.0, 50.0}}, {{52.0, 50.0}});
   ASSERT_FALSE(f.is_position_free(0, Vec2(52.0, 50.0)));
-  ASSERT_TRUE(f.pickup(0, 0, 2.5));
+  EXPECT_FALSE(f.pickup(0, 0, 2.5));
   EXPECT_EQ(pos(f, 0), Vec2(50.0, 50.0));
-  f.drive(0, M_PI / 2.0, 50.0, 0.5);
-  ASSERT_EQ(f.advance(10.0)->kind, EventKind::kCommandDone);
-  EXPECT_NEAR(f.bucket_positions()(0, 0) - f.positions()(0, 0), 2.0, 1e-12);
-  EXPECT_NEAR(f.bucket_positions()(0, 1) - f.positions()(0, 1), 0.0, 1e-12);
-  EXPECT_GT(f.positions()(0, 1), 60.0);
+  EXPECT_EQ(vel(f, 0).norm(), 0.0);
+  EXPECT_EQ(f.carrying()[0], -1);
+  EXPECT_EQ(f.bucket_carriers()[0], -1);
+  EXPECT_EQ(Vec2(f.bucket_positions().row(0).transpose()), Vec2(52.0, 50.0));
+  // Robot 1 drives north until its drive ends at 0.5 s, after 29 moves: at (60, 50 + 870/72), it is
+  // sqrt(8^2 + 12.08^2) = 14.5 > 8 from the bucket centre. Robot 0 stood still at rest, so the pickup now
+  // succeeds and snaps it onto the bucket centre.
+  f.drive(1, M_PI / 2.0, 50.0, 0.5);
+  const auto event = f.advance(10.0);
+  ASSERT_TRUE(event.has_value());
+  ASSERT_EQ(event->kind, EventKind::kCommandDone);
+  ASSERT_EQ(event->robot, 1);
+  EXPECT_EQ(pos(f, 0), Vec2(50.0, 50.0));
+  ASSERT_TRUE(f.is_position_free(0, Vec2(52.0, 50.0)));
+  EXPECT_TRUE(f.pickup(0, 0, 2.5));
+  EXPECT_EQ(pos(f, 0), Vec2(52.0, 50.0));
+  EXPECT_EQ(f.carrying()[0], 0);
+  EXPECT_EQ(f.bucket_carriers()[0], 0);
 }
 
 // ------------------------------------------------------------------ conflicts and evade
@@ -366,7 +432,7 @@ TEST(FleetConflicts, EvadeReflexKeepsConflictsInTheKernelButLogsThem) {
 }
 
 TEST(FleetConflicts, BlockedAfterTheStuckEvaluations) {
-  // A goal beyond the east wall makes the aim leave the map every step, so the robot brakes and stands.
+  // A goal beyond the east wall makes the aim leave the map every evaluation, so the robot stands.
   for (const int stuck_steps : {3, 10}) {
     FleetParams params;
     params.stuck_evaluations = stuck_steps;
@@ -375,9 +441,9 @@ TEST(FleetConflicts, BlockedAfterTheStuckEvaluations) {
     const auto event = f.advance(10.0);
     ASSERT_TRUE(event.has_value());
     EXPECT_EQ(event->kind, EventKind::kBlocked);
-    // Evaluation k (0-based) has seen speed 0 for k + 1 steps; the first that exceeds the stuck time is
-    // k = stuck_steps.
-    EXPECT_NEAR(event->time, stuck_steps * kDt, 1e-12);
+    // The move_to is evaluated at the end of every step, at speed 0: evaluation k (1-based, at k dt)
+    // counts k, and the first count beyond stuck_evaluations is k = stuck_steps + 1.
+    EXPECT_NEAR(event->time, (stuck_steps + 1) * kDt, 1e-12);
     EXPECT_EQ(pos(f, 0), Vec2(100.0, 100.0));
   }
 }
