@@ -78,8 +78,10 @@ TEST(ReferenceMove, EveryBrakingEvaluationWithSomethingInSightGrowsFrustration) 
 }
 
 TEST(ReferenceMove, TheStuckCountBelongsToTheRobotAndOutlivesAMove) {
-  // A goal beyond the east wall: the aim leaves the map every evaluation, so the robot stands. After the
-  // stuck rule fires, a new move_to does not reset the count: the next evaluation at rest fires again.
+  // A goal beyond the east wall: the aim leaves the map every evaluation, so the robot stands. The move is
+  // evaluated at the end of each step: evaluations at dt .. 4 dt count 1 .. 4, and 4 > 3 fires. A new
+  // move_to does not reset the count, and the blocked decision ends the robot's act in step 4: the next
+  // evaluation at rest, at the end of step 5, counts 5 and fires again.
   FleetParams params;
   params.reference_steps = false;
   Fleet f = make_fleet(params, {{100.0, 100.0}});
@@ -87,12 +89,12 @@ TEST(ReferenceMove, TheStuckCountBelongsToTheRobotAndOutlivesAMove) {
   auto event = f.advance(10.0);
   ASSERT_TRUE(event.has_value());
   ASSERT_EQ(event->kind, EventKind::kBlocked);
-  EXPECT_NEAR(event->time, 3 * kDt, 1e-12);
+  EXPECT_NEAR(event->time, 4 * kDt, 1e-12);
   f.move_to(0, Vec2(250.0, 120.0));
   event = f.advance(10.0);
   ASSERT_TRUE(event.has_value());
   EXPECT_EQ(event->kind, EventKind::kBlocked);
-  EXPECT_NEAR(event->time, 4 * kDt, 1e-12);
+  EXPECT_NEAR(event->time, 5 * kDt, 1e-12);
 }
 
 TEST(ReferenceMove, AimingKeepsTheWholeDiscOnTheMap) {
@@ -108,14 +110,21 @@ TEST(ReferenceMove, AimingKeepsTheWholeDiscOnTheMap) {
 }
 
 TEST(ReferenceMove, ARobotAtRestTurnsAndGoesInTheSameStep) {
-  // Leaving an uncommitted evade (exit probability 1) at rest, heading east with target speed vmax: the move
-  // turns north to the goal and keeps the target speed, so the same step moves it a dt^2 north.
+  // Leaving an uncommitted evade (exit probability 1) at rest, heading east with target speed vmax: in the
+  // same act (the end of step 1, before which the robot had no target and did not move) the move turns north
+  // to the goal and keeps the target speed, without a step of stopping, so step 2's move takes it a dt^2
+  // north.
   FleetParams params;
   params.evade_exit_probability = 1.0;
   Fleet f = make_fleet(params, {{100.0, 100.0}});
   f.move_to(0, Vec2(100.0, 200.0));
   f.begin_evade(0, 0.0);
   ASSERT_FALSE(f.advance(kDt).has_value());
+  EXPECT_EQ(pos(f, 0), Vec2(100.0, 100.0));
+  EXPECT_EQ(f.manoeuvre_kinds()[0], static_cast<std::int8_t>(ManoeuvreKind::kNone));
+  EXPECT_NEAR(f.headings()[0], M_PI / 2.0, 1e-12);
+  EXPECT_EQ(f.target_speeds()[0], 50.0);
+  ASSERT_FALSE(f.advance(2 * kDt).has_value());
   EXPECT_NEAR(pos(f, 0).x(), 100.0, 1e-12);
   EXPECT_NEAR(pos(f, 0).y(), 100.0 + 100.0 * kDt * kDt, 1e-12);
 }
@@ -159,16 +168,26 @@ TEST(ReferenceSteps, StepsRunToTheNextEventWithinTheBounds) {
 }
 
 TEST(ReferenceSteps, AnAccelerationEndsOnItsOwnEvent) {
-  // From rest to 50 takes 0.5 s: steps 0.144, 0.144, 0.144, then 0.068 to the acceleration's end.
+  // The drive acts at the end of the first step (0.144 s: nothing pending, the robot has no target yet);
+  // from rest to 50 then takes 0.5 s, to 0.644 s: steps of 0.144 to 0.288, 0.432 and 0.576, then the
+  // acceleration's own event cuts the next step to 0.068. After that nothing is pending until the drive's
+  // end at 10 s: max_step again. Checkpoints return after every step without shaping any.
   FleetParams params;
   params.reference_steps = true;
   Fleet f = make_fleet(params, {{20.0, 150.0}});
   f.drive(0, 0.0, 50.0, 10.0);
-  ASSERT_FALSE(f.advance(0.5).has_value());
-  EXPECT_EQ(f.steps_taken(), 4u);
-  EXPECT_NEAR(speed(f, 0), 50.0, 1e-9);
-  // Euler: x gains v_k * h_k with v = 14.4, 28.8, 43.2, 50.
-  EXPECT_NEAR(pos(f, 0).x(), 20.0 + 0.144 * (14.4 + 28.8 + 43.2) + 0.068 * 50.0, 1e-9);
+  const double ends[] = {0.144, 0.288, 0.432, 0.576, 0.644, 0.788};
+  const double speeds[] = {0.0, 14.4, 28.8, 43.2, 50.0, 50.0};
+  for (int k = 0; k < 6; ++k) {
+    ASSERT_FALSE(f.advance(kInf, kInf, f.time() + 0.001).has_value());
+    EXPECT_EQ(f.steps_taken(), static_cast<std::uint64_t>(k + 1));
+    EXPECT_NEAR(f.time(), ends[k], 1e-12) << "step " << k + 1;
+    EXPECT_NEAR(speed(f, 0), speeds[k], 1e-9) << "step " << k + 1;
+    if (k == 4) {
+      // Euler: x gains v_k * h_k with v = 14.4, 28.8, 43.2 over 0.144 s each, then 50 over 0.068 s.
+      EXPECT_NEAR(pos(f, 0).x(), 20.0 + 0.144 * (14.4 + 28.8 + 43.2) + 0.068 * 50.0, 1e-9);
+    }
+  }
 }
 
 TEST(ReferenceSteps, EvadeProbabilitiesArePerEvaluation) {
