@@ -20,9 +20,11 @@ collisions_total, conflicts, stuck_evades, pressed_at_end, loop_wall_s). Points 
   positions at the end; it cross-checks its event counts against the record.
 
 Table 2 drives one robot with no buckets and nothing else in the world (a bare ``_kernel.Fleet``), from
-rest at ``LEG_START`` to a goal due north at 9, 30, 100 and 150 map units, heading toward the goal or
-perpendicular to it (east), and reports the time and kernel steps until ARRIVED beside
-``benchmarks/reference/java_lone_robot_legs.csv`` (columns distance, heading_case, leg_seconds, steps).
+rest at ``LEG_START`` to a goal due east (+x) at 9, 30, 100 and 150 map units, heading toward the goal or
+rotated +90 degrees (north), and reports the time and kernel steps until ARRIVED beside
+``benchmarks/reference/java_lone_robot_legs.csv`` (columns distance, heading_case, leg_seconds, steps),
+measured the same way: the move is first evaluated when the leg starts, as a move that follows another
+step of a task is.
 
 Verdicts (PASS/FAIL; "-" without Java data, and such points are not counted):
 
@@ -110,7 +112,7 @@ PRESSED_WINDOW_S = 5.0  # a wall collision this close to the end counts as press
 
 LEG_DISTANCES = (9.0, 30.0, 100.0, 150.0)  # map units
 HEADING_CASES = ("toward", "perpendicular")
-LEG_START = (100.0, 75.0)  # map units; goals due north, so the 150-unit goal is 71 units from the north wall
+LEG_START = (25.0, 150.0)  # map units, as in the Java measurement; goals due east, the farthest at x = 175
 LEG_TIMEOUT_S = 60.0  # simulated seconds; a leg that has not arrived by then is reported as such
 
 # Keys the bench sets itself for every point; an --override of one of them would silently change the grid.
@@ -476,11 +478,16 @@ class Leg:
 def lone_robot_leg(
     world: WorldConfig, motion: MotionConfig, dt: Any, distance: float, heading_case: str, seed: int
 ) -> Leg | None:
-    """Drive one robot from rest at LEG_START to a goal ``distance`` units north; None if it never arrives.
+    """Drive one robot from rest at LEG_START to a goal ``distance`` units east; None if it never arrives.
 
     A bare fleet with one robot and no buckets isolates the move controller (aiming, acceleration,
     braking, arrival) from everything else. The robot evades as the original method does if it is ever
-    blocked, which a lone robot should not be. ``dt`` goes to fleet_params as given.
+    blocked, which a lone robot should not be. ``dt`` goes to fleet_params as given (None: reference steps).
+
+    A command given between steps acts at the robot's next act, a step later; within a task the next
+    move acts at once when the previous step ends. So the leg starts from a zero-length move: its arrival
+    is the end of a task step, and the leg's move is given in answer to it, as the executor does. The leg
+    time and steps are counted from there.
     """
     params = fleet_params(world, motion, dt=dt, seed=seed)
     fleet = _kernel.Fleet(
@@ -490,15 +497,19 @@ def lone_robot_leg(
         np.zeros((0, 2)),
         np.zeros(0),
     )
-    north = math.pi / 2
-    fleet.set_heading(0, north if heading_case == "toward" else north - math.pi / 2)
+    fleet.set_heading(0, 0.0 if heading_case == "toward" else math.pi / 2)
     commit = METHODS.get("original").Params().commit_s
     fleet.set_reflex(-1, _kernel.CONFLICT, _kernel.REFLEX_EVADE, commit)
     fleet.set_reflex(-1, _kernel.BLOCKED, _kernel.REFLEX_EVADE, 0.0)
-    fleet.move_to(0, LEG_START[0], LEG_START[1] + distance)
+    fleet.move_to(0, *LEG_START)
+    started = fleet.advance(LEG_TIMEOUT_S)
+    if started is None or started[2] != _kernel.ARRIVED:
+        return None
+    start_time, start_steps = started[0], int(fleet.steps_taken)
+    fleet.move_to(0, LEG_START[0] + distance, LEG_START[1])
     while (event := fleet.advance(LEG_TIMEOUT_S)) is not None:
         if event[2] == _kernel.ARRIVED:
-            return Leg(event[0], int(fleet.steps_taken))
+            return Leg(event[0] - start_time, int(fleet.steps_taken) - start_steps)
     return None
 
 
@@ -698,8 +709,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         dt = time_step(args.dt if args.dt is not None else base["dt"], leg_spec.world)
         print()
         print(
-            f"Lone-robot legs: one robot, no buckets, from rest at {LEG_START} to a goal due north; "
-            f"dt = {'reference' if dt is None else dt!r}; heading toward the goal or perpendicular (east)."
+            f"Lone-robot legs: one robot, no buckets, from rest at {LEG_START} to a goal due east; "
+            f"dt = {'reference' if dt is None else dt!r}; heading toward the goal or rotated +90 degrees (north)."
         )
         print()
         legs = measure_legs(leg_spec.world, leg_spec.motion, dt, args.first_seed)

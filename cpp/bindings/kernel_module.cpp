@@ -250,6 +250,7 @@ PYBIND11_MODULE(_kernel, m) {
       .def_readwrite("stuck_evaluations", &ei::FleetParams::stuck_evaluations)
       .def_readwrite("cruise_estimate_quirk", &ei::FleetParams::cruise_estimate_quirk)
       .def_readwrite("float_velocity_quirk", &ei::FleetParams::float_velocity_quirk)
+      .def_readwrite("quadtree_wait_quirk", &ei::FleetParams::quadtree_wait_quirk)
       .def_readwrite("robot_interaction", &ei::FleetParams::robot_interaction)
       .def_readwrite("bucket_interaction", &ei::FleetParams::bucket_interaction)
       .def_readwrite("seed", &ei::FleetParams::seed)

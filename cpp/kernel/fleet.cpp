@@ -97,6 +97,8 @@ Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const R
              const CentresRef& bucket_centres, const RadiiRef& bucket_radii)
     : params_(validated(params)),
       random_(params.seed),
+      robot_tree_(params_.map),
+      bucket_tree_(params_.map),
       robot_grid_(params_.map, 1.0),
       bucket_grid_(params_.map, 1.0) {
   const auto n = robot_centres.rows();
@@ -502,6 +504,10 @@ std::optional<Event> Fleet::advance(double until, double wake, double checkpoint
     turn_carrier_ = -1;
     step_open_ = false;
     ++steps_;
+    if (params_.quadtree_wait_quirk) {
+      robot_tree_.rebalance(positions_);
+      bucket_tree_.rebalance(bucket_positions_);
+    }
   }
 }
 
@@ -998,7 +1004,7 @@ void Fleet::apply_reflex(int robot, const Reflex& reflex, const Obstacle& obstac
 Fleet::Outcome Fleet::controller_evade(int robot) {
   if (time_ < cruise_until_[robot] - kTimeSlack) return Outcome::kContinue;
   const bool moving_to = task_kind_[robot] == static_cast<std::int8_t>(TaskKind::kMoveTo);
-  const bool target_free = !moving_to || is_position_free(robot, row_of(goal_, robot));
+  const bool target_free = !moving_to || evade_goal_free(robot);
   if (!target_free && random_.bernoulli(wait_probability_)) return Outcome::kContinue;
   target_speed_[robot] = params_.max_speed;
   target_set_time_[robot] = time_;
@@ -1123,13 +1129,36 @@ Fleet::Outcome Fleet::integrate(int robot) {
 
 
 bool Fleet::is_position_free(int robot, const Vec2& p) const {
+  auto every = [](const Vec2&) { return true; };
+  return position_free_among(robot, p, every, every);
+}
+
+// Reference section 9's wait test. The reference asks its quadtree, which from where the robot stands sees
+// only the discs filed near it (quadtree_wait_quirk); without the quirk every disc counts.
+bool Fleet::evade_goal_free(int robot) const {
+  const Vec2 goal = row_of(goal_, robot);
+  if (!params_.quadtree_wait_quirk) return is_position_free(robot, goal);
+  const Vec2 at = row_of(positions_, robot);
+  const double robot_lenience = 4.0 * robot_radii_[robot];
+  const int bucket = carrying_[robot];
+  const Vec2 bucket_at = bucket >= 0 ? row_of(bucket_positions_, bucket) : at;
+  const double bucket_lenience = bucket >= 0 ? 4.0 * bucket_radii_[bucket] : 0.0;
+  return position_free_among(
+      robot, goal, [&](const Vec2& c) { return robot_tree_.reaches(at, robot_lenience, c); },
+      [&](const Vec2& c) { return bucket_tree_.reaches(bucket_at, bucket_lenience, c); });
+}
+
+template <class RobotCounts, class BucketCounts>
+bool Fleet::position_free_among(int robot, const Vec2& p, RobotCounts&& robot_counts,
+                                BucketCounts&& bucket_counts) const {
   check_robot(robot);
   ensure_neighbours();
   const double radius = robot_radii_[robot];
   if (!disc_inside_map(p, radius, params_.map)) return false;
   // `p` may be anywhere, so this asks the grids rather than the robot's list.
   if (params_.robot_interaction && robot_grid_.any_candidate(p, radius + max_robot_radius_ + pad_, [&](std::int32_t j) {
-        return j != robot && discs_overlap(p, radius, row_of(positions_, j), robot_radii_[j]);
+        return j != robot && discs_overlap(p, radius, row_of(positions_, j), robot_radii_[j]) &&
+               robot_counts(row_of(positions_, j));
       })) {
     return false;
   }
@@ -1139,7 +1168,8 @@ bool Fleet::is_position_free(int robot, const Vec2& p) const {
   const double br = bucket_radii_[bucket];
   if (!disc_inside_map(c, br, params_.map)) return false;
   auto touches = [&](std::int32_t k) {
-    return discs_overlap(c, br, row_of(bucket_positions_, k), bucket_radii_[k]);
+    return discs_overlap(c, br, row_of(bucket_positions_, k), bucket_radii_[k]) &&
+           bucket_counts(row_of(bucket_positions_, k));
   };
   if (any_stored_bucket(c, br + max_bucket_radius_, touches)) return false;
   return !params_.robot_interaction || !robot_grid_.any_candidate(c, br + max_bucket_radius_ + max_carry_offset_ + pad_, [&](std::int32_t j) {

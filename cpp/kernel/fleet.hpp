@@ -19,6 +19,7 @@
 #include "conflicts.hpp"
 #include "geometry.hpp"
 #include "neighbour_grid.hpp"
+#include "reference_quadtree.hpp"
 #include "random.hpp"
 #include "state_features.hpp"
 #include "tabular_learner.hpp"
@@ -115,6 +116,9 @@ struct FleetParams {
   /// evading at full speed along a heading whose rounded velocity components exceed the speed limit keeps
   /// an acceleration pending by rounding, which holds every step at min_step (reference sections 3 and 4).
   bool float_velocity_quirk = true;
+  /// Reproduce the reference's evade wait test, which asks its quadtree whether the goal is occupied and so
+  /// sees only the robots and buckets filed in quadtree leaves near the waiting robot (reference section 9).
+  bool quadtree_wait_quirk = true;
   /// false = GoThru: robots neither block nor perceive each other, nor do the buckets they carry; carried
   /// buckets still meet stored ones.
   bool robot_interaction = true;
@@ -283,9 +287,13 @@ class Fleet {
   void clear_manoeuvre_state(int robot);
   void point(int robot, double heading);
   bool anything_visible(int robot, double radius) const;
+  bool evade_goal_free(int robot) const;
+  template <class RobotCounts, class BucketCounts>
+  bool position_free_among(int robot, const Vec2& p, RobotCounts&& robot_counts, BucketCounts&& bucket_counts) const;
 
   FleetParams params_;
   Random random_;
+  ReferenceQuadtree robot_tree_, bucket_tree_;  // the reference's quadtree shapes (quadtree_wait_quirk)
   double time_ = 0.0;         // end of the open (or last) step: when its robots act
   std::uint64_t steps_ = 0;   // completed steps
   int cursor_ = 0;            // next robot of the open step

@@ -33,6 +33,9 @@ class MotionConfig:
         float_velocity_quirk: Reproduce the reference's single-precision velocities, which keep the
             reference's step at its minimum while some robot cruises at full speed along a heading whose
             rounded velocity exceeds the limit (only with ``dt=reference``).
+        quadtree_wait_quirk: Reproduce the reference's evade wait test, which asks its quadtree whether the
+            goal is occupied and so sees only the robots and buckets filed in leaves near the waiting robot;
+            false tests every disc.
         south_wall_quirk: Reproduce the reference's y = 0 wall bearing of 3*pi/2 in gap seeking.
         conflict_walls: Count walls in the conflict test (the reference does not).
     """
@@ -46,6 +49,7 @@ class MotionConfig:
     stuck_evaluations: int = 3
     cruise_estimate_quirk: bool = True
     float_velocity_quirk: bool = True
+    quadtree_wait_quirk: bool = True
     south_wall_quirk: bool = True
     conflict_walls: bool = False
 
@@ -108,6 +112,7 @@ def fleet_params(
     params.stuck_evaluations = motion.stuck_evaluations
     params.cruise_estimate_quirk = motion.cruise_estimate_quirk
     params.float_velocity_quirk = motion.float_velocity_quirk
+    params.quadtree_wait_quirk = motion.quadtree_wait_quirk
     params.robot_interaction = not (world.gothru or world.no_interaction)
     params.bucket_interaction = not world.no_interaction
     params.seed = seed

@@ -1,0 +1,57 @@
+// The shape of the reference's quadtree, kept only for the one question whose answer depends on it: which
+// robots or buckets its lenient legality test can see from where a robot stands.
+//
+// The reference tests "is this point legal for me" by descending its quadtree from the root into every
+// child whose half-plane admits the asking disc's *current* centre widened by two diameters, then testing
+// the discs filed in the leaves it reaches against the point. For a point near the asker that is exact; for
+// a far point (the evade wait test asks about the interrupted move's goal) it sees only the discs filed in
+// leaves near the asker. The leaves follow the reference's rebalancing: a leaf holding at least
+// kSplitThreshold discs splits into quadrants, and four leaf children holding fewer than kMergeThreshold
+// discs in all merge, once per step after every robot has moved.
+#pragma once
+
+#include "geometry.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace ei {
+
+class ReferenceQuadtree {
+ public:
+  static constexpr int kSplitThreshold = 12;
+  static constexpr int kMergeThreshold = 8;
+
+  explicit ReferenceQuadtree(const MapRect& map);
+
+  /// Rebalances the shape once, as the reference does at the end of a step, for discs at `centres`.
+  void rebalance(const Centres& centres);
+
+  /// Whether the leaf that files a disc centred at `centre` is among the leaves the lenient descent from a
+  /// disc at `asker` reaches (`lenience` = two diameters of the asking disc, in map units).
+  bool reaches(const Vec2& asker, double lenience, const Vec2& centre) const;
+
+  /// Leaves of the current shape (a root that never split is one leaf).
+  int leaf_count() const;
+
+ private:
+  struct Node {
+    double x1, y1, x2, y2;
+    std::int32_t first_child = -1;  // children are four consecutive nodes: (left, top), (right, top),
+                                    // (left, bottom), (right, bottom), "top" being the smaller y
+    int count = 0;                  // discs filed under this node at the last rebalance
+    double mid_x() const { return x1 + (x2 - x1) / 2; }
+    double mid_y() const { return y1 + (y2 - y1) / 2; }
+  };
+  int child_of(const Node& node, const Vec2& centre) const;
+  void count_discs(const Centres& centres);
+  void reoptimise(std::int32_t node);
+  void split(std::int32_t node);
+  void file_into_children(std::int32_t node);
+
+  std::vector<Node> nodes_;
+  std::vector<std::int32_t> free_;  // first indices of released child quadruples, for reuse
+  const Centres* centres_ = nullptr;  // the discs of the running rebalance
+};
+
+}  // namespace ei
