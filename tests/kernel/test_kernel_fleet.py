@@ -24,28 +24,32 @@ def test_drive_from_rest_matches_the_euler_sum():
     fleet = fleet_of([[20.0, 150.0]])
     fleet.drive(0, 0.0, 50.0, 10.0)
     x = 20.0
-    for step in range(1, 46):
+    for step in range(1, 47):
         assert fleet.advance(step * DT) is None
-        speed = min(50.0, 100.0 * DT * step)
+        # Robots move, then act: the drive acts at the end of step 1 (no move yet), so step s makes move
+        # s - 1, at speed min(50, 100 dt (s - 1)).
+        speed = min(50.0, 100.0 * DT * (step - 1))
         x += speed * DT
         assert fleet.velocities[0, 0] == pytest.approx(speed, abs=1e-9)
         assert fleet.positions[0, 0] == pytest.approx(x, abs=1e-9)
-    # Full speed after 30 steps (0.5 s) and 465/36 map units: the continuous 12.5 plus half a step at 50.
+    # 45 moves: full speed after 30 (0.5 s) and 465/36 map units, the continuous 12.5 plus half a step at
+    # 50, then 15 at full speed.
     assert x == pytest.approx(20.0 + 465 / 36 + 15 * 50 * DT)
 
 
 def test_wall_rejection_from_python():
     fleet = fleet_of([[190.0, 150.0]])
     fleet.drive(0, 0.0, 50.0, 10.0)
-    assert fleet.advance(21 * DT) is None
-    # Move 21 would put the disc past x = 200: rejected, frozen for 0.5 s from the end of that step (when
-    # the reference detects it), counted under 'wall'.
+    assert fleet.advance(22 * DT) is None
+    # The drive acts at the end of step 1, so move m is made in step m + 1. Move 21 (step 22) would put the
+    # disc past x = 200: rejected, frozen for 0.5 s from the end of that step, counted under 'wall'.
     assert fleet.positions[0, 0] == pytest.approx(190.0 + 20 * 21 / 72)
     assert np.all(fleet.velocities[0] == 0.0)
-    assert fleet.frozen_until[0] == pytest.approx(21 * DT + 0.5)
+    assert fleet.frozen_until[0] == pytest.approx(22 * DT + 0.5)
     assert fleet.collisions[0].tolist() == [0, 0, 1]
     log = fleet.drain_log()
     assert log[["robot", "kind", "other_kind", "other"]].tolist() == [(0, k.COLLIDED, k.WALL, k.EAST)]
+    assert log["time"].tolist() == pytest.approx([22 * DT])
 
 
 def test_head_on_move_to_raises_conflicts_for_both():
@@ -71,7 +75,8 @@ def test_goal_off_the_map_raises_blocked_after_the_stuck_time():
     event = fleet.advance(5.0)
     assert event is not None
     assert event[2] == k.BLOCKED
-    assert event[0] == pytest.approx(3 * DT)
+    # The move is evaluated at the end of each step at speed 0: the 4th evaluation exceeds the 3 allowed.
+    assert event[0] == pytest.approx(4 * DT)
 
 
 # ------------------------------------------------------------------ a short busy run
