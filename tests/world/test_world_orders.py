@@ -75,13 +75,17 @@ def test_open_requests_are_the_letters_of_assigned_words():
 
 
 def test_open_requests_are_inserted_at_uniform_random_positions():
-    # One station, word "ab": after inserting a then b, b is in front with probability 1/2.
+    # The reference inserts uniformly over the existing positions, never after the last entry. One station,
+    # word "abc": a goes into the empty list, b in front of it (the only position), and c in front of b or
+    # of a with probability 1/2 each; a stays last.
     fronts = 0
     trials = 2000
     for seed in range(trials):
-        orders, *_ = _world(n_word=1, words=b"ab\n", seed=seed)
+        orders, *_ = _world(n_word=1, words=b"abc\n", seed=seed)
         orders.update()
-        fronts += orders.open_requests[0].letter == B0
+        order = [r.letter for r in orders.open_requests]
+        assert order in ([C0, B0, A0], [B0, C0, A0])
+        fronts += order[0] == C0
     assert abs(fronts - trials / 2) < 5 * np.sqrt(trials / 4)
 
 
@@ -137,16 +141,21 @@ def test_bundles_skip_full_letter_stations():
 
 
 def test_available_bundle_is_inserted_at_random_positions_and_claimable():
+    # As open requests: uniformly over the existing positions, never after the last. One bundle per letter
+    # station: a (station 0) into the empty list, b (station 1) in front of it, c (station 2) in front of b
+    # or of a with probability 1/2 each.
     fronts = 0
     trials = 2000
     for seed in range(trials):
-        _, letters, _, _, _ = _world(n_letter=2, seed=seed)
-        letters.on_new_word((A0, B0))
-        letters.update()
-        fronts += letters.available[0].letter == B0
+        _, letters, _, _, _ = _world(n_letter=3, seed=seed)
+        letters.on_new_word((A0, B0, C0))
+        assert letters.update() == 3
+        order = [b.letter for b in letters.available]
+        assert order in ([C0, B0, A0], [B0, C0, A0])
+        fronts += order[0] == C0
     assert abs(fronts - trials / 2) < 5 * np.sqrt(trials / 4)
-    assert letters.take_available(0) in (AvailableBundle(A0, 0), AvailableBundle(B0, 1))
-    assert len(letters.available) == 1
+    assert letters.take_available(0) in (AvailableBundle(C0, 2), AvailableBundle(B0, 1))
+    assert len(letters.available) == 2
 
 
 def test_word_manager_tells_the_letter_manager():
