@@ -490,8 +490,9 @@ std::optional<Event> Fleet::advance(double until, double wake, double checkpoint
       // Each robot first moves with the target its last act set, then acts where it now is; a rejected move
       // ends its turn (reference section 3).
       begin_turn(i);
-      const Outcome moved = integrate(i);
-      if (frozen_until_[i] > time_ + kTimeSlack) {
+      bool rejected = false;
+      const Outcome moved = integrate(i, rejected);
+      if (rejected) {
         ++cursor_;
         if (moved == Outcome::kStop) return end_turn();
         continue;
@@ -1065,7 +1066,7 @@ ObjectKind Fleet::move_blocker(int robot, const Vec2& centre, std::int32_t* othe
 }
 
 // Reference section 4: the velocity follows the target within the limits; an illegal move is rejected.
-Fleet::Outcome Fleet::integrate(int robot) {
+Fleet::Outcome Fleet::integrate(int robot, bool& rejected) {
   // A robot at rest that is told to stay at rest: the common case of waiting robots, and a no-op below.
   if (target_speed_[robot] == 0.0 && velocities_(robot, 0) == 0.0 && velocities_(robot, 1) == 0.0) {
     set_row(velocities_, robot, Vec2::Zero());  // -0.0 becomes +0.0, as the full path does
@@ -1104,6 +1105,7 @@ Fleet::Outcome Fleet::integrate(int robot) {
   std::int32_t other = -1;
   const ObjectKind blocker = move_blocker(robot, to, &other);
   if (blocker != ObjectKind::kNone) {
+    rejected = true;
     // The reference set that moment at the robot's last act, at the start of this step.
     interrupted_acceleration_end_[robot] =
         time_ - step_ + std::sqrt(acceleration_gap_squared(robot)) / params_.max_accel;

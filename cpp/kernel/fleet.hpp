@@ -1,18 +1,22 @@
 // The fleet stepper: advances every robot with the reference's kinematics and runs the per-robot
 // controllers (move, drive, hold, evade) held in the kernel, so Python is called per event only.
 //
-// One step of length dt, read top to bottom (alphabet-soup reference, sections 3, 4, 7, 9):
-//   1. file robots and buckets in neighbour grids (positions at the start of the step);
-//   2. for each robot in index order (Gauss-Seidel: it sees the moves of robots before it):
+// One step, read top to bottom (alphabet-soup reference, sections 3, 4, 7, 9):
+//   1. choose its length: a fixed dt, or the reference's step to the earliest robot or caller event,
+//      clamped to [min_step, max_step]; the clock moves to the step's end, when the robots act;
+//   2. file robots and buckets in neighbour grids (positions at the start of the step);
+//   3. for each robot in index order (Gauss-Seidel: it sees the moves of robots before it):
 //        a. skip it while it is frozen by a collision penalty;
-//        b. run its controller: the active manoeuvre if any, else its task command; a controller may
+//        b. move it: velocity follows the target velocity its last act set, within max speed and max
+//           accel * step, the Euler-integrated move is validated against walls, robots and (when carrying)
+//           buckets, and a rejected move freezes the robot for the collision penalty, counts the collision
+//           by cause and ends its turn;
+//        c. run its controller: the active manoeuvre if any, else its task command; a controller may
 //           raise an event (arrived, command done, conflict, blocked);
-//        c. a stopping event suspends the step right here and returns it to the caller, who may install
-//           new commands; the next call resumes with this robot;
-//        d. move it: velocity follows the target velocity within max speed and max accel * dt, the
-//           Euler-integrated move is validated against walls, robots and (when carrying) buckets, and a
-//           rejected move freezes the robot for the collision penalty and counts the collision by cause;
-//   3. advance the clock by dt.
+//        d. a stopping event suspends the step right here and returns it to the caller, who may install
+//           new commands; the next call resumes with this robot (re-running its controller after an
+//           arrival or a finished command, so the next command acts at once);
+//   4. with quadtree_wait_quirk, rebalance the reference's quadtree shapes.
 #pragma once
 
 #include "best_evade.hpp"
@@ -48,7 +52,7 @@ constexpr int kEventKinds = 6;
 constexpr double kTimeSlack = 1e-9;
 
 struct Event {
-  double time;           ///< seconds; the start time of the step in which it happened
+  double time;           ///< seconds; the end of the step in which it happened (when its robot acted)
   std::int32_t robot;
   EventKind kind;
   ObjectKind other_kind;  ///< for conflicts and collisions: what the robot met
@@ -274,7 +278,7 @@ class Fleet {
   void decide_by_learner(int robot, EventKind trigger, const Obstacle& obstacle);
   void apply_reflex(int robot, const Reflex& reflex, const Obstacle& obstacle);
   bool proceeds_by_aggression(int robot, int other);
-  Outcome integrate(int robot);
+  Outcome integrate(int robot, bool& rejected);  ///< rejected: the move was illegal (the robot does not act)
   Outcome finish_manoeuvre(int robot);
   Outcome run_task(int robot, bool suppress_conflicts);
   ObjectKind move_blocker(int robot, const Vec2& centre, std::int32_t* other) const;

@@ -129,6 +129,21 @@ TEST(ReferenceMove, ARobotAtRestTurnsAndGoesInTheSameStep) {
   EXPECT_NEAR(pos(f, 0).y(), 100.0 + 100.0 * kDt * kDt, 1e-12);
 }
 
+TEST(ReferenceMove, ARejectedMoveEndsTheTurnEvenWithoutAPenalty) {
+  // With no collision penalty the robot is not frozen, yet its rejected move still ends its turn, and a
+  // stopping COLLIDED event reaches the caller.
+  FleetParams params;
+  params.collision_penalty = 0.0;
+  params.stop_mask = bit(EventKind::kCollided);
+  Fleet f = make_fleet(params, {{195.0, 150.0}});
+  f.drive(0, 0.0, 50.0, 10.0);
+  const auto event = f.advance(10.0);
+  ASSERT_TRUE(event.has_value());
+  EXPECT_EQ(event->kind, EventKind::kCollided);
+  EXPECT_EQ(event->other_kind, ObjectKind::kWall);
+  EXPECT_EQ(f.collisions()(0, 2), 1);
+}
+
 TEST(ReferenceGoThru, CarriedBucketsPassThroughCarriedButNotStoredBuckets) {
   FleetParams params;
   params.robot_interaction = false;

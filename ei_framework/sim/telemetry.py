@@ -54,7 +54,9 @@ def learning_telemetry(
         first_episode = np.searchsorted(robot, robot)  # episodes are sorted by robot, then time
         rank = np.arange(len(robot)) - first_episode
         actions = decided_actions[first_decision[robot] + rank]
-    in_window = time >= window_start_s
+    # Events are stamped with the end of their step; one at exactly the window start belongs to the step
+    # that ended as the window opened, as the summary's window counts have it.
+    in_window = time > window_start_s
     timeline = []
     for t0 in np.arange(0.0, end_s, TIMELINE_BIN_S):
         mask = (time >= t0) & (time < t0 + TIMELINE_BIN_S)

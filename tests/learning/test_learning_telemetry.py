@@ -95,7 +95,8 @@ def test_telemetry_costs_equal_the_online_costs(name):
     window_start = DURATION_S - WINDOW_S
     by_label: dict[str, list[float]] = defaultdict(list)
     for _, t, action, cost in online:
-        if t >= window_start:
+        # Events are stamped with the end of their step: one at the window start is the step before it.
+        if t > window_start:
             by_label[labels[action]].append(cost)
     table = learning["per_action_window"]
     assert sorted(table) == sorted(by_label)
@@ -106,9 +107,9 @@ def test_telemetry_costs_equal_the_online_costs(name):
     assert learning["mean_cost_window"] == pytest.approx(np.mean(window_costs), abs=1e-12)
 
     # Chosen counts add up to the window's conflicts, less each robot's last one (its cost is unknown).
-    decided_in_window = sum(t >= window_start for t in coordinator.decision_times)
+    decided_in_window = sum(t > window_start for t in coordinator.decision_times)
     assert decided_in_window == sum(summary["conflicts_window"].values())
-    censored = sum(t >= window_start for t, _ in last.values())
+    censored = sum(t > window_start for t, _ in last.values())
     assert sum(entry["chosen"] for entry in table.values()) == decided_in_window - censored
 
 
