@@ -710,7 +710,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         print()
         print(
             f"Lone-robot legs: one robot, no buckets, from rest at {LEG_START} to a goal due east; "
-            f"dt = {'reference' if dt is None else dt!r}; heading toward the goal or rotated +90 degrees (north)."
+            f"dt = {'reference' if dt is None else dt!r}; heading toward the goal or rotated +90 degrees "
+            "(north)."
         )
         print()
         legs = measure_legs(leg_spec.world, leg_spec.motion, dt, args.first_seed)

@@ -181,8 +181,11 @@ class LetterManager:
 
 
 def reference_insert_position(rng: np.random.Generator, length: int) -> int:
-    """Where the reference inserts a new entry into a list of ``length``: uniform over the existing
-    positions, so never after the last entry of a non-empty list (and at 0 into an empty one)."""
+    """Where the reference inserts a new entry into a list of ``length`` entries.
+
+    Uniform over the existing positions, so never after the last entry of a non-empty list (and at 0 into
+    an empty one).
+    """
     return int(rng.integers(length)) if length else 0
 
 
