@@ -97,8 +97,8 @@ Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const R
              const CentresRef& bucket_centres, const RadiiRef& bucket_radii)
     : params_(validated(params)),
       random_(params.seed),
-      robot_tree_(params_.map),
-      bucket_tree_(params_.map),
+      robot_tree_(params_.map, robot_centres.rows()),
+      bucket_tree_(params_.map, bucket_centres.rows()),
       robot_grid_(params_.map, 1.0),
       bucket_grid_(params_.map, 1.0) {
   const auto n = robot_centres.rows();
@@ -418,6 +418,7 @@ bool Fleet::pickup(int robot, int bucket, double reach) {
   // The reference's pickup fails when the robot cannot snap onto the bucket centre.
   if (!is_position_free(robot, b)) return false;
   positions_.row(robot) = b.transpose();
+  if (params_.quadtree_wait_quirk) robot_tree_.moved(robot, b);
   carry_offset_.row(robot).setZero();
   carrying_[robot] = bucket;
   bucket_carrier_[bucket] = robot;
@@ -441,6 +442,7 @@ void Fleet::place_bucket(int bucket, const Vec2& centre) {
   require(bucket_carrier_[bucket] < 0, "cannot place a bucket that is being carried");
   require(disc_inside_map(centre, bucket_radii_[bucket], params_.map), "bucket centre lies outside the map");
   bucket_positions_.row(bucket) = centre.transpose();
+  if (params_.quadtree_wait_quirk) bucket_tree_.moved(bucket, centre);
   buckets_valid_ = false;
 }
 
@@ -461,7 +463,8 @@ std::optional<Event> Fleet::advance(double until, double wake, double checkpoint
       // Robots act at the end of the step they move in, as the reference's do: the clock is there already,
       // and the next step's length follows from what they decide then.
       time_ = end;
-      const bool stale = ++steps_since_rebuild_ >= rebuild_steps_ || step_ > list_step_ ||
+      // The margins absorb rounding: a step's length comes out of clock subtractions.
+      const bool stale = ++steps_since_rebuild_ >= rebuild_steps_ || step_ > list_step_ * (1.0 + 1e-9) ||
                          since_rebuild_ + step_ > list_time_ * (1.0 + 1e-9);
       if (stale) {
         robots_valid_ = false;
@@ -524,8 +527,11 @@ void Fleet::begin_turn(int robot) {
 
 // Reference section 3: the earliest event of any robot or of the caller, clamped so that a step neither
 // tunnels (max_step) nor crawls (min_step). Accelerations are compared by the squared velocity gap, so that
-// one square root serves the whole fleet.
+// one square root serves the whole fleet; the scan stops at the first event within min_step, which in a
+// crowd is most steps.
 double Fleet::step_length(double until, double wake) const {
+  const double shortest = time_ + params_.min_step;
+  const double quick_gap = params_.min_step * params_.max_accel;
   double next = std::min(until, wake);
   double smallest_gap = std::numeric_limits<double>::infinity();
   const bool rounding = params_.float_velocity_quirk;
@@ -534,6 +540,7 @@ double Fleet::step_length(double until, double wake) const {
     next = std::min(next, timed_event_of(i));
     const double gap = acceleration_gap_squared(i);
     if (gap > 0.0) smallest_gap = std::min(smallest_gap, gap);
+    if (next <= shortest || smallest_gap <= quick_gap * quick_gap) return params_.min_step;
   }
   if (smallest_gap < std::numeric_limits<double>::infinity())
     next = std::min(next, time_ + std::sqrt(smallest_gap) / params_.max_accel);
@@ -544,6 +551,8 @@ double Fleet::step_length(double until, double wake) const {
 // time slack can resolve count as none. A constant acceleration towards a fixed target ends at the same
 // moment whether measured when the target was set or now, so nothing needs storing.
 double Fleet::acceleration_gap_squared(int robot) const {
+  // Standing and meant to stand: the common case of waiting robots.
+  if (target_speed_[robot] == 0.0 && velocities_(robot, 0) == 0.0 && velocities_(robot, 1) == 0.0) return 0.0;
   Vec2 target = target_speed_[robot] * row_of(heading_dir_, robot);
   const double target_squared = target.squaredNorm();
   if (target_squared > params_.max_speed * params_.max_speed) target *= params_.max_speed / std::sqrt(target_squared);
@@ -1121,9 +1130,13 @@ Fleet::Outcome Fleet::integrate(int robot, bool& rejected) {
   }
   set_row(velocities_, robot, velocity);
   set_row(positions_, robot, to);
+  if (params_.quadtree_wait_quirk) robot_tree_.moved(robot, to);
   distance_[robot] += (to - from).norm();
   const int bucket = carrying_[robot];
-  if (bucket >= 0) set_row(bucket_positions_, bucket, to + row_of(carry_offset_, robot));
+  if (bucket >= 0) {
+    set_row(bucket_positions_, bucket, to + row_of(carry_offset_, robot));
+    if (params_.quadtree_wait_quirk) bucket_tree_.moved(bucket, row_of(bucket_positions_, bucket));
+  }
   return Outcome::kContinue;
 }
 

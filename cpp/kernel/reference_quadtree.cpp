@@ -2,54 +2,59 @@
 
 namespace ei {
 
-ReferenceQuadtree::ReferenceQuadtree(const MapRect& map) { nodes_.push_back(Node{0.0, 0.0, map.width, map.height}); }
+ReferenceQuadtree::ReferenceQuadtree(const MapRect& map, Eigen::Index discs) {
+  nodes_.push_back(Node{0.0, 0.0, map.width, map.height});
+  leaf_of_.assign(static_cast<std::size_t>(discs), 0);
+  nodes_[0].count = static_cast<int>(discs);
+}
 
 int ReferenceQuadtree::child_of(const Node& node, const Vec2& centre) const {
   return (centre.x() < node.mid_x() ? 0 : 1) + (centre.y() < node.mid_y() ? 0 : 2);
 }
 
-void ReferenceQuadtree::count_discs(const Centres& centres) {
-  for (Node& node : nodes_) node.count = 0;
-  for (Eigen::Index i = 0; i < centres.rows(); ++i) {
-    const Vec2 c = row_of(centres, i);
-    std::int32_t at = 0;
-    for (;;) {
-      ++nodes_[static_cast<std::size_t>(at)].count;
-      const Node& node = nodes_[static_cast<std::size_t>(at)];
-      if (node.first_child < 0) break;
-      at = node.first_child + child_of(node, c);
-    }
+std::int32_t ReferenceQuadtree::file(const Vec2& centre, int step) {
+  std::int32_t at = 0;
+  for (;;) {
+    Node& node = nodes_[static_cast<std::size_t>(at)];
+    node.count += step;
+    if (node.first_child < 0) return at;
+    at = node.first_child + child_of(node, centre);
   }
 }
 
-void ReferenceQuadtree::rebalance(const Centres& centres) {
-  centres_ = &centres;
-  count_discs(centres);
-  reoptimise(0);
-  centres_ = nullptr;
+void ReferenceQuadtree::moved(int disc, const Vec2& centre) {
+  std::int32_t& leaf = leaf_of_[static_cast<std::size_t>(disc)];
+  const Node& current = nodes_[static_cast<std::size_t>(leaf)];
+  // The reference files a disc left of a midline when x < mid, else right (and likewise top when y < mid),
+  // so a leaf holds the half-open box [x1, x2) x [y1, y2); the root holds everything.
+  if (current.parent < 0 || (centre.x() >= current.x1 && centre.x() < current.x2 && centre.y() >= current.y1 &&
+                             centre.y() < current.y2))
+    return;
+  for (std::int32_t at = leaf; at >= 0; at = nodes_[static_cast<std::size_t>(at)].parent)
+    --nodes_[static_cast<std::size_t>(at)].count;
+  leaf = file(centre, +1);
 }
 
+void ReferenceQuadtree::rebalance(const Centres& centres) { reoptimise(0, centres); }
+
 // Splits a crowded leaf, rebalances its children, then merges children that ended up sparse leaves.
-void ReferenceQuadtree::reoptimise(std::int32_t index) {
+void ReferenceQuadtree::reoptimise(std::int32_t index, const Centres& centres) {
   if (nodes_[static_cast<std::size_t>(index)].first_child < 0 &&
       nodes_[static_cast<std::size_t>(index)].count >= kSplitThreshold)
-    split(index);
+    split(index, centres);
   const std::int32_t first = nodes_[static_cast<std::size_t>(index)].first_child;
   if (first < 0) return;
-  for (std::int32_t k = 0; k < 4; ++k) reoptimise(first + k);
+  for (std::int32_t k = 0; k < 4; ++k) reoptimise(first + k, centres);
   int total = 0;
   for (std::int32_t k = 0; k < 4; ++k) {
     const Node& child = nodes_[static_cast<std::size_t>(first + k)];
     if (child.first_child >= 0) return;
     total += child.count;
   }
-  if (total < kMergeThreshold) {
-    nodes_[static_cast<std::size_t>(index)].first_child = -1;
-    free_.push_back(first);
-  }
+  if (total < kMergeThreshold) merge(index);
 }
 
-void ReferenceQuadtree::split(std::int32_t index) {
+void ReferenceQuadtree::split(std::int32_t index, const Centres& centres) {
   std::int32_t first;
   if (!free_.empty()) {
     first = free_.back();
@@ -60,29 +65,26 @@ void ReferenceQuadtree::split(std::int32_t index) {
   }
   const Node parent = nodes_[static_cast<std::size_t>(index)];
   const double mx = parent.mid_x(), my = parent.mid_y();
-  nodes_[static_cast<std::size_t>(first + 0)] = Node{parent.x1, parent.y1, mx, my};
-  nodes_[static_cast<std::size_t>(first + 1)] = Node{mx, parent.y1, parent.x2, my};
-  nodes_[static_cast<std::size_t>(first + 2)] = Node{parent.x1, my, mx, parent.y2};
-  nodes_[static_cast<std::size_t>(first + 3)] = Node{mx, my, parent.x2, parent.y2};
+  nodes_[static_cast<std::size_t>(first + 0)] = Node{parent.x1, parent.y1, mx, my, index};
+  nodes_[static_cast<std::size_t>(first + 1)] = Node{mx, parent.y1, parent.x2, my, index};
+  nodes_[static_cast<std::size_t>(first + 2)] = Node{parent.x1, my, mx, parent.y2, index};
+  nodes_[static_cast<std::size_t>(first + 3)] = Node{mx, my, parent.x2, parent.y2, index};
   nodes_[static_cast<std::size_t>(index)].first_child = first;
-  file_into_children(index);
+  // The split node's discs go to the quadrants of their centres.
+  for (std::size_t disc = 0; disc < leaf_of_.size(); ++disc) {
+    if (leaf_of_[disc] != index) continue;
+    const std::int32_t child = first + child_of(parent, row_of(centres, static_cast<Eigen::Index>(disc)));
+    leaf_of_[disc] = child;
+    ++nodes_[static_cast<std::size_t>(child)].count;
+  }
 }
 
-// The discs under a freshly split node, counted into its children (they are leaves).
-void ReferenceQuadtree::file_into_children(std::int32_t index) {
-  const Node& node = nodes_[static_cast<std::size_t>(index)];
-  const std::int32_t first = node.first_child;
-  for (Eigen::Index i = 0; i < centres_->rows(); ++i) {
-    const Vec2 c = row_of(*centres_, i);
-    // Only discs filed under this node: descend from the root along the disc's path.
-    std::int32_t at = 0;
-    while (at != index) {
-      const Node& on_path = nodes_[static_cast<std::size_t>(at)];
-      if (on_path.first_child < 0) break;
-      at = on_path.first_child + child_of(on_path, c);
-    }
-    if (at == index) ++nodes_[static_cast<std::size_t>(first + child_of(node, c))].count;
-  }
+void ReferenceQuadtree::merge(std::int32_t index) {
+  const std::int32_t first = nodes_[static_cast<std::size_t>(index)].first_child;
+  for (std::int32_t& leaf : leaf_of_)
+    if (leaf >= first && leaf < first + 4) leaf = index;
+  nodes_[static_cast<std::size_t>(index)].first_child = -1;
+  free_.push_back(first);
 }
 
 bool ReferenceQuadtree::reaches(const Vec2& asker, double lenience, const Vec2& centre) const {

@@ -22,9 +22,14 @@ class ReferenceQuadtree {
   static constexpr int kSplitThreshold = 12;
   static constexpr int kMergeThreshold = 8;
 
-  explicit ReferenceQuadtree(const MapRect& map);
+  /// A root leaf over the map holding `discs` discs (numbered 0 .. discs - 1).
+  ReferenceQuadtree(const MapRect& map, Eigen::Index discs);
 
-  /// Rebalances the shape once, as the reference does at the end of a step, for discs at `centres`.
+  /// Disc `disc` is now at `centre`: it is refiled if it left its leaf (discs move a little per step, so
+  /// this is usually one containment test).
+  void moved(int disc, const Vec2& centre);
+
+  /// Rebalances the shape once, as the reference does at the end of a step; `centres` are every disc's.
   void rebalance(const Centres& centres);
 
   /// Whether the leaf that files a disc centred at `centre` is among the leaves the lenient descent from a
@@ -37,21 +42,22 @@ class ReferenceQuadtree {
  private:
   struct Node {
     double x1, y1, x2, y2;
+    std::int32_t parent = -1;
     std::int32_t first_child = -1;  // children are four consecutive nodes: (left, top), (right, top),
                                     // (left, bottom), (right, bottom), "top" being the smaller y
-    int count = 0;                  // discs filed under this node at the last rebalance
+    int count = 0;                  // discs filed under this node
     double mid_x() const { return x1 + (x2 - x1) / 2; }
     double mid_y() const { return y1 + (y2 - y1) / 2; }
   };
   int child_of(const Node& node, const Vec2& centre) const;
-  void count_discs(const Centres& centres);
-  void reoptimise(std::int32_t node);
-  void split(std::int32_t node);
-  void file_into_children(std::int32_t node);
+  std::int32_t file(const Vec2& centre, int step);  // adds `step` to the counts on the path; returns the leaf
+  void reoptimise(std::int32_t node, const Centres& centres);
+  void split(std::int32_t node, const Centres& centres);
+  void merge(std::int32_t node);
 
   std::vector<Node> nodes_;
-  std::vector<std::int32_t> free_;  // first indices of released child quadruples, for reuse
-  const Centres* centres_ = nullptr;  // the discs of the running rebalance
+  std::vector<std::int32_t> free_;     // first indices of released child quadruples, for reuse
+  std::vector<std::int32_t> leaf_of_;  // per disc
 };
 
 }  // namespace ei
