@@ -280,37 +280,35 @@ JavaPoints = dict[tuple[str, int], dict[str, list[float]]]
 """(world, robots) -> column -> one value per Java run."""
 
 
+def csv_rows(path: Path, columns: Sequence[str]) -> list[dict[str, str]]:
+    """A reference CSV's rows, checked for the columns the bench reads; an absent file has none."""
+    if not path.is_file():
+        return []
+    with path.open(newline="") as f:
+        reader = csv.DictReader(f)
+        missing = [c for c in columns if c not in (reader.fieldnames or [])]
+        if missing:
+            raise SystemExit(f"bench_fidelity: {path} lacks the columns {missing}")
+        return list(reader)
+
+
 def read_java_world(path: Path) -> JavaPoints:
     """Java's runs by point, from the reference CSV; an absent file is no data (Java cells print "-")."""
     points: JavaPoints = {}
-    if not path.is_file():
-        return points
-    with path.open(newline="") as f:
-        reader = csv.DictReader(f)
-        missing = [c for c in JAVA_COLUMNS if c not in (reader.fieldnames or [])]
-        if missing:
-            raise SystemExit(f"bench_fidelity: {path} lacks the columns {missing}")
-        for row in reader:
-            key = (row["world"].strip(), int(row["robots"]))
-            columns = points.setdefault(key, defaultdict(list))
-            for column in JAVA_COLUMNS[3:]:
-                columns[column].append(float(row[column]))
+    for row in csv_rows(path, JAVA_COLUMNS):
+        key = (row["world"].strip(), int(row["robots"]))
+        columns = points.setdefault(key, defaultdict(list))
+        for column in JAVA_COLUMNS[3:]:
+            columns[column].append(float(row[column]))
     return points
 
 
 def read_java_legs(path: Path) -> dict[tuple[float, str], tuple[float, float]]:
     """(distance, heading case) -> (leg seconds, steps), the mean if the CSV repeats a case."""
-    if not path.is_file():
-        return {}
     legs: dict[tuple[float, str], list[tuple[float, float]]] = defaultdict(list)
-    with path.open(newline="") as f:
-        reader = csv.DictReader(f)
-        missing = [c for c in LEG_COLUMNS if c not in (reader.fieldnames or [])]
-        if missing:
-            raise SystemExit(f"bench_fidelity: {path} lacks the columns {missing}")
-        for row in reader:
-            key = (float(row["distance"]), row["heading_case"].strip())
-            legs[key].append((float(row["leg_seconds"]), float(row["steps"])))
+    for row in csv_rows(path, LEG_COLUMNS):
+        key = (float(row["distance"]), row["heading_case"].strip())
+        legs[key].append((float(row["leg_seconds"]), float(row["steps"])))
     return {
         key: (statistics.fmean(s for s, _ in rows), statistics.fmean(n for _, n in rows))
         for key, rows in legs.items()
