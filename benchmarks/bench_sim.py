@@ -317,8 +317,9 @@ def main() -> int:
         print(f"  {case.robots} robots done ({time.perf_counter() - started:.0f} s)", file=sys.stderr)
 
     print(
-        f"Simulation benchmark: original method, simple allocator, dt reference, window = last half of the run "
-        f"(median of {args.seeds} seed(s), each the fastest of {args.repeats} run(s), loop and kernel alone)."
+        "Simulation benchmark: original method, simple allocator, dt reference, window the last half of the "
+        f"run (median of {args.seeds} seed(s), each the fastest of {args.repeats} run(s), loop and kernel "
+        "alone)."
     )
     print()
     print("\n".join(lines))

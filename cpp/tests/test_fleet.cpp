@@ -9,6 +9,7 @@
 // further after k moves while it accelerates; after step s a robot that was commanded at rest before step 1
 // has made s - 1 moves.
 #include "fleet.hpp"
+#include "fleet_scene.hpp"
 #include "random.hpp"
 
 #include <gtest/gtest.h>
@@ -23,30 +24,16 @@
 namespace ei {
 namespace {
 
-constexpr double kDt = 1.0 / 60.0;
-constexpr double kRadius = 4.0;
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr std::uint32_t bit(EventKind k) { return 1u << static_cast<unsigned>(k); }
+using test::bit;
+using test::kDt;
+using test::kInf;
+using test::kRadius;
+using test::make_fleet;
+using test::pos;
+using test::vel;
 
 // Distance covered in k Euler moves from rest while still accelerating (k <= 30).
 double accel_distance(int k) { return k * (k + 1) / 72.0; }
-
-Centres to_centres(const std::vector<Vec2>& points) {
-  Centres c(static_cast<Eigen::Index>(points.size()), 2);
-  for (std::size_t i = 0; i < points.size(); ++i) c.row(static_cast<Eigen::Index>(i)) = points[i].transpose();
-  return c;
-}
-
-Fleet make_fleet(const FleetParams& params, const std::vector<Vec2>& robots, const std::vector<Vec2>& buckets = {}) {
-  const Centres rc = to_centres(robots);
-  const Centres bc = to_centres(buckets);
-  const Radii rr = Radii::Constant(rc.rows(), kRadius);
-  const Radii br = Radii::Constant(bc.rows(), kRadius);
-  return Fleet(params, rc, rr, bc, br);
-}
-
-Vec2 pos(const Fleet& f, int i) { return f.positions().row(i).transpose(); }
-Vec2 vel(const Fleet& f, int i) { return f.velocities().row(i).transpose(); }
 
 int count_events(const std::vector<Event>& log, EventKind kind, int robot = -1) {
   return static_cast<int>(std::count_if(log.begin(), log.end(), [&](const Event& e) {

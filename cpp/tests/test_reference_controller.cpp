@@ -2,6 +2,7 @@
 // sheet): committed braking, frustration at every braking evaluation, the robot's own stuck count, aiming
 // with the whole disc, turning at rest without stopping, GoThru for carried buckets, and reference steps.
 #include "fleet.hpp"
+#include "fleet_scene.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,20 +13,12 @@
 namespace ei {
 namespace {
 
-constexpr double kDt = 1.0 / 60.0;
-constexpr double kRadius = 4.0;
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr std::uint32_t bit(EventKind k) { return 1u << static_cast<unsigned>(k); }
+using test::bit;
+using test::kDt;
+using test::kInf;
+using test::make_fleet;
+using test::pos;
 
-Fleet make_fleet(const FleetParams& params, const std::vector<Vec2>& robots, const std::vector<Vec2>& buckets = {}) {
-  Centres rc(static_cast<Eigen::Index>(robots.size()), 2);
-  for (std::size_t i = 0; i < robots.size(); ++i) rc.row(static_cast<Eigen::Index>(i)) = robots[i].transpose();
-  Centres bc(static_cast<Eigen::Index>(buckets.size()), 2);
-  for (std::size_t i = 0; i < buckets.size(); ++i) bc.row(static_cast<Eigen::Index>(i)) = buckets[i].transpose();
-  return Fleet(params, rc, Radii::Constant(rc.rows(), kRadius), bc, Radii::Constant(bc.rows(), kRadius));
-}
-
-Vec2 pos(const Fleet& f, int i) { return f.positions().row(i).transpose(); }
 double speed(const Fleet& f, int i) { return f.velocities().row(i).norm(); }
 
 // Steps one fixed dt at a time until robot 0 arrives; returns the largest frustration seen on the way and

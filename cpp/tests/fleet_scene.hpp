@@ -1,0 +1,34 @@
+// Shared pieces of the fleet tests: the reference's step and radius, and fleets of radius-4 discs built
+// from point lists.
+#pragma once
+
+#include "fleet.hpp"
+
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace ei::test {
+
+constexpr double kDt = 1.0 / 60.0;
+constexpr double kRadius = 4.0;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr std::uint32_t bit(EventKind k) { return 1u << static_cast<unsigned>(k); }
+
+inline Centres to_centres(const std::vector<Vec2>& points) {
+  Centres c(static_cast<Eigen::Index>(points.size()), 2);
+  for (std::size_t i = 0; i < points.size(); ++i) c.row(static_cast<Eigen::Index>(i)) = points[i].transpose();
+  return c;
+}
+
+inline Fleet make_fleet(const FleetParams& params, const std::vector<Vec2>& robots,
+                        const std::vector<Vec2>& buckets = {}) {
+  const Centres rc = to_centres(robots);
+  const Centres bc = to_centres(buckets);
+  return Fleet(params, rc, Radii::Constant(rc.rows(), kRadius), bc, Radii::Constant(bc.rows(), kRadius));
+}
+
+inline Vec2 pos(const Fleet& f, int i) { return f.positions().row(i).transpose(); }
+inline Vec2 vel(const Fleet& f, int i) { return f.velocities().row(i).transpose(); }
+
+}  // namespace ei::test
