@@ -597,12 +597,6 @@ double Fleet::timed_event_of(int robot) const {
   return next;
 }
 
-double Fleet::next_event_of(int robot) const {
-  const double accelerating_until = acceleration_end(robot);
-  return accelerating_until > time_ + kTimeSlack ? std::min(timed_event_of(robot), accelerating_until)
-                                                 : timed_event_of(robot);
-}
-
 Event Fleet::end_turn() {
   turn_carrier_ = -1;
   return pending_;

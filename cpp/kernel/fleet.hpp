@@ -201,10 +201,6 @@ class Fleet {
   bool is_position_free(int robot, const Vec2& p) const;
   double best_evade_heading_of(int robot) const;
   Obstacle cone_obstacle_of(int robot) const;
-  /// The earliest of the robot's own pending events after the current time, s; +inf if none.
-  double next_event_of(int robot) const;
-  /// The length of the step that would start now, s, given the caller's until and wake times.
-  double step_length(double until, double wake) const;
   std::uint64_t steps_taken() const { return steps_; }
 
   // ---- state (read by the bindings as numpy views) ----
@@ -247,6 +243,8 @@ class Fleet {
   double touch_reach(double carry_offset) const;
   double bucket_core_reach(double carry_offset) const;
   double step_travel() const;
+  /// The length of the reference step that would start now, s, given the caller's until and wake times.
+  double step_length(double until, double wake) const;
   void set_list_budget(double step) const;
   double acceleration_gap_squared(int robot) const;
   double acceleration_end(int robot) const;
