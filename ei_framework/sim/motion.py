@@ -65,7 +65,22 @@ class MotionConfig:
         return config
 
     def validate(self) -> None:
-        """Reject impossible values, naming the key and its allowed range."""
+        """Reject impossible values, naming the key and its allowed range.
+
+        Types first: a string such as "false" is truthy and would switch a quirk on, a count of 1.5 is no
+        count, and a number that is not finite has no meaning here.
+        """
+        for field in fields(self):
+            value = getattr(self, field.name)
+            if field.type in ("bool", bool):
+                ok, allowed = isinstance(value, bool), "true or false"
+            elif field.type in ("int", int):
+                ok, allowed = isinstance(value, int) and not isinstance(value, bool), "an integer"
+            else:
+                ok = isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
+                allowed = "a finite number"
+            if not ok:
+                raise ConfigError(f"motion.{field.name}={value!r} is invalid: must be {allowed}")
         checks = [
             ("cone_half_angle_rad", 0.0 <= self.cone_half_angle_rad <= math.pi, "[0, pi]"),
             ("lookahead_radii", self.lookahead_radii >= 0.0, ">= 0"),

@@ -131,6 +131,11 @@ class WorldConfig:
         Raises:
             ValueError: The first impossible value found.
         """
+        # A string such as "no" is truthy: taken as given it would switch a quirk or GoThru on.
+        for field in fields(self):
+            if field.type in ("bool", bool):
+                value = getattr(self, field.name)
+                _require(isinstance(value, bool), field.name, value, "true or false")
         for key in (
             "map_width",
             "map_height",
