@@ -7,10 +7,14 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Any
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any, overload
 
+import numpy as np
 from omegaconf import OmegaConf
 
+from ei_framework import _kernel
 from ei_framework.api import (
     ALLOCATORS,
     LEARNERS,
@@ -22,7 +26,7 @@ from ei_framework.api import (
     build_params,
 )
 from ei_framework.cli.conf_dir import conf_dir
-from ei_framework.sim.motion import MotionConfig
+from ei_framework.sim.motion import MotionConfig, fleet_params
 from ei_framework.sim.run_spec import PluginChoice, RunSpec
 from ei_framework.world.config import WorldConfig
 
@@ -52,6 +56,11 @@ TOP_LEVEL_KEYS = frozenset(
 RENDER_CHOICES = ("none", "png", "gif")
 REFERENCE_DT = "reference"
 HEX_PACKING_DENSITY = math.pi / (2 * math.sqrt(3))
+NO_ACTION_SET = "none"
+MAX_STATES = 2**31 - 1
+"""States a learner may have: the kernel indexes them with a C++ int."""
+MAX_REPLICATIONS = 10_000
+"""Seeds one job may run: its results file, rewritten after each replication, grows by a few kB per seed."""
 
 
 def time_step(value: Any, world: WorldConfig) -> float | None:
@@ -102,8 +111,10 @@ def _choice(values: dict[str, Any], key: str, registry: Registry) -> PluginChoic
 def _actions(cfg: dict[str, Any]) -> tuple[str, tuple[PluginChoice, ...]]:
     """The action set: an explicit ``methods`` list, or a ``sweep`` of methods over duration values."""
     group = dict(cfg.get("actions") or {})
-    name = str(group.pop("name", "none"))
-    methods = list(group.pop("methods", None) or [])
+    name = str(group.pop("name", NO_ACTION_SET))
+    methods = group.pop("methods", None) or []
+    if not isinstance(methods, list):
+        raise ConfigError(f"actions.methods={methods!r} is invalid: must be a list of methods")
     sweep = group.pop("sweep", None)
     if group:
         raise ConfigError(f"actions.{sorted(group)[0]}: unknown key; allowed: name, methods, sweep")
@@ -112,7 +123,16 @@ def _actions(cfg: dict[str, Any]) -> tuple[str, tuple[PluginChoice, ...]]:
         unknown = sorted(set(sweep) - {"methods", "duration_ms"})
         if unknown or "methods" not in sweep or "duration_ms" not in sweep:
             raise ConfigError("actions.sweep must have exactly the keys methods and duration_ms")
+        for key in ("methods", "duration_ms"):
+            if not isinstance(sweep[key], list) or not sweep[key]:
+                raise ConfigError(f"actions.sweep.{key}={sweep[key]!r} is invalid: must be a non-empty list")
         methods += [{"name": m, "duration_ms": d} for m in sweep["methods"] for d in sweep["duration_ms"]]
+    if name != NO_ACTION_SET and not methods:
+        # An empty set would fall back to the single `method` while the label still names the set.
+        raise ConfigError(
+            f"actions={name} has no actions: actions.methods (or actions.sweep) must list at least one "
+            f"method; use actions={NO_ACTION_SET} to run the single method of the method group"
+        )
     choices = []
     for k, entry in enumerate(methods):
         if not isinstance(entry, dict):
@@ -145,12 +165,72 @@ def _state(cfg: dict[str, Any]) -> tuple[PluginChoice, ...]:
         raise ConfigError(f"state={entries!r} is invalid: must be a list such as [position, heading]")
     choices = []
     for k, entry in enumerate(entries):
+        if not isinstance(entry, str | dict):
+            raise ConfigError(
+                f"state[{k}]={entry!r} is invalid: must be a feature name "
+                f"({', '.join(STATE_FEATURES.names())}) or a mapping such as {{name: position, x_cells: 10}}"
+            )
         values = {"name": entry} if isinstance(entry, str) else dict(entry)
         choices.append(_choice(values, f"state[{k}]", STATE_FEATURES))
     names = [c.name for c in choices]
     if len(set(names)) != len(names):
         raise ConfigError(f"state={names} is invalid: a feature may appear only once")
     return tuple(choices)
+
+
+def _check_state_space(state: tuple[PluginChoice, ...], world: WorldConfig) -> None:
+    """The states of all features together must fit the learners' state index (the kernel's int).
+
+    The Python learners would take more (their tables are sparse), but whether a config is valid must
+    not depend on which path runs it.
+    """
+    sizes = [STATE_FEATURES.get(c.name)(c.params, world).size for c in state]
+    if math.prod(sizes) > MAX_STATES:
+        raise ConfigError(
+            f"state={[c.name for c in state]} has {' x '.join(map(str, sizes))} = {math.prod(sizes):,} "
+            f"states; at most {MAX_STATES:,} (use fewer cells or bins)"
+        )
+
+
+# The kernel's name of each FleetParams field the config sets, and the config key it comes from.
+KERNEL_FIELD_KEYS = {
+    "width": "world.map_width",
+    "height": "world.map_height",
+    "min_step": "world.tolerance",
+    "max_step": "world.robot_radius",
+    "dt": "dt",
+    "max_speed": "world.max_velocity",
+    "max_accel": "world.max_acceleration",
+    "collision_penalty": "world.collision_penalty_time",
+    "arrival_tolerance": "world.tolerance",
+    "cone_half_angle": "motion.cone_half_angle_rad",
+    "cone_lookahead": "motion.lookahead_radii",
+    "evade_radius": "motion.evade_radius_radii",
+    "evade_wait_probability": "motion.evade_wait_probability",
+    "evade_exit_probability": "motion.evade_exit_probability",
+    "reference_dt": "motion.reference_dt_s",
+    "stuck_evaluations": "motion.stuck_evaluations",
+}
+
+
+def _check_kernel_params(world: WorldConfig, motion: MotionConfig, dt: float | None) -> None:
+    """Let the kernel check its parameters now, and name the config key of any field it refuses.
+
+    Each key may be valid alone while a product leaves the kernel's range (``motion.lookahead_radii=1e308``
+    times the robot radius is infinite). An empty fleet is built: the kernel validates on construction.
+    """
+    params = fleet_params(world, motion, dt=dt, seed=0)
+    empty = np.zeros((0, 2))
+    try:
+        _kernel.Fleet(params, empty, np.zeros(0), empty, np.zeros(0))
+    except ValueError as error:
+        field = str(error).split(" ", 1)[0]
+        key = KERNEL_FIELD_KEYS.get(field)
+        if key is None:
+            raise ConfigError(f"the kernel refuses this world and motion: {error}") from None
+        section, _, name = key.partition(".")
+        value = getattr(world if section == "world" else motion, name) if name else dt
+        raise ConfigError(f"{key}={value!r} is invalid: the kernel refuses it ({error})") from None
 
 
 def _world(values: dict[str, Any]) -> WorldConfig:
@@ -160,7 +240,7 @@ def _world(values: dict[str, Any]) -> WorldConfig:
         raise ConfigError(f"world.{error}") from None
 
 
-def specs_from_config(cfg: dict[str, Any]) -> list[RunSpec]:
+def specs_from_config(cfg: dict[str, Any]) -> Replications:
     """One RunSpec per replication of the job described by ``cfg`` (a plain, resolved mapping)."""
     unknown = sorted(set(cfg) - TOP_LEVEL_KEYS)
     if unknown:
@@ -189,6 +269,8 @@ def specs_from_config(cfg: dict[str, Any]) -> list[RunSpec]:
     duration = _number(cfg, "duration", float)
     window = _number(cfg, "window", float)
     dt = time_step(cfg["dt"], world)
+    _check_kernel_params(world, motion, dt)
+    _check_state_space(state, world)
     if robots < 1:
         raise ConfigError(f"robots={robots} is invalid: must be >= 1")
     footprint = robots * math.pi * world.robot_radius**2
@@ -199,8 +281,11 @@ def specs_from_config(cfg: dict[str, Any]) -> list[RunSpec]:
         )
     if seed < 0:
         raise ConfigError(f"seed={seed} is invalid: must be >= 0")
-    if replications < 1:
-        raise ConfigError(f"replications={replications} is invalid: must be >= 1")
+    if not 1 <= replications <= MAX_REPLICATIONS:
+        raise ConfigError(
+            f"replications={replications} is invalid: must be in [1, {MAX_REPLICATIONS}] per job (the job "
+            "rewrites its results file after each one); split more seeds over jobs, e.g. -m seed=0,10000"
+        )
     if jobs < 1:
         raise ConfigError(f"jobs={jobs} is invalid: must be >= 1")
     if not (math.isfinite(duration) and duration > 0):
@@ -232,4 +317,37 @@ def specs_from_config(cfg: dict[str, Any]) -> list[RunSpec]:
         use_kernel_learner=cfg["use_kernel_learner"],
         record=cfg,
     )
-    return [dataclasses.replace(base, seed=seed + k) for k in range(replications)]
+    return Replications(base, range(seed, seed + replications))
+
+
+@dataclass(frozen=True)
+class Replications(Sequence[RunSpec]):
+    """A job's replications, made one at a time: the same spec with seeds ``seeds`` (lazy, so cheap).
+
+    Attributes:
+        base: The spec every replication shares but for its seed.
+        seeds: The seeds, in run order (a ``range`` for a whole job).
+    """
+
+    base: RunSpec
+    seeds: Sequence[int]
+
+    def __len__(self) -> int:
+        return len(self.seeds)
+
+    @overload
+    def __getitem__(self, index: int) -> RunSpec: ...
+
+    @overload
+    def __getitem__(self, index: slice) -> Replications: ...
+
+    def __getitem__(self, index: int | slice) -> RunSpec | Replications:
+        if isinstance(index, slice):
+            return Replications(self.base, self.seeds[index])
+        return dataclasses.replace(self.base, seed=self.seeds[index])
+
+    def without_seeds(self, done: set[int]) -> Replications:
+        """The replications whose seed is not in ``done`` (the finished ones of a resumed job)."""
+        if not done:
+            return self
+        return Replications(self.base, [s for s in self.seeds if s not in done])

@@ -27,6 +27,20 @@ MAX_COLOURS = 16
 COLOUR_SUM_TOLERANCE = 0.01
 """How far the colour probabilities may sum away from 1 (the reference's own table is 0.001 off)."""
 
+STRUCTURAL_LIMITS: dict[str, int] = {
+    "n_letter_stations": 10_000,
+    "n_word_stations": 10_000,
+    "number_of_words": 100_000,
+    "word_station_capacity": 10_000,
+    "letter_station_capacity": 10_000,
+}
+"""Largest counts a world is built with. World building makes every station, every backlog word and every
+word a station holds one Python object at a time, and stations scan their words per letter: a billion would
+spin for hours before the first step. The limits are hundreds of times the reference's values."""
+
+MAX_STORAGE_LETTERS = 10_000_000
+"""Largest ``n_buckets * bucket_capacity``: the initial stock is placed one bundle at a time."""
+
 
 @dataclass(frozen=True)
 class WorldConfig:
@@ -185,6 +199,16 @@ class WorldConfig:
             "bucket_capacity",
             self.bucket_capacity,
             f"an integer >= bundle_size ({self.bundle_size})",
+        )
+        for key, limit in STRUCTURAL_LIMITS.items():
+            value = getattr(self, key)
+            _require(value <= limit, key, value, f"<= {limit:,} (a structural limit)")
+        _require(
+            self.n_buckets * self.bucket_capacity <= MAX_STORAGE_LETTERS,
+            "bucket_capacity",
+            self.bucket_capacity,
+            f"at most {MAX_STORAGE_LETTERS:,} letters of storage in all, n_buckets ({self.n_buckets}) x "
+            "bucket_capacity (a structural limit)",
         )
         _require(
             _finite(self.initial_inventory) and 0.0 <= self.initial_inventory <= 1.0,
