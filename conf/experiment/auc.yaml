@@ -17,7 +17,7 @@ hydra:
   mode: MULTIRUN
   sweep:
     dir: multirun/auc
-    subdir: ${hydra.job.override_dirname}
+    subdir: ${ei_safe_dirname:${hydra.job.override_dirname}}
   job:
     config:
       override_dirname:

@@ -13,7 +13,7 @@ hydra:
   mode: MULTIRUN
   sweep:
     dir: multirun/fig5
-    subdir: ${hydra.job.override_dirname}   # one stable folder per point, so a rerun resumes it
+    subdir: ${ei_safe_dirname:${hydra.job.override_dirname}}   # one stable folder per point, so a rerun resumes it
   job:
     config:
       override_dirname:

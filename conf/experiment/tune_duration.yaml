@@ -18,7 +18,7 @@ hydra:
   mode: MULTIRUN
   sweep:
     dir: multirun/tune_duration/${method.name}
-    subdir: ${hydra.job.override_dirname}   # a duration tried again (or a rerun) resumes as already done
+    subdir: ${ei_safe_dirname:${hydra.job.override_dirname}}   # a duration tried again (or a rerun) resumes as already done
   job:
     config:
       override_dirname:

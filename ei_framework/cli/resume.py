@@ -13,7 +13,8 @@ import traceback
 from pathlib import Path
 from typing import Any
 
-from ei_framework.results_file import read_jsonl, write_jsonl_atomically
+from ei_framework.api import ConfigError
+from ei_framework.results_file import RESULTS_SUFFIX, load_keeping_good, locked, write_jsonl_atomically
 
 # Keys of the job config that do not change any single replication's record.
 VOLATILE_KEYS = frozenset({"replications", "jobs", "render", "results_file", "seed"})
@@ -25,32 +26,67 @@ def comparable(config: dict[str, Any]) -> dict[str, Any]:
     return {k: v for k, v in plain.items() if k not in VOLATILE_KEYS}
 
 
+def results_path(value: object, output_dir: Path) -> Path:
+    """``results_file`` as an absolute path, checked before anything is simulated.
+
+    It must name a ``.jsonl`` file inside the job's output folder (relative names are taken from there;
+    subfolders are fine): that folder is the job's, so nothing else on disk can be replaced by a results
+    file, and ``ei-report`` finds it. The folder must be writable, tried by taking the file's lock, so that
+    an unwritable place fails now instead of after the first replication.
+    """
+    allowed = f"a file name ending in {RESULTS_SUFFIX} inside the job's output folder {output_dir}"
+    if not isinstance(value, str) or not value.strip():
+        raise ConfigError(f"results_file={value!r} is invalid: must be {allowed}")
+    root = Path(output_dir).resolve()
+    path = (root / value).resolve()
+    if path.suffix != RESULTS_SUFFIX or not path.is_relative_to(root) or path == root:
+        raise ConfigError(f"results_file={value!r} is invalid: must be {allowed}")
+    if path.exists() and not path.is_file():
+        raise ConfigError(f"results_file={value!r} is invalid: {path} exists and is not a file")
+    try:
+        with locked(path):
+            pass
+    except OSError as error:
+        raise ConfigError(f"results_file={value!r} cannot be written: {error}") from None
+    return path
+
+
+def _same_run(record: dict[str, Any], mine: dict[str, Any], seed: int) -> bool:
+    return record.get("seed") == seed and comparable(record.get("config", {})) == mine
+
+
 def finished_records(path: Path, config: dict[str, Any], seeds: list[int]) -> list[dict[str, Any]]:
     """The records of ``path`` that belong to ``config`` and one of ``seeds``, one per seed, by seed.
 
-    If the file holds anything else (another config, other seeds, a torn file), it is kept beside as
-    ``<name>.old`` before the job rewrites ``path``, so no finished simulation is ever thrown away.
+    Records of other configs or other seeds stay in the file untouched (two jobs may share a folder; the
+    report tells their settings apart). A file with lines that are not records is set aside whole, its
+    good records kept (``results_file.load_keeping_good``), so no finished simulation is ever thrown away.
     """
-    path = Path(path)
-    if not path.is_file():
-        return []
-    try:
-        records = read_jsonl(path)
-    except (OSError, json.JSONDecodeError):
-        records = []
+    with locked(path):
+        records = load_keeping_good(path)
     wanted = set(seeds)
     mine = comparable(config)
     kept: dict[int, dict[str, Any]] = {}
     for record in records:
-        seed = record.get("seed")
-        if seed in wanted and seed not in kept and comparable(record.get("config", {})) == mine:
+        seed = record["seed"]
+        if seed in wanted and seed not in kept and comparable(record["config"]) == mine:
             kept[seed] = record
-    if len(kept) != len(records):
-        old = path.with_name(path.name + ".old")
-        path.replace(old)
-        print(f"ei-run: {path} held other runs; moved to {old}")
-        write_jsonl_atomically(path, [kept[s] for s in sorted(kept)])
     return [kept[s] for s in sorted(kept)]
+
+
+def add_record(path: Path, record: dict[str, Any]) -> None:
+    """Add one finished replication to ``path``, keeping whatever other writers put there meanwhile.
+
+    Under the file's lock: re-read, add the record unless the same config and seed is already there (two
+    identical jobs racing compute the same, deterministic record), rewrite atomically.
+    """
+    with locked(path):
+        records = load_keeping_good(path)
+        mine = comparable(record["config"])
+        if not any(_same_run(r, mine, record["seed"]) for r in records):
+            records.append(record)
+        records.sort(key=lambda r: r["seed"])
+        write_jsonl_atomically(path, records)
 
 
 def write_error(path: Path, config: dict[str, Any], overrides: list[str], error: BaseException) -> None:

@@ -11,8 +11,7 @@ from __future__ import annotations
 import math
 import statistics
 import sys
-from collections.abc import Iterator
-from concurrent.futures import ProcessPoolExecutor
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -23,11 +22,15 @@ from omegaconf import DictConfig, OmegaConf
 
 from ei_framework.api import ConfigError, PluginError
 from ei_framework.cli.conf_dir import conf_dir
-from ei_framework.cli.resume import finished_records, write_error
+from ei_framework.cli.pool import pooled
+from ei_framework.cli.resume import add_record, finished_records, results_path, write_error
 from ei_framework.cli.run_config import specs_from_config
 from ei_framework.cli.summary import format_summary
-from ei_framework.results_file import write_jsonl_atomically
+from ei_framework.cli.sweep_dirs import register as register_sweep_dir_resolver
+from ei_framework.cli.target_guard import refuse_project_targets
 from ei_framework.sim.run_spec import RunSpec
+
+register_sweep_dir_resolver()  # before Hydra composes: the experiment configs name job folders with it
 
 
 def run_one(spec: RunSpec) -> dict[str, Any]:
@@ -53,7 +56,8 @@ def _render(spec: RunSpec, kind: str) -> dict[str, Any]:
     return record
 
 
-def _results(specs: list[RunSpec], jobs: int, render: str) -> Iterator[dict[str, Any]]:
+def _results(specs: Sequence[RunSpec], jobs: int, render: str) -> Iterator[dict[str, Any]]:
+    """The records of ``specs`` in order, the first rendered if asked, on ``jobs`` processes."""
     if render != "none":
         yield _render(specs[0], render)
         specs = specs[1:]
@@ -61,31 +65,32 @@ def _results(specs: list[RunSpec], jobs: int, render: str) -> Iterator[dict[str,
         for spec in specs:
             yield run_one(spec)
         return
-    with ProcessPoolExecutor(max_workers=min(jobs, len(specs))) as pool:
-        yield from pool.map(run_one, specs)
+    yield from pooled(run_one, specs, min(jobs, len(specs)))
 
 
-def run_job(cfg: dict[str, Any]) -> list[dict[str, Any]]:
+def run_job(cfg: dict[str, Any], output_dir: Path | None = None) -> list[dict[str, Any]]:
     """Validate, simulate the replications not yet in the results file, write after each one, summarise.
 
     Replications already in ``results_file`` for the same config (see ``resume``) are kept, not re-run.
+    ``output_dir`` is the job's folder (default: the working directory, where Hydra puts the job); the
+    results file must lie inside it, and is checked before the first replication starts.
     """
     specs = specs_from_config(cfg)
-    path = Path(cfg["results_file"])
-    records = finished_records(path, cfg, [spec.seed for spec in specs])
+    path = results_path(cfg["results_file"], Path.cwd() if output_dir is None else output_dir)
+    records = finished_records(path, cfg, specs.seeds)
     done = {record["seed"] for record in records}
-    todo = [spec for spec in specs if spec.seed not in done]
+    todo = specs.without_seeds(done)
     if not todo:
-        print(f"ei-run: already done: {len(records)} replications in {path.resolve()}")
+        print(f"ei-run: already done: {len(records)} replications in {path}")
     elif records:
         print(f"ei-run: resuming: {len(records)} replications done, running {len(todo)} more")
-    render = cfg["render"] if todo and todo[0] is specs[0] else "none"
+    render = cfg["render"] if todo and todo[0].seed == specs[0].seed else "none"
     for record in _results(todo, cfg["jobs"], render):
+        add_record(path, record)
         records.append(record)
-        records.sort(key=lambda r: r["seed"])
-        write_jsonl_atomically(path, records)
+    records.sort(key=lambda r: r["seed"])
     print(format_summary(records))
-    print(f"  results: {path.resolve()}")
+    print(f"  results: {path}")
     return records
 
 
@@ -106,9 +111,19 @@ def _hydra_main(cfg: DictConfig) -> float:
     plain = OmegaConf.to_container(cfg, resolve=True)
     assert isinstance(plain, dict)
     config = {str(k): v for k, v in plain.items()}
-    sweeping = HydraConfig.get().mode == RunMode.MULTIRUN
+    hydra_config = HydraConfig.get()
+    sweeping = hydra_config.mode == RunMode.MULTIRUN
+    output_dir = Path(hydra_config.runtime.output_dir)
+    if sweeping and not output_dir.resolve().is_relative_to(Path(hydra_config.sweep.dir).resolve()):
+        # A hand-set hydra.sweep.subdir that climbs out: write nothing there (not even error.json).
+        print(
+            f"ei-run: job folder {output_dir} is outside the sweep folder {hydra_config.sweep.dir}; "
+            "nothing run (check hydra.sweep.subdir)",
+            file=sys.stderr,
+        )
+        raise SystemExit(2)
     try:
-        records = run_job(config)
+        records = run_job(config, output_dir)
         Path("error.json").unlink(missing_ok=True)  # a re-run that succeeds clears an earlier failure
         return objective(records)
     except (ConfigError, PluginError) as error:
@@ -127,6 +142,11 @@ def _hydra_main(cfg: DictConfig) -> float:
 
 def main() -> None:
     """Console-script entry point."""
+    try:
+        refuse_project_targets(sys.argv[1:])
+    except ConfigError as error:
+        print(f"ei-run: configuration error: {error}", file=sys.stderr)
+        sys.exit(2)
     _hydra_main()
 
 

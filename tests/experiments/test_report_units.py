@@ -67,7 +67,7 @@ def test_learned_parameters_counts_runs():
     assert format_learned(rows).startswith("repel: repel(700ms) (2/3 runs)")
 
 
-def test_finished_records_keep_matching_seeds_and_set_others_aside(tmp_path):
+def test_finished_records_are_the_matching_seeds_and_the_others_stay_in_the_file(tmp_path):
     path = tmp_path / "results.jsonl"
     mine = _record(10, 0, 5)
     other = _record(10, 1, 5)
@@ -75,8 +75,7 @@ def test_finished_records_keep_matching_seeds_and_set_others_aside(tmp_path):
     write_jsonl_atomically(path, [mine, other])
     config = dict(mine["config"], replications=5, jobs=2)  # volatile keys do not matter
     assert finished_records(path, config, [0, 1]) == [json.loads(json.dumps(mine))]
-    assert read_jsonl(path) == [mine]
-    assert len(read_jsonl(tmp_path / "results.jsonl.old")) == 2
+    assert read_jsonl(path) == [mine, other]  # another job's records are its own, not set aside
 
 
 def test_format_duration():
