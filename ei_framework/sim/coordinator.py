@@ -17,6 +17,8 @@ column. The Python classes remain the reference; everything else takes the Pytho
 
 from __future__ import annotations
 
+from collections import deque
+
 from ei_framework import _kernel
 from ei_framework.api.coordination import Conflict, CoordinationMethod, Reflex
 from ei_framework.api.learning import (
@@ -47,6 +49,7 @@ class Coordinator:
         *,
         use_reflexes: bool = True,
         use_kernel_learner: bool = True,
+        trace: bool = False,
     ) -> None:
         self.actions = actions
         self.learner = learner
@@ -62,6 +65,13 @@ class Coordinator:
         self.previous_action = [-1] * n
         self.previous_state = [0] * n
         self.previous_conflict = [0.0] * n
+        self.decisions = 0  # conflicts decided in Python
+        # Per robot, the actions decided in Python whose episode the telemetry has not costed yet: it takes
+        # them as the log's episodes complete, so this holds about one drain interval of decisions.
+        self.pending_actions: list[deque[int]] = [deque() for _ in range(n)]
+        # With ``trace``, every decision and cost of the run is kept too (tests compare them with the log);
+        # without, nothing grows with the run's length.
+        self.trace = trace
         self.decision_times: list[float] = []
         self.decision_robots: list[int] = []
         self.decision_actions: list[int] = []
@@ -148,11 +158,6 @@ class Coordinator:
             return self.fleet.learner_greedy(robot, state)
         return self.learner.greedy_action(robot, state)
 
-    @property
-    def decisions(self) -> int:
-        """Conflicts decided in Python."""
-        return len(self.decision_actions)
-
     def state_of(self, robot: int) -> int:
         """Mixed-radix combination of the state features (0 when there are none)."""
         state = 0
@@ -171,7 +176,8 @@ class Coordinator:
             resumed = float(self._last_resume[robot])
             cost = self.reward.cost(resumed - self.previous_conflict[robot], now - resumed)
             learner.update(robot, previous, cost, self.previous_state[robot], state)
-            self.costs.append(cost)
+            if self.trace:
+                self.costs.append(cost)
         action = learner.choose(robot, state)
         self.actions[action].respond(conflict)
         if self._manoeuvre[robot] == _kernel.MANOEUVRE_NONE:
@@ -181,9 +187,12 @@ class Coordinator:
         self.previous_action[robot] = action
         self.previous_state[robot] = state
         self.previous_conflict[robot] = now
-        self.decision_times.append(now)
-        self.decision_robots.append(robot)
-        self.decision_actions.append(action)
+        self.decisions += 1
+        self.pending_actions[robot].append(action)
+        if self.trace:
+            self.decision_times.append(now)
+            self.decision_robots.append(robot)
+            self.decision_actions.append(action)
 
 
 def _kernel_feature(spec: KernelFeature) -> _kernel.StateFeature:

@@ -7,9 +7,16 @@ conflict is passive. These are what the Effectiveness Index is made of.
 The log is processed in bulk with numpy: interval sums telescope (an interval's length is its end time
 minus its start time), so adding every end time and subtracting every start time gives the sums without
 pairing events one by one; intervals still open are closed at the reading time.
+
+Episodes (a conflict, its manoeuvre's end, the robot's next conflict) are found chunk by chunk and handed
+to a listener as they complete, so memory stays flat over any run length: between chunks only each robot's
+last two decision or manoeuvre-end events are kept, the ones a later chunk may complete.
 """
 
 from __future__ import annotations
+
+import math
+from collections.abc import Callable
 
 import numpy as np
 import numpy.typing as npt
@@ -26,11 +33,19 @@ _N_EVENT_KINDS = 1 + max(
 )
 """Event kinds are small integers, so (robot, kind) pairs are counted as ``robot * _N_EVENT_KINDS + kind``."""
 
-# Robot, time and kernel action of every decision point and manoeuvre end, sorted by robot, and the indices
-# of the decision points that start an episode.
-_EventRows = tuple[
-    npt.NDArray[np.int64], npt.NDArray[np.float64], npt.NDArray[np.int16], npt.NDArray[np.intp]
+EpisodeListener = Callable[
+    [
+        npt.NDArray[np.int64],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.int16],
+        float,
+    ],
+    None,
 ]
+"""Receives the episodes completed by one chunk: (robot, conflict time, active s, passive s, kernel action),
+sorted by robot and in time order per robot, and the time before which no further episode can start."""
 
 
 class IntervalBook:
@@ -45,13 +60,13 @@ class IntervalBook:
         self.blocked = np.zeros(n_robots, dtype=np.int64)
         self.conflicts_by_kind = np.zeros(4, dtype=np.int64)  # indexed by other_kind (NONE..WALL)
         self.total_decisions = 0  # conflicts + blocked over the whole run, never restarted
-        # Every decision point and manoeuvre end of the run, kept for per-conflict telemetry.
-        self._robot: list[npt.NDArray[np.int32]] = []
-        self._time: list[npt.NDArray[np.float64]] = []
-        self._is_start: list[npt.NDArray[np.bool_]] = []
-        self._action: list[npt.NDArray[np.int16]] = []  # the kernel learner's choice, -1 if it did not decide
-        # episodes() and episode_actions() share one sort of the whole run's events; record() invalidates it.
-        self._starts: _EventRows | None = None
+        # Each robot's last two decision points or manoeuvre ends: the start of an episode still open.
+        self._tail_robot = np.zeros(0, dtype=np.int64)
+        self._tail_time = np.zeros(0)
+        self._tail_start = np.zeros(0, dtype=bool)
+        self._tail_action = np.zeros(0, dtype=np.int16)
+        self._last_time = -math.inf
+        self.on_episodes: EpisodeListener | None = None
 
     def record(self, log: npt.NDArray[np.void]) -> None:
         """Account a chunk of drained log (events in time order).
@@ -88,58 +103,52 @@ class IntervalBook:
         self.in_manoeuvre = balance == 1
         self.total_decisions += starts.size
         keep = np.flatnonzero(is_start | is_end)
-        self._robot.append(robot.take(keep).astype(np.int32))
-        self._time.append(time.take(keep))
-        self._is_start.append(is_start.take(keep))
-        self._action.append(np.ascontiguousarray(log["action"]).take(keep))
-        self._starts = None
+        self._last_time = float(time[-1])
+        self._complete_episodes(
+            robot.take(keep).astype(np.int64),
+            time.take(keep),
+            is_start.take(keep),
+            np.ascontiguousarray(log["action"]).take(keep),
+        )
         self.conflicts += conflicts
         self.blocked += blocked
         self.conflicts_by_kind += np.bincount(log["other_kind"].take(starts).astype(np.intp), minlength=4)
 
-    def episodes(
+    def _complete_episodes(
         self,
-    ) -> tuple[
-        npt.NDArray[np.int64], npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]
-    ]:
-        """Every conflict followed by a next one: (robot, conflict time, active s, passive s), by robot.
+        robot: npt.NDArray[np.int64],
+        time: npt.NDArray[np.float64],
+        start: npt.NDArray[np.bool_],
+        action: npt.NDArray[np.int16],
+    ) -> None:
+        """Find the episodes this chunk completes, hand them on, keep each robot's last two events.
 
-        A conflict's passive interval ends at the robot's next conflict, so the last conflict of each robot
-        is censored and left out (its cost is never known, exactly as an online learner never sees it).
+        An episode is three consecutive events of one robot: a decision point, a manoeuvre end, a decision
+        point. Its active time runs from the first to the second, its passive time from the second to the
+        third; the last conflict of each robot is censored (its cost is never known, exactly as an online
+        learner never sees it). Each episode is found once: when its third event arrives, the first two
+        are in this chunk or in the kept tail.
         """
-        robot, time, _, i = self._episode_starts()
-        return robot[i], time[i], time[i + 1] - time[i], time[i + 2] - time[i + 1]
-
-    def episode_actions(self) -> npt.NDArray[np.int64]:
-        """The kernel learner's action of each episode, aligned with :meth:`episodes` (-1: not its choice)."""
-        _, _, action, i = self._episode_starts()
-        return action[i].astype(np.int64)
-
-    def _episode_starts(self) -> _EventRows:
-        """Events sorted by robot (stably, so in time order per robot) and the indices of episode starts."""
-        if self._starts is None:
-            self._starts = self._sorted_episode_starts()
-        return self._starts
-
-    def _sorted_episode_starts(self) -> _EventRows:
-        if not self._robot:
-            return (
-                np.zeros(0, dtype=np.int64),
-                np.zeros(0),
-                np.zeros(0, dtype=np.int16),
-                np.zeros(0, dtype=np.intp),
-            )
-        robot = np.concatenate(self._robot).astype(np.int64)
-        time = np.concatenate(self._time)
-        start = np.concatenate(self._is_start)
-        action = np.concatenate(self._action)
-        # A stable sort of 16-bit keys is numpy's radix sort, linear in the hundreds of thousands of events.
+        robot = np.concatenate((self._tail_robot, robot))
+        time = np.concatenate((self._tail_time, time))
+        start = np.concatenate((self._tail_start, start))
+        action = np.concatenate((self._tail_action, action))
+        # A stable sort keeps each robot's events in time order (the tail's first); on 16-bit keys it is
+        # numpy's radix sort, linear in the tens of thousands of events of a chunk.
         keys = robot.astype(np.int16) if self.n <= np.iinfo(np.int16).max else robot
         order = np.argsort(keys, kind="stable")
         robot, time, start, action = robot[order], time[order], start[order], action[order]
         i = np.flatnonzero(start[:-2] & ~start[1:-1] & start[2:])
-        same = (robot[i] == robot[i + 1]) & (robot[i] == robot[i + 2])
-        return robot, time, action, i[same]
+        i = i[(robot[i] == robot[i + 1]) & (robot[i] == robot[i + 2])]
+        tail = np.ones(len(robot), dtype=bool)
+        tail[:-2] = robot[:-2] != robot[2:]  # the last two events of each robot
+        self._tail_robot, self._tail_time = robot[tail], time[tail]
+        self._tail_start, self._tail_action = start[tail], action[tail]
+        if self.on_episodes is not None:
+            open_starts = self._tail_time[self._tail_start]
+            settled = min(self._last_time, float(open_starts.min()) if open_starts.size else math.inf)
+            active, passive = time[i + 1] - time[i], time[i + 2] - time[i + 1]
+            self.on_episodes(robot[i], time[i], active, passive, action[i], settled)
 
     def active_seconds(self, now: float) -> npt.NDArray[np.float64]:
         """Per-robot active seconds, counting open manoeuvres up to ``now``."""

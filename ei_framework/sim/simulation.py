@@ -24,7 +24,7 @@ from ei_framework.sim.motion import fleet_params
 from ei_framework.sim.run_spec import PluginChoice, RunSpec
 from ei_framework.sim.station_agenda import StationAgenda
 from ei_framework.sim.task_executor import TaskExecutor
-from ei_framework.sim.telemetry import learning_telemetry
+from ei_framework.sim.telemetry import LearningTelemetry
 from ei_framework.sim.time_shares import TimeShares
 from ei_framework.sim.warehouse_state import WarehouseState
 from ei_framework.world.layout import initial_robot_positions
@@ -50,7 +50,8 @@ def _instance(registry: Any, choice: PluginChoice, *args: Any) -> Any:
 class Simulation:
     """A warehouse, its fleet and its plugins, ready to run once."""
 
-    def __init__(self, spec: RunSpec) -> None:
+    def __init__(self, spec: RunSpec, *, trace_decisions: bool = False) -> None:
+        """Build everything ``spec`` names; ``trace_decisions`` keeps every Python decision (for tests)."""
         self.spec = spec
         world = spec.world
         streams = np.random.SeedSequence(spec.seed).spawn(5)
@@ -101,7 +102,10 @@ class Simulation:
             self.fleet,
             use_reflexes=spec.use_reflexes,
             use_kernel_learner=spec.use_kernel_learner,
+            trace=trace_decisions,
         )
+        self.learning = LearningTelemetry(self.coordinator, spec.duration_s - spec.window_s)
+        self.intervals.on_episodes = self.learning.add
         if self.coordinator.task_feature is not None:
             # The kernel learner reads the task feature from a value Python keeps current.
             self.executor.on_task_change = self.coordinator.task_changed
@@ -247,9 +251,7 @@ class Simulation:
             "time_shares_window": self.shares.shares(),
             "dropped_requests": int(sum(s.dropped_requests for s in self._all_stations())),
             "python_decisions": self.coordinator.decisions,
-            "learning": learning_telemetry(
-                self.coordinator, self.intervals, spec.duration_s - spec.window_s, now
-            ),
+            "learning": self.learning.record(now),
             "sim_seconds": now,
             "window_seconds": now - snap.get("time", 0.0),
             "wall_seconds": wall_seconds,

@@ -3,18 +3,28 @@
 Costs are recomputed from the kernel's event log with the run's reward, so the numbers are the same
 whether a conflict was decided in Python, by a kernel reflex or by the kernel learner (whose choices
 are the log's ``action`` column and whose greedy choices come from its own tables).
+
+Episodes are costed and folded in as the interval book completes them, so memory does not grow with the
+run: a timeline bin keeps its episodes only until no robot can still start one in it, then becomes its
+small table; only the measurement window's episodes are kept to the end (bounded by the window's length,
+not the run's). Each table is computed from the same costs in the same order (by robot, then time) as a
+computation over the whole run at once, so every mean is the same to the last bit.
 """
 
 from __future__ import annotations
 
+from collections import deque
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from ei_framework.sim.coordinator import Coordinator
-from ei_framework.sim.intervals import IntervalBook
 
 TIMELINE_BIN_S = 60.0
+
+# (robot, cost, action) of some episodes, each robot's in time order.
+_Episodes = tuple[npt.NDArray[np.int64], npt.NDArray[np.float64], npt.NDArray[np.int64]]
 
 
 def _table(labels: tuple[str, ...], actions: np.ndarray, costs: np.ndarray) -> dict[str, dict[str, float]]:
@@ -27,61 +37,119 @@ def _table(labels: tuple[str, ...], actions: np.ndarray, costs: np.ndarray) -> d
     return out
 
 
-def learner_robots(coordinator: Coordinator) -> int:
-    """Fleet size, as the learner knows it."""
-    return coordinator.learner.n_robots
+def _by_robot(parts: list[_Episodes]) -> _Episodes:
+    """Chunks of episodes (in time order) as one set ordered by robot, each robot's in time order."""
+    robot = np.concatenate([p[0] for p in parts])
+    cost = np.concatenate([p[1] for p in parts])
+    action = np.concatenate([p[2] for p in parts])
+    order = np.argsort(robot, kind="stable")
+    return robot[order], cost[order], action[order]
 
 
-def learning_telemetry(
-    coordinator: Coordinator, intervals: IntervalBook, window_start_s: float, end_s: float
-) -> dict[str, Any]:
-    """The ``learning`` object of a results record."""
-    labels = coordinator.learner.actions.labels
-    robot, time, active, passive = intervals.episodes()
-    costs = coordinator.reward.costs(active, passive)
-    if coordinator.reflex_action is not None:
-        actions = np.full(len(robot), coordinator.reflex_action, dtype=np.int64)
-    elif coordinator.kernel_learner:
-        # The kernel learner logged each choice with its conflict event.
-        actions = intervals.episode_actions()
-    else:
+def timeline_bin(time: npt.NDArray[np.float64]) -> npt.NDArray[np.int64]:
+    """Index k of the bin [k * TIMELINE_BIN_S, (k + 1) * TIMELINE_BIN_S) each time falls in, exactly."""
+    k = np.floor(time / TIMELINE_BIN_S).astype(np.int64)
+    k -= time < k * TIMELINE_BIN_S  # the division may round up across an edge...
+    k += time >= (k + 1) * TIMELINE_BIN_S  # ...or down
+    return k
+
+
+class LearningTelemetry:
+    """Folds completed episodes into the ``learning`` object of a results record.
+
+    Fed by :attr:`IntervalBook.on_episodes`; :meth:`record` gives the object at the end of the run.
+    """
+
+    def __init__(self, coordinator: Coordinator, window_start_s: float) -> None:
+        self.coordinator = coordinator
+        self.labels: tuple[str, ...] = coordinator.learner.actions.labels
+        self.window_start_s = window_start_s
+        self._open_bins: dict[int, list[_Episodes]] = {}
+        self._bins: dict[int, dict[str, dict[str, float]]] = {}
+        self._window: list[_Episodes] = []
+
+    def add(
+        self,
+        robot: npt.NDArray[np.int64],
+        time: npt.NDArray[np.float64],
+        active: npt.NDArray[np.float64],
+        passive: npt.NDArray[np.float64],
+        kernel_action: npt.NDArray[np.int16],
+        settled_s: float,
+    ) -> None:
+        """Cost and file the episodes of one chunk; close the bins no episode can still start in."""
+        if len(robot):
+            costs = np.asarray(self.coordinator.reward.costs(active, passive), dtype=np.float64)
+            actions = self._actions(robot, kernel_action)
+            bins = timeline_bin(time)
+            for k in np.unique(bins).tolist():
+                mask = bins == k
+                if k in self._bins:
+                    raise RuntimeError(f"an episode at {time[mask][0]} s arrived after its bin was closed")
+                self._open_bins.setdefault(k, []).append((robot[mask], costs[mask], actions[mask]))
+            # Events are stamped with the end of their step; one at exactly the window start belongs to the
+            # step that ended as the window opened, as the summary's window counts have it.
+            in_window = time > self.window_start_s
+            if in_window.any():
+                self._window.append((robot[in_window], costs[in_window], actions[in_window]))
+        for k in [k for k in self._open_bins if (k + 1) * TIMELINE_BIN_S <= settled_s]:
+            self._close(k)
+
+    def _actions(self, robot: npt.NDArray[np.int64], kernel_action: npt.NDArray[np.int16]) -> np.ndarray:
+        coordinator = self.coordinator
+        if coordinator.reflex_action is not None:
+            return np.full(len(robot), coordinator.reflex_action, dtype=np.int64)
+        if coordinator.kernel_learner:
+            return kernel_action.astype(np.int64)  # the kernel learner logged each choice with its conflict
         # Every conflict passed through Python, and a robot's k-th episode is its k-th conflict (only the
-        # last conflict of each robot has no episode), so decisions and episodes align by (robot, rank).
-        decided = np.array(coordinator.decision_robots, dtype=np.int64)
-        order = np.lexsort((np.array(coordinator.decision_times), decided))
-        decided_actions = np.array(coordinator.decision_actions, dtype=np.int64)[order]
-        first_decision = np.searchsorted(decided[order], np.arange(learner_robots(coordinator)))
-        first_episode = np.searchsorted(robot, robot)  # episodes are sorted by robot, then time
-        rank = np.arange(len(robot)) - first_episode
-        actions = decided_actions[first_decision[robot] + rank]
-    # Events are stamped with the end of their step; one at exactly the window start belongs to the step
-    # that ended as the window opened, as the summary's window counts have it.
-    in_window = time > window_start_s
-    timeline = []
-    for t0 in np.arange(0.0, end_s, TIMELINE_BIN_S):
-        mask = (time >= t0) & (time < t0 + TIMELINE_BIN_S)
-        timeline.append({"t0_s": float(t0), "actions": _table(labels, actions[mask], costs[mask])})
-    learner = coordinator.learner
-    state = [coordinator.state_of(r) if learner.uses_state else 0 for r in range(learner.n_robots)]
-    greedy = [coordinator.greedy_action(r, state[r]) for r in range(learner.n_robots)]
-    final_greedy = {labels[a]: greedy.count(a) for a in sorted(set(greedy))}
-    record: dict[str, Any] = {
-        "learner": learner.plugin_name,
-        "reward": coordinator.reward.plugin_name,
-        "actions": list(labels),
-        "mean_cost_window": float(costs[in_window].mean()) if in_window.any() else None,
-        "per_action_window": _table(labels, actions[in_window], costs[in_window]),
-        "timeline_bin_s": TIMELINE_BIN_S,
-        "timeline": timeline,
-        "final_greedy": final_greedy,
-    }
-    greedy_member = getattr(learner, "greedy_member", None)
-    if callable(greedy_member):
-        # The paper fixes each method's parameter at what learning converged to: the most common greedy
-        # member of each class across robots.
-        chosen: dict[str, str] = {}
-        for c, name in enumerate(learner.actions.classes):
-            members = [greedy_member(r, c) for r in range(learner.n_robots)]
-            chosen[name] = labels[max(set(members), key=members.count)]
-        record["final_parameter"] = chosen
-    return record
+        # last conflict of each robot has no episode), so each episode takes its robot's oldest decision.
+        pending: list[deque[int]] = coordinator.pending_actions
+        actions = np.empty(len(robot), dtype=np.int64)
+        for k, r in enumerate(robot.tolist()):
+            if not pending[r]:
+                raise RuntimeError(f"robot {r}: an episode with no decision in Python")
+            actions[k] = pending[r].popleft()
+        return actions
+
+    def _close(self, k: int) -> None:
+        _, costs, actions = _by_robot(self._open_bins.pop(k))
+        self._bins[k] = _table(self.labels, actions, costs)
+
+    def record(self, end_s: float) -> dict[str, Any]:
+        """The ``learning`` object of a results record, for a run that ended at ``end_s``."""
+        for k in list(self._open_bins):
+            self._close(k)
+        coordinator = self.coordinator
+        labels = self.labels
+        if self._window:
+            _, costs, actions = _by_robot(self._window)
+        else:
+            costs, actions = np.zeros(0), np.zeros(0, dtype=np.int64)
+        timeline = [
+            {"t0_s": float(t0), "actions": self._bins.get(k, {})}
+            for k, t0 in enumerate(np.arange(0.0, end_s, TIMELINE_BIN_S))
+        ]
+        learner = coordinator.learner
+        state = [coordinator.state_of(r) if learner.uses_state else 0 for r in range(learner.n_robots)]
+        greedy = [coordinator.greedy_action(r, state[r]) for r in range(learner.n_robots)]
+        final_greedy = {labels[a]: greedy.count(a) for a in sorted(set(greedy))}
+        record: dict[str, Any] = {
+            "learner": learner.plugin_name,
+            "reward": coordinator.reward.plugin_name,
+            "actions": list(labels),
+            "mean_cost_window": float(costs.mean()) if len(costs) else None,
+            "per_action_window": _table(labels, actions, costs),
+            "timeline_bin_s": TIMELINE_BIN_S,
+            "timeline": timeline,
+            "final_greedy": final_greedy,
+        }
+        greedy_member = getattr(learner, "greedy_member", None)
+        if callable(greedy_member):
+            # The paper fixes each method's parameter at what learning converged to: the most common greedy
+            # member of each class across robots.
+            chosen: dict[str, str] = {}
+            for c, name in enumerate(learner.actions.classes):
+                members = [greedy_member(r, c) for r in range(learner.n_robots)]
+                chosen[name] = labels[max(set(members), key=members.count)]
+            record["final_parameter"] = chosen
+        return record

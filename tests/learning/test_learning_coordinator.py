@@ -67,7 +67,7 @@ def make(script, robots=2, installs=(True, False, True), **stub):
     ei = REWARDS.get("ei")(REWARDS.get("ei").Params())
     features = [SimpleNamespace(size=5, observe=lambda robot, view: view.cell[robot])]
     view = SimpleNamespace(cell=[0] * robots)
-    return Coordinator(methods, learner, ei, features, view, fleet), fleet, methods, learner, view
+    return Coordinator(methods, learner, ei, features, view, fleet, trace=True), fleet, methods, learner, view
 
 
 def conflict(t, robot):

@@ -39,8 +39,18 @@ def run(action_choices, seed):
         window_s=WINDOW_S,
         use_kernel_learner=False,
     )
-    sim = Simulation(spec)
-    return sim, sim.run()
+    sim = Simulation(spec, trace_decisions=True)
+    episodes = []
+    listener = sim.intervals.on_episodes
+
+    def capture(robot, time, active, passive, action, settled):
+        episodes.append((robot, time, active, passive))
+        listener(robot, time, active, passive, action, settled)
+
+    sim.intervals.on_episodes = capture
+    summary = sim.run()
+    sim.captured_episodes = [np.concatenate(column) for column in zip(*episodes, strict=True)]
+    return sim, summary
 
 
 def online_episodes(coordinator):
@@ -79,7 +89,9 @@ def test_telemetry_costs_equal_the_online_costs(name):
     assert coordinator.decisions == summary["conflicts"] > 100
 
     # Multisets: EI from the log's episodes equals EI the coordinator computed online, whole run.
-    robots, times, active, passive = sim.intervals.episodes()
+    robots, times, active, passive = sim.captured_episodes
+    order = np.argsort(robots, kind="stable")  # chunk by chunk, then by robot: each robot's in time order
+    robots, times, active, passive = robots[order], times[order], active[order], passive[order]
     from_log = [coordinator.reward.cost(a, p) for a, p in zip(active, passive, strict=True)]
     online, last = online_episodes(coordinator)
     assert len(from_log) == len(online) == len(coordinator.costs)
