@@ -5,11 +5,13 @@ from __future__ import annotations
 import csv
 import json
 import statistics
+import sys
 from collections import defaultdict
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from ei_framework.results_file import read_jsonl
+from ei_framework.results_file import read_records
 
 RESULTS_NAME = "results.jsonl"
 # Columns shown first in the CSV; the rest follow alphabetically.
@@ -69,13 +71,40 @@ def row_of(record: dict[str, Any], job: str) -> dict[str, Any]:
     return row
 
 
-def load_records(root: Path) -> list[tuple[str, dict[str, Any]]]:
-    """Every record of every ``results.jsonl`` under ``root``, with its job folder relative to ``root``."""
+REQUIRED: dict[str, type | tuple[type, ...]] = {
+    "seed": int,
+    "robots": int,
+    "method": str,
+    "letters_placed_window": (int, float),
+}
+"""Entries a record needs to be placed in the table and the figure."""
+
+
+def _reportable(record: dict[str, Any]) -> bool:
+    return all(
+        isinstance(record.get(key), kind) and not isinstance(record.get(key), bool)
+        for key, kind in REQUIRED.items()
+    )
+
+
+def load_records(root: Path, warn: Callable[[str], None] | None = None) -> list[tuple[str, dict[str, Any]]]:
+    """Every record of every ``results.jsonl`` under ``root``, with its job folder relative to ``root``.
+
+    One torn or odd file must not cost the whole report: lines that are not records, and records without
+    an integer seed and robot count and a method label, are left out and reported through ``warn``
+    (default: standard error), naming the file and how many.
+    """
     root = Path(root)
     found = []
     for path in sorted(root.rglob(RESULTS_NAME)):
         job = str(path.parent.relative_to(root))
-        found.extend((job, record) for record in read_jsonl(path))
+        records, bad = read_records(path)
+        good = [r for r in records if _reportable(r)]
+        left_out = bad + len(records) - len(good)
+        if left_out:
+            message = f"ei-report: {path}: {left_out} line(s) are not complete results records; left out"
+            (warn or (lambda text: print(text, file=sys.stderr)))(message)
+        found.extend((job, record) for record in good)
     return found
 
 
@@ -90,12 +119,27 @@ def columns(rows: list[dict[str, Any]]) -> list[str]:
     return [c for c in LEADING if c in present] + sorted(present - set(LEADING))
 
 
+FORMULA_STARTS = ("=", "+", "-", "@", "\t", "\r")
+"""A spreadsheet reads a cell beginning with one of these as a formula (CSV injection)."""
+
+
+def spreadsheet_safe(value: Any) -> Any:
+    """Text that a spreadsheet would run as a formula, prefixed with ``'`` so it shows as text.
+
+    Only text is escaped: numbers (a negative one included) are written as numbers.
+    """
+    if isinstance(value, str) and value.startswith(FORMULA_STARTS):
+        return "'" + value
+    return value
+
+
 def write_csv(rows: list[dict[str, Any]], path: Path) -> None:
-    """The table as CSV (missing cells empty)."""
+    """The table as CSV (missing cells empty, formula-like text escaped)."""
+    names = columns(rows)
     with Path(path).open("w", newline="", encoding="utf-8") as out:
-        writer = csv.DictWriter(out, fieldnames=columns(rows), restval="")
+        writer = csv.DictWriter(out, fieldnames=[spreadsheet_safe(n) for n in names], restval="")
         writer.writeheader()
-        writer.writerows(rows)
+        writer.writerows({spreadsheet_safe(k): spreadsheet_safe(v) for k, v in row.items()} for row in rows)
 
 
 def write_parquet(rows: list[dict[str, Any]], path: Path) -> bool:
