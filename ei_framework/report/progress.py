@@ -69,7 +69,9 @@ class SweepProgress(Callback):
             os.close(fd)
         lines = path.read_text(encoding="utf-8").splitlines()
         head = json.loads(lines[0])
-        done = len(lines) - 1
+        # Distinct job numbers, not lines: two identical sweeps into one folder run the same jobs and
+        # both append, which counted 28 of 14 jobs done.
+        done = len({json.loads(line)["job"] for line in lines[1:]})
         elapsed = time.time() - head["start"]
         left = elapsed / done * (head["total"] - done)
         print(
