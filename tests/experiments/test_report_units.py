@@ -110,3 +110,48 @@ def test_parquet_holds_one_row_per_run(tmp_path):
     assert table.num_rows == 6
     assert table.column("letters_placed_window").to_pylist() == [r["letters_placed_window"] for r in rows]
     assert table.column("mixed").to_pylist()[:3] == ["1", "x", None]
+
+
+def test_csv_text_a_spreadsheet_would_run_is_escaped_and_numbers_are_not(tmp_path):
+    import csv
+
+    from ei_framework.report.table import write_csv
+
+    rows = [
+        {"label": "=HYPERLINK(\"http://x\")", "robots": 10, "delta": -1.5, "note": "+cmd", "at": "@SUM(A1)"},
+        {"label": "original", "robots": 20, "delta": 2.0, "note": "-x", "at": "\tTAB"},
+    ]
+    path = tmp_path / "results.csv"
+    write_csv(rows, path)
+    with path.open(newline="") as source:
+        read = list(csv.DictReader(source))
+    assert [r["label"] for r in read] == ["'=HYPERLINK(\"http://x\")", "original"]
+    assert [r["note"] for r in read] == ["'+cmd", "'-x"]
+    assert [r["at"] for r in read] == ["'@SUM(A1)", "'\tTAB"]
+    assert [r["delta"] for r in read] == ["-1.5", "2.0"]  # numbers stay numbers
+
+
+def test_progress_counts_each_job_once_when_two_sweeps_share_a_folder(tmp_path, capsys):
+    from types import SimpleNamespace
+
+    from hydra.types import RunMode
+
+    from ei_framework.report.progress import PROGRESS_FILE, SweepProgress
+
+    sweep = tmp_path / "sweep"
+    sweep.mkdir()
+    (sweep / PROGRESS_FILE).write_text(json.dumps({"total": 3, "start": 0.0}) + "\n")
+    callback = SweepProgress()
+    for _sweep_run in range(2):  # two identical sweeps: each runs jobs 0, 1, 2
+        for job in range(3):
+            config = SimpleNamespace(
+                hydra=SimpleNamespace(
+                    runtime=SimpleNamespace(cwd=str(tmp_path)),
+                    sweep=SimpleNamespace(dir="sweep"),
+                    mode=RunMode.MULTIRUN,
+                    job=SimpleNamespace(num=job),
+                )
+            )
+            callback.on_job_end(config, None)
+    lines = [line for line in capsys.readouterr().out.splitlines() if "jobs done" in line]
+    assert [line.split()[1] for line in lines] == ["1/3", "2/3", "3/3", "3/3", "3/3", "3/3"]

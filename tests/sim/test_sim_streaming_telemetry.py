@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from simkit import make_spec
+from simkit import make_spec, whole_run_tables
 
 from ei_framework import _kernel
 from ei_framework.api import LEARNERS, METHODS, STATE_FEATURES, build_params
@@ -20,62 +20,12 @@ from ei_framework.sim.intervals import IntervalBook
 from ei_framework.sim.run_spec import PluginChoice
 from ei_framework.sim.simulation import Simulation
 
-BIN_S = 60.0
 LOG_DTYPE = np.dtype(
     {
         "names": ["time", "robot", "kind", "other_kind", "other", "action"],
         "formats": ["<f8", "<i4", "i1", "i1", "<i4", "<i2"],
     }
 )
-
-
-def brute_force_tables(chunks, n_robots, coordinator, window_start, end):
-    """mean_cost_window, per_action_window and the timeline, from the whole run's events at once."""
-    log = np.concatenate(chunks)
-    kind = log["kind"]
-    is_start = (kind == _kernel.CONFLICT) | (kind == _kernel.BLOCKED)
-    keep = is_start | (kind == _kernel.MANOEUVRE_DONE)
-    robot = log["robot"][keep].astype(np.int64)
-    time = log["time"][keep]
-    start = is_start[keep]
-    action = log["action"][keep]
-    order = np.argsort(robot, kind="stable")
-    robot, time, start, action = robot[order], time[order], start[order], action[order]
-    i = np.flatnonzero(start[:-2] & ~start[1:-1] & start[2:])
-    i = i[(robot[i] == robot[i + 1]) & (robot[i] == robot[i + 2])]
-    ep_robot, ep_time = robot[i], time[i]
-    costs = coordinator.reward.costs(time[i + 1] - time[i], time[i + 2] - time[i + 1])
-    if coordinator.reflex_action is not None:
-        actions = np.full(len(i), coordinator.reflex_action)
-    elif coordinator.kernel_learner:
-        actions = action[i].astype(np.int64)
-    else:
-        # A robot's k-th episode is its k-th decision: align by (robot, rank).
-        decided = np.array(coordinator.decision_robots, dtype=np.int64)
-        order = np.lexsort((np.array(coordinator.decision_times), decided))
-        decided_actions = np.array(coordinator.decision_actions, dtype=np.int64)[order]
-        first_decision = np.searchsorted(decided[order], np.arange(n_robots))
-        rank = np.arange(len(ep_robot)) - np.searchsorted(ep_robot, ep_robot)
-        actions = decided_actions[first_decision[ep_robot] + rank]
-    labels = coordinator.learner.actions.labels
-
-    def table(mask):
-        out = {}
-        for a, label in enumerate(labels):
-            m = mask & (actions == a)
-            if m.any():
-                out[label] = {"chosen": int(m.sum()), "mean_cost": float(costs[m].mean())}
-        return out
-
-    in_window = ep_time > window_start
-    return {
-        "mean_cost_window": float(costs[in_window].mean()) if in_window.any() else None,
-        "per_action_window": table(in_window),
-        "timeline": [
-            {"t0_s": float(t0), "actions": table((ep_time >= t0) & (ep_time < t0 + BIN_S))}
-            for t0 in np.arange(0.0, end, BIN_S)
-        ],
-    }
 
 
 def method(name, **params):
@@ -133,7 +83,7 @@ def test_streaming_tables_equal_the_whole_run_computation(name, monkeypatch):
     else:
         assert decider == ("kernel" if coordinator.kernel_learner else "python")
     spec = sim.spec
-    expected = brute_force_tables(
+    expected = whole_run_tables(
         chunks, spec.robots, sim.coordinator, spec.duration_s - spec.window_s, summary["sim_seconds"]
     )
     learning = summary["learning"]
