@@ -114,7 +114,8 @@ def _hydra_main(cfg: DictConfig) -> float:
     hydra_config = HydraConfig.get()
     sweeping = hydra_config.mode == RunMode.MULTIRUN
     output_dir = Path(hydra_config.runtime.output_dir)
-    if sweeping and not output_dir.resolve().is_relative_to(Path(hydra_config.sweep.dir).resolve()):
+    sweep_dir = Path(hydra_config.runtime.cwd) / hydra_config.sweep.dir  # relative to where ei-run started
+    if sweeping and not output_dir.resolve().is_relative_to(sweep_dir.resolve()):
         # A hand-set hydra.sweep.subdir that climbs out: write nothing there (not even error.json).
         print(
             f"ei-run: job folder {output_dir} is outside the sweep folder {hydra_config.sweep.dir}; "

@@ -45,6 +45,19 @@ def test_override_values_cannot_climb_out_of_the_sweep_folder(tmp_path):
     assert (job / "error.json").is_file() and (job / "run.log").is_file()
 
 
+def test_a_relative_sweep_folder_works_and_a_subdir_that_climbs_out_runs_nothing(tmp_path):
+    plain = [*console("ei-run"), "-m", "robots=4,5", "duration=2", "window=1", "hydra.sweep.dir=rel/sw"]
+    done = subprocess.run(plain, cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert sorted(p.parent.name for p in (tmp_path / "rel" / "sw").rglob("results.jsonl")) == ["0", "1"]
+    climbing = [*console("ei-run"), "-m", "robots=4", "duration=2", "window=1", "hydra.sweep.dir=sw2",
+                "hydra.sweep.subdir=../out"]  # fmt: skip
+    done = subprocess.run(climbing, cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 2 and "outside the sweep folder" in done.stderr
+    out = tmp_path / "out"
+    assert not (out / "results.jsonl").exists() and not (out / "error.json").exists()
+
+
 @pytest.mark.parametrize(
     "name, expected",
     [
