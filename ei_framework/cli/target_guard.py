@@ -1,9 +1,11 @@
 """Refuses command-line overrides that would make Hydra call a project function as a ``_target_``.
 
-Hydra instantiates any dotted name given as a ``_target_`` (callbacks, launchers, sweepers), so one
-override string could call, say, the results writer with a path of its choosing. The project's callables
-are not written for that; only the ones meant as Hydra targets (below) may be named. Other targets (Hydra's
-own plugins, the user's code) are the user's business and are left to Hydra.
+Hydra instantiates any dotted name given as a ``_target_`` (callbacks, launchers, sweepers), and hands
+its logging configs to ``logging.config.dictConfig``, which calls ``()`` factories and ``class`` names;
+so one override string could call, say, the results writer with a path of its choosing. The project's
+callables are not written for that; only the ones meant as Hydra targets (below) may be named. Other
+targets (Hydra's own plugins, the user's code) are the user's business and are left to Hydra. Config files
+are not checked: a YAML file the user wrote or chose is theirs.
 """
 
 from __future__ import annotations
@@ -25,9 +27,14 @@ MEANT_AS_TARGETS = frozenset(
 )
 
 
+# Keys whose value names a callable: Hydra's instantiate, and logging's dictConfig factories and classes
+# (Hydra's job_logging and hydra_logging are handed to dictConfig).
+CALLABLE_KEYS = frozenset({"_target_", "()", "class"})
+
+
 def _targets(key: str, value: Any) -> Iterator[str]:
-    """Every ``_target_`` value in an override's key and (possibly nested) value."""
-    if key.rsplit(".", 1)[-1] == "_target_" and isinstance(value, str):
+    """Every callable named in an override's key and (possibly nested) value."""
+    if key.rsplit(".", 1)[-1] in CALLABLE_KEYS and isinstance(value, str):
         yield value
     if isinstance(value, dict):
         for k, v in value.items():

@@ -95,6 +95,7 @@ def test_a_project_function_cannot_be_a_command_line_target(tmp_path, monkeypatc
         ["+hydra.callbacks.x={_target_: ei_framework.cli.resume.add_record, path: /tmp/y}"],
         ["+hydra.callbacks.x._target_=ei_plugins.methods.repel.Repel"],
         ["hydra.callbacks.progress._target_=ei_framework.results_file.locked,ei_framework.x"],
+        ["+hydra.job_logging.handlers.x.class=ei_framework.results_file.write_jsonl_atomically"],
     ],
 )
 def test_nested_and_swept_project_targets_are_refused(overrides):
