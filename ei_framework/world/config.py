@@ -28,18 +28,21 @@ COLOUR_SUM_TOLERANCE = 0.01
 """How far the colour probabilities may sum away from 1 (the reference's own table is 0.001 off)."""
 
 STRUCTURAL_LIMITS: dict[str, int] = {
-    "n_letter_stations": 10_000,
-    "n_word_stations": 10_000,
-    "number_of_words": 100_000,
-    "word_station_capacity": 10_000,
-    "letter_station_capacity": 10_000,
+    "n_letter_stations": 1_000,
+    "n_word_stations": 1_000,
+    "number_of_words": 10_000,
+    "word_station_capacity": 1_000,
+    "letter_station_capacity": 1_000,
 }
 """Largest counts a world is built with. World building makes every station, every backlog word and every
 word a station holds one Python object at a time, and stations scan their words per letter: a billion would
-spin for hours before the first step. The limits are hundreds of times the reference's values."""
+spin for hours before the first step (10 000 word stations, or a word station capacity of 10 000, took
+minutes for a 5-s run here; 1 000 took seconds). The limits are over a hundred times the reference's values
+and leave room for ``layout.scaled`` worlds (1 000 robots: 350 word stations)."""
 
-MAX_STORAGE_LETTERS = 10_000_000
-"""Largest ``n_buckets * bucket_capacity``: the initial stock is placed one bundle at a time."""
+MAX_STORAGE_LETTERS = 1_000_000
+"""Largest ``n_buckets * bucket_capacity``: the initial stock is placed one bundle at a time (10^6 letters
+took 6 s here, 10^7 over a minute); the reference has 3 536."""
 
 
 @dataclass(frozen=True)
