@@ -66,9 +66,13 @@ def pooled(function: Callable[[T], R], items: Iterable[T], workers: int) -> Iter
             pending.append(pool.submit(function, item))
             if len(pending) >= 2 * workers:
                 break
-        while pending:
-            result = pending.popleft().result()
-            for item in source:
-                pending.append(pool.submit(function, item))
-                break
-            yield result
+        try:
+            while pending:
+                result = pending.popleft().result()
+                for item in source:
+                    pending.append(pool.submit(function, item))
+                    break
+                yield result
+        finally:
+            for future in pending:  # a failed or abandoned job does not wait for replications not begun
+                future.cancel()

@@ -169,3 +169,35 @@ def test_pool_workers_die_with_a_killed_parent(tmp_path):
     finally:
         if parent.poll() is None:
             parent.kill()
+
+
+def _square_or_fail(x: int) -> int:
+    if x == 7:
+        raise ValueError("replication 7 failed")
+    return x * x
+
+
+def test_the_pool_yields_in_order_and_takes_only_a_few_items_ahead():
+    from ei_framework.cli.pool import pooled
+
+    taken = []
+
+    def items():
+        for k in range(7):
+            taken.append(k)
+            yield k
+
+    results = pooled(_square_or_fail, items(), 2)
+    assert next(results) == 0
+    assert len(taken) <= 5  # two per worker in flight, and the one submitted after the first result
+    assert list(results) == [1, 4, 9, 16, 25, 36]
+
+
+def test_a_failed_replication_is_raised_in_order():
+    from ei_framework.cli.pool import pooled
+
+    got = []
+    with pytest.raises(ValueError, match="replication 7 failed"):
+        for value in pooled(_square_or_fail, range(1000), 2):
+            got.append(value)
+    assert got == [k * k for k in range(7)]
