@@ -36,6 +36,17 @@ def job_config(*overrides: str) -> dict:
     return plain
 
 
+def run_in(folder: Path, cfg: dict) -> list[dict]:
+    """``run_job`` in ``folder``, as Hydra runs a job in its output folder."""
+    folder.mkdir(parents=True, exist_ok=True)
+    before = os.getcwd()
+    os.chdir(folder)
+    try:
+        return run_module.run_job(cfg)
+    finally:
+        os.chdir(before)
+
+
 def forbid_simulation(monkeypatch):
     def refuse(spec):
         raise AssertionError(f"seed {spec.seed} was simulated")
@@ -45,12 +56,12 @@ def forbid_simulation(monkeypatch):
 
 def test_a_torn_file_keeps_its_good_record_and_is_set_aside(tmp_path, monkeypatch, capsys):
     cfg = job_config("replications=1")
-    (record,) = run_module.run_job(cfg, tmp_path)
+    (record,) = run_in(tmp_path, cfg)
     path = tmp_path / "results.jsonl"
     torn = path.read_text() + '{"seed": 1, "conf'  # a good record and half a line
     path.write_text(torn)
     forbid_simulation(monkeypatch)
-    assert run_module.run_job(cfg, tmp_path) == [record]  # seed 0 is not simulated again
+    assert run_in(tmp_path, cfg) == [record]  # seed 0 is not simulated again
     assert read_jsonl(path) == [record]
     aside = tmp_path / "results.jsonl.corrupt"
     assert aside.read_text() == torn  # the whole file, byte for byte
@@ -62,7 +73,7 @@ def test_a_file_of_no_records_is_set_aside_not_overwritten(tmp_path, content, ca
     path = tmp_path / "results.jsonl"
     path.write_text(content)
     (tmp_path / "results.jsonl.corrupt").write_text("an earlier one")  # never replaced either
-    records = run_module.run_job(job_config(), tmp_path)
+    records = run_in(tmp_path, job_config())
     assert read_jsonl(path) == records and len(records) == 1
     assert (tmp_path / "results.jsonl.corrupt").read_text() == "an earlier one"
     assert (tmp_path / "results.jsonl.corrupt.1").read_text() == content
@@ -78,7 +89,7 @@ def test_a_results_file_outside_the_job_folder_or_not_jsonl_is_refused_before_si
 ):
     forbid_simulation(monkeypatch)
     with pytest.raises(ConfigError, match="results_file"):
-        run_module.run_job(job_config(f"results_file='{value}'"), tmp_path / "job")
+        run_in(tmp_path / "job", job_config(f"results_file='{value}'"))
 
 
 def test_an_existing_file_elsewhere_is_left_alone(tmp_path, monkeypatch):
@@ -86,7 +97,7 @@ def test_an_existing_file_elsewhere_is_left_alone(tmp_path, monkeypatch):
     victim.write_text("precious\n")
     forbid_simulation(monkeypatch)
     with pytest.raises(ConfigError, match="results_file"):
-        run_module.run_job(job_config(f"results_file={victim}"), tmp_path / "job")
+        run_in(tmp_path / "job", job_config(f"results_file={victim}"))
     assert victim.read_text() == "precious\n"
 
 
@@ -98,7 +109,7 @@ def test_an_unwritable_folder_is_refused_before_simulating(tmp_path, monkeypatch
     forbid_simulation(monkeypatch)
     try:
         with pytest.raises(ConfigError, match="results_file"):
-            run_module.run_job(job_config("results_file=ro/results.jsonl"), tmp_path / "job")
+            run_in(tmp_path / "job", job_config("results_file=ro/results.jsonl"))
     finally:
         locked.chmod(0o700)
 
@@ -108,18 +119,18 @@ def test_a_folder_that_cannot_be_made_is_refused_before_simulating(tmp_path, mon
     (tmp_path / "job" / "taken").write_text("a file where the folder would go")
     forbid_simulation(monkeypatch)
     with pytest.raises(ConfigError, match=r"results_file='taken/results\.jsonl' cannot be written"):
-        run_module.run_job(job_config("results_file=taken/results.jsonl"), tmp_path / "job")
+        run_in(tmp_path / "job", job_config("results_file=taken/results.jsonl"))
 
 
 def test_a_results_file_in_a_subfolder_of_the_job_is_fine(tmp_path):
-    run_module.run_job(job_config("results_file=out/seeds.jsonl"), tmp_path)
+    run_in(tmp_path, job_config("results_file=out/seeds.jsonl"))
     assert len(read_jsonl(tmp_path / "out" / "seeds.jsonl")) == 1
 
 
 def test_results_files_get_the_umask_permissions(tmp_path):
     old = os.umask(0o022)
     try:
-        run_module.run_job(job_config(), tmp_path)
+        run_in(tmp_path, job_config())
     finally:
         os.umask(old)
     assert stat.S_IMODE((tmp_path / "results.jsonl").stat().st_mode) == 0o644
@@ -177,7 +188,7 @@ def test_the_report_names_a_file_with_bad_lines_and_reports_the_rest(tmp_path, c
     from ei_framework.cli.report import main as report
 
     good = tmp_path / "a"
-    run_module.run_job(job_config(), good)
+    run_in(good, job_config())
     bad = tmp_path / "b" / "results.jsonl"
     bad.parent.mkdir()
     bad.write_text('[1, 2, 3]\n{"seed": 0, "config": {}}\n{"torn": \n')
@@ -190,9 +201,9 @@ def test_the_report_names_a_file_with_bad_lines_and_reports_the_rest(tmp_path, c
 
 def test_run_job_reads_as_before_when_nothing_is_wrong(tmp_path, capsys):
     cfg = job_config("replications=2")
-    first = run_module.run_job(cfg, tmp_path)
+    first = run_in(tmp_path, cfg)
     assert [r["seed"] for r in first] == [0, 1]
-    again = run_module.run_job(cfg, tmp_path)
+    again = run_in(tmp_path, cfg)
     assert again == first
     assert "already done: 2 replications" in capsys.readouterr().out
     assert sys.modules["ei_framework.cli.run"] is run_module
