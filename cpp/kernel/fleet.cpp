@@ -23,20 +23,6 @@ void require(bool ok, const std::string& message) {
 
 bool finite(double x) { return std::isfinite(x); }
 
-// Unordered pairs of n robots.
-std::size_t pair_count(std::size_t n) { return n * (n - std::min<std::size_t>(n, 1)) / 2; }
-
-// Rebuilding the grids costs about as much as all queries of a step for small fleets; every few steps is
-// enough, paid for by a slightly wider query reach. A fleet small enough that a rebuild tests every pair of
-// robots pays n^2 / 2 tests per rebuild however short its lists are, so it rebuilds half as often (2-3 %
-// faster at 20 robots); a grid sweep's cost follows the lists, and 4 steps cost the fewest instructions at
-// 100 robots.
-constexpr int kGridRebuildSteps = 4;
-constexpr int kAllPairsRebuildSteps = 8;
-
-// A carrier's list of stored buckets is remade once it has moved this many grid pads (bucket_list_of).
-constexpr double kBucketListSlack = 2.0;
-
 // The reference keeps headings in [0, 2 pi) and velocities in single precision, and rescales a velocity
 // whose rounded components exceed the speed limit. Whether full speed along `heading` does so, rounded as
 // the reference rounds.
@@ -91,7 +77,27 @@ void validate_reflex(const Reflex& reflex) {
   require(finite(reflex.spread) && reflex.spread >= 0.0, "reflex spread must be finite and >= 0");
 }
 
+double nominal_step_of(const FleetParams& p) { return p.reference_steps ? p.min_step : p.dt; }
+
 }  // namespace
+
+// Checks the discs' radii, which the neighbour lists' reach is made of, before the lists are built.
+QueryReach Fleet::query_reach(const FleetParams& p, const RadiiRef& robot_radii, Eigen::Index robot_count,
+                              const RadiiRef& bucket_radii, Eigen::Index bucket_count) {
+  require(robot_radii.size() == robot_count, "robot_radii must have one entry per robot centre");
+  require(bucket_radii.size() == bucket_count, "bucket_radii must have one entry per bucket centre");
+  for (Eigen::Index i = 0; i < robot_radii.size(); ++i)
+    require(finite(robot_radii[i]) && robot_radii[i] > 0.0, "robot_radii must be finite and > 0");
+  for (Eigen::Index b = 0; b < bucket_radii.size(); ++b)
+    require(finite(bucket_radii[b]) && bucket_radii[b] > 0.0, "bucket_radii must be finite and > 0");
+  QueryReach reach;
+  reach.lookahead = p.cone.lookahead;
+  reach.evade_radius = p.best_evade.radius;
+  reach.max_speed = p.max_speed;
+  reach.max_robot_radius = robot_radii.size() > 0 ? robot_radii.maxCoeff() : 0.0;
+  reach.max_bucket_radius = bucket_radii.size() > 0 ? bucket_radii.maxCoeff() : 0.0;
+  return reach;
+}
 
 Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const RadiiRef& robot_radii,
              const CentresRef& bucket_centres, const RadiiRef& bucket_radii)
@@ -99,24 +105,20 @@ Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const R
       random_(params.seed),
       robot_tree_(params_.map, robot_centres.rows()),
       bucket_tree_(params_.map, bucket_centres.rows()),
-      robot_grid_(params_.map, 1.0),
-      bucket_grid_(params_.map, 1.0) {
+      lists_(params_.map, query_reach(params_, robot_radii, robot_centres.rows(), bucket_radii, bucket_centres.rows()),
+             static_cast<int>(robot_centres.rows()), nominal_step_of(params_)) {
   const auto n = robot_centres.rows();
   const auto m = bucket_centres.rows();
-  require(robot_radii.size() == n, "robot_radii must have one entry per robot centre");
-  require(bucket_radii.size() == m, "bucket_radii must have one entry per bucket centre");
   robot_radii_ = robot_radii;
   bucket_radii_ = bucket_radii;
   positions_ = robot_centres;
   bucket_positions_ = bucket_centres;
   for (Eigen::Index i = 0; i < n; ++i) {
-    require(finite(robot_radii_[i]) && robot_radii_[i] > 0.0, "robot_radii must be finite and > 0");
     require(positions_.row(i).allFinite(), "robot_centres must be finite");
     require(disc_inside_map(row_of(positions_, i), robot_radii_[i], params_.map),
             "robot_centres: robot " + std::to_string(i) + " lies (partly) outside the map");
   }
   for (Eigen::Index b = 0; b < m; ++b) {
-    require(finite(bucket_radii_[b]) && bucket_radii_[b] > 0.0, "bucket_radii must be finite and > 0");
     require(bucket_positions_.row(b).allFinite(), "bucket_centres must be finite");
     require(disc_inside_map(row_of(bucket_positions_, b), bucket_radii_[b], params_.map),
             "bucket_centres: bucket " + std::to_string(b) + " lies (partly) outside the map");
@@ -126,7 +128,6 @@ Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const R
 
   velocities_ = Centres::Zero(n, 2);
   goal_ = positions_;
-  carry_offset_ = Centres::Zero(n, 2);
   headings_ = Eigen::VectorXd::Zero(n);
   heading_dir_ = Centres::Zero(n, 2);
   heading_dir_.col(0).setOnes();
@@ -155,7 +156,6 @@ Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const R
   man_end_ = Eigen::VectorXd::Zero(n);
   aggression_ = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::quiet_NaN());
   reflexes_.assign(static_cast<std::size_t>(n), {});
-  bucket_lists_.resize(static_cast<std::size_t>(n));
   task_state_.assign(static_cast<std::size_t>(n), 0);
 
   if (params_.reference_steps) {
@@ -165,61 +165,9 @@ Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const R
     wait_probability_ = rescale_probability(params_.evade_wait_probability, params_.dt, params_.reference_dt);
     exit_probability_ = rescale_probability(params_.evade_exit_probability, params_.dt, params_.reference_dt);
   }
-  nominal_step_ = params_.reference_steps ? params_.min_step : params_.dt;
+  nominal_step_ = nominal_step_of(params_);
   step_ = nominal_step_;
-
   cos_half_angle_ = std::cos(params_.cone.half_angle);
-  auto rebuild_every = [&](int steps) {
-    rebuild_steps_ = steps;
-    set_list_budget(nominal_step_);
-    // Cells as wide as a list's reach keep each list build to a 3 x 3 block.
-    robot_grid_ = NeighbourGrid(params_.map, core_reach(0.0) + skin_);
-  };
-  rebuild_every(kGridRebuildSteps);
-  // A small fleet on a big map: testing every pair is cheaper than sweeping mostly empty cells.
-  all_pairs_ = pair_count(static_cast<std::size_t>(n)) <=
-               4 * static_cast<std::size_t>(robot_grid_.columns()) * static_cast<std::size_t>(robot_grid_.rows());
-  if (all_pairs_) rebuild_every(kAllPairsRebuildSteps);
-  // Stored buckets do not move, so their cells need only cover the widest bucket query, without padding.
-  bucket_grid_ = NeighbourGrid(params_.map, std::max({params_.cone.lookahead,
-                                                      params_.best_evade.radius + max_bucket_radius_,
-                                                      2.0 * max_bucket_radius_, 1e-6}));
-}
-
-// The centre distance within which a robot's own per-step queries look for other robots, directly or for
-// the buckets they carry (which lie up to carry_offset from their centres): the cone's look-ahead, the
-// gap-seeking circle plus a radius, and the touching distance from where the robot moves to this step.
-double Fleet::core_reach(double carry_offset) const {
-  const double lookahead = params_.cone.lookahead, circle = params_.best_evade.radius;
-  return std::max({lookahead, circle + max_robot_radius_, lookahead + carry_offset,
-                   circle + max_bucket_radius_ + carry_offset, touch_reach(carry_offset)});
-}
-
-// The centre distance within which another robot, or the bucket it carries, can touch a robot or its bucket
-// after this step's move.
-double Fleet::touch_reach(double carry_offset) const {
-  const double step = step_travel();
-  return std::max(2.0 * max_robot_radius_ + step, 2.0 * max_bucket_radius_ + step + 2.0 * carry_offset);
-}
-
-// The centre distance within which a carrier's own queries look for stored buckets: the same three
-// queries, measured from the carrier to bucket centres, its own bucket lying up to carry_offset off.
-double Fleet::bucket_core_reach(double carry_offset) const {
-  return std::max({params_.cone.lookahead, params_.best_evade.radius + max_bucket_radius_,
-                   2.0 * max_bucket_radius_ + step_travel() + carry_offset});
-}
-
-// How far a robot can move in one step the lists cover, with a margin over rounding.
-double Fleet::step_travel() const { return params_.max_speed * list_step_ * (1.0 + 1e-9) + 1e-9; }
-
-// The lists are rebuilt every rebuild_steps_ nominal steps (or after a pickup); in between a robot moves at
-// most that long at full speed (pad_), and two robots close in by twice that (skin_). A reference step
-// longer than that budget gets lists of its own, covering its whole travel.
-void Fleet::set_list_budget(double step) const {
-  list_step_ = std::max(nominal_step_, step);
-  list_time_ = std::max(rebuild_steps_ * nominal_step_, step);
-  pad_ = list_time_ * params_.max_speed * 1.001 + 1e-9;
-  skin_ = 2.0 * pad_;
 }
 
 // ---------------------------------------------------------------- commands
@@ -419,10 +367,9 @@ bool Fleet::pickup(int robot, int bucket, double reach) {
   if (!is_position_free(robot, b)) return false;
   positions_.row(robot) = b.transpose();
   if (params_.quadtree_wait_quirk) robot_tree_.moved(robot, b);
-  carry_offset_.row(robot).setZero();
   carrying_[robot] = bucket;
   bucket_carrier_[bucket] = robot;
-  robots_valid_ = false;  // the robot may have snapped onto the bucket, and its offset widens the lists
+  lists_.robot_jumped();  // it may have snapped onto the bucket
   return true;            // the stored-bucket grid skips carried buckets, so it stays valid
 }
 
@@ -432,7 +379,7 @@ bool Fleet::setdown(int robot) {
   if (bucket < 0 || !velocities_.row(robot).isZero(0.0)) return false;
   carrying_[robot] = -1;
   bucket_carrier_[bucket] = -1;
-  loose_buckets_.push_back(bucket);  // stored again, outside the grid until its next rebuild
+  lists_.bucket_set_down(bucket);
   return true;
 }
 
@@ -443,7 +390,7 @@ void Fleet::place_bucket(int bucket, const Vec2& centre) {
   require(disc_inside_map(centre, bucket_radii_[bucket], params_.map), "bucket centre lies outside the map");
   bucket_positions_.row(bucket) = centre.transpose();
   if (params_.quadtree_wait_quirk) bucket_tree_.moved(bucket, centre);
-  buckets_valid_ = false;
+  lists_.bucket_placed();
 }
 
 // ---------------------------------------------------------------- stepping
@@ -463,14 +410,7 @@ std::optional<Event> Fleet::advance(double until, double wake, double checkpoint
       // Robots act at the end of the step they move in, as the reference's do: the clock is there already,
       // and the next step's length follows from what they decide then.
       time_ = end;
-      // The margins absorb rounding: a step's length comes out of clock subtractions.
-      const bool stale = ++steps_since_rebuild_ >= rebuild_steps_ || step_ > list_step_ * (1.0 + 1e-9) ||
-                         since_rebuild_ + step_ > list_time_ * (1.0 + 1e-9);
-      if (stale) {
-        robots_valid_ = false;
-      } else {
-        since_rebuild_ += step_;
-      }
+      lists_.open_step(step_);
     }
     ensure_neighbours();
     while (cursor_ < n) {
@@ -520,7 +460,7 @@ std::optional<Event> Fleet::advance(double until, double wake, double checkpoint
 void Fleet::begin_turn(int robot) {
   turn_carrier_ = -1;
   if (carrying_[robot] >= 0 && params_.bucket_interaction) {
-    bucket_list_of(robot);
+    lists_.bucket_list_of(robot, discs());
     turn_carrier_ = robot;
   }
 }
@@ -606,148 +546,6 @@ std::vector<Event> Fleet::drain_log() {
   std::vector<Event> out;
   out.swap(log_);
   return out;
-}
-
-void Fleet::rebuild_neighbours() const {
-  // Buckets set down since the last build are filed with the robots' periodic rebuild.
-  if (!robots_valid_ && !loose_buckets_.empty()) buckets_valid_ = false;
-  if (!buckets_valid_) {
-    loose_buckets_.clear();
-    stored_buckets_.clear();
-    for (std::int32_t b = 0; b < bucket_count(); ++b)
-      if (bucket_carrier_[b] < 0) stored_buckets_.push_back(b);
-    bucket_grid_.rebuild(bucket_positions_, stored_buckets_);
-    buckets_valid_ = true;
-    ++bucket_generation_;  // every carrier's bucket list was built from the old grid and loose list
-  }
-  if (robots_valid_) return;
-  steps_since_rebuild_ = 0;
-  // The open step counts whole: robots after the cursor have all of it still to travel.
-  since_rebuild_ = step_;
-  const double old_pad = pad_;
-  set_list_budget(step_);
-  if (pad_ != old_pad) ++bucket_generation_;  // carriers' bucket lists were made with the old slack
-  max_carry_offset_ = 0.0;
-  for (int i = 0; i < robot_count(); ++i)
-    if (carrying_[i] >= 0) max_carry_offset_ = std::max(max_carry_offset_, carry_offset_.row(i).norm());
-  core_reach_ = core_reach(max_carry_offset_);
-  const double reach = core_reach_ + skin_, reach_squared = reach * reach;
-  // The bands' outer reaches: touching after this step's move, and the cone's look-ahead (to a robot, or to
-  // the bucket it carries up to the largest offset away).
-  const double touch_core = touch_reach(max_carry_offset_);
-  const double touch = touch_core + skin_;
-  const double cone = std::max(touch_core, params_.cone.lookahead + max_carry_offset_) + skin_;
-  const double touch_squared = touch * touch, cone_squared = cone * cone;
-  auto band = [&](double squared) {
-    return static_cast<std::int32_t>(squared > touch_squared) + static_cast<std::int32_t>(squared > cone_squared);
-  };
-  // The pair sweep needs cells at least as wide as the reach; a bucket carried off-centre can widen it.
-  if (robot_grid_.cell_size() < reach) robot_grid_ = NeighbourGrid(params_.map, reach);
-  robot_grid_.rebuild(positions_);
-  // Every pair within the reach lies in adjacent cells: count each robot's partners, then fill the lists
-  // (a counting sort, no per-robot allocation).
-  const auto n = static_cast<std::size_t>(robot_count());
-  // The test's outcome is unpredictable, so a candidate is always written and only counted if it passes;
-  // pairs_ keeps its size between builds and holds `count` pairs.
-  std::size_t count = 0;
-  if (all_pairs_) {
-    if (pair_count(n) > pairs_.size()) pairs_.resize(pair_count(n));
-    for (std::size_t i = 0; i < n; ++i) {
-      const double xi = positions_(static_cast<Eigen::Index>(i), 0), yi = positions_(static_cast<Eigen::Index>(i), 1);
-      for (std::size_t j = i + 1; j < n; ++j) {
-        const double dx = xi - positions_(static_cast<Eigen::Index>(j), 0);
-        const double dy = yi - positions_(static_cast<Eigen::Index>(j), 1);
-        const double squared = dx * dx + dy * dy;
-        pairs_[count] = {static_cast<std::int32_t>(i), static_cast<std::int32_t>(j), band(squared)};
-        count += static_cast<std::size_t>(squared <= reach_squared);
-      }
-    }
-  } else {
-  robot_grid_.for_each_adjacent_block([&](const std::int32_t* first, std::int32_t a0, std::int32_t a1, std::int32_t b0,
-                                          std::int32_t b1, bool same_cell) {
-    const auto most = static_cast<std::size_t>(a1 - a0) * static_cast<std::size_t>(b1 - b0);
-    if (count + most > pairs_.size()) pairs_.resize(2 * (count + most));
-    for (std::int32_t a = a0; a < a1; ++a) {
-      const std::int32_t i = first[a];
-      const double xi = positions_(i, 0), yi = positions_(i, 1);
-      for (std::int32_t b = same_cell ? a + 1 : b0; b < b1; ++b) {
-        const std::int32_t j = first[b];
-        const double dx = xi - positions_(j, 0), dy = yi - positions_(j, 1);
-        const double squared = dx * dx + dy * dy;
-        pairs_[count] = {i, j, band(squared)};
-        count += static_cast<std::size_t>(squared <= reach_squared);
-      }
-    }
-  });
-  }
-  // Segment (robot, band) is slot kNearBands * robot + band.
-  const std::size_t slots = static_cast<std::size_t>(kNearBands) * n;
-  auto slot = [](std::int32_t robot, std::int32_t b) {
-    return static_cast<std::size_t>(kNearBands) * static_cast<std::size_t>(robot) + static_cast<std::size_t>(b);
-  };
-  near_start_.assign(slots + 1, 0);
-  for (std::size_t k = 0; k < count; ++k) {
-    const NearPair& pair = pairs_[k];
-    ++near_start_[slot(pair.i, pair.band) + 1];
-    ++near_start_[slot(pair.j, pair.band) + 1];
-  }
-  for (std::size_t c = 0; c < slots; ++c) near_start_[c + 1] += near_start_[c];
-  near_.resize(static_cast<std::size_t>(near_start_[slots]));
-  cursor_near_.assign(near_start_.begin(), near_start_.end() - 1);
-  for (std::size_t k = 0; k < count; ++k) {
-    const NearPair& pair = pairs_[k];
-    near_[static_cast<std::size_t>(cursor_near_[slot(pair.i, pair.band)]++)] = pair.j;
-    near_[static_cast<std::size_t>(cursor_near_[slot(pair.j, pair.band)]++)] = pair.i;
-  }
-  // Carriers list the stored buckets around them (bucket_list_of); a wider carry offset widens that reach.
-  const double bucket_core = bucket_core_reach(max_carry_offset_);
-  if (bucket_core != bucket_core_reach_) {
-    bucket_core_reach_ = bucket_core;
-    ++bucket_generation_;
-  }
-  robots_valid_ = true;
-}
-
-// Stored buckets near `p` for which pred is true: the grid's (skipping those picked up since it was built),
-// then those set down since: for queries at any place (is_position_free).
-template <class Predicate>
-bool Fleet::any_stored_bucket(const Vec2& p, double reach, Predicate&& pred) const {
-  auto stored = [&](std::int32_t k) { return bucket_carrier_[k] < 0 && pred(k); };
-  return std::any_of(loose_buckets_.begin(), loose_buckets_.end(), stored) ||
-         bucket_grid_.any_candidate(p, reach, stored);
-}
-
-// The stored buckets within bucket_core_reach_ + kBucketListSlack of where the carrier stood when its list
-// was made. Stored buckets stay put, so the list serves until the carrier has moved the slack away (robots
-// waiting in a queue keep theirs for long), or until the grid is refiled or the reach grows (a new
-// generation). The slack trades a remake every few steps for longer lists; buckets are sparse (a few per
-// list), and twice the grids' pad measured 2-3 % faster runs than one pad at 20 and 100 robots.
-const std::vector<std::int32_t>& Fleet::bucket_list_of(int robot) const {
-  BucketList& list = bucket_lists_[static_cast<std::size_t>(robot)];
-  const Vec2 p = row_of(positions_, robot);
-  const double slack = kBucketListSlack * pad_;
-  if (list.generation == bucket_generation_ && (p - list.origin).squaredNorm() <= slack * slack) return list.buckets;
-  const double reach = bucket_core_reach_ + slack, reach_squared = reach * reach;
-  list.buckets.clear();
-  bucket_grid_.for_each_candidate(p, reach, [&](std::int32_t k) {
-    if ((row_of(bucket_positions_, k) - p).squaredNorm() <= reach_squared) list.buckets.push_back(k);
-  });
-  list.origin = p;
-  list.generation = bucket_generation_;
-  return list.buckets;
-}
-
-// The carrier's own queries: the stored buckets on its list (skipping those picked up since) and those set
-// down since the grid was filed. Covers every stored bucket within bucket_core_reach_ of the carrier.
-template <class Predicate>
-bool Fleet::any_listed_bucket(int robot, Predicate&& pred) const {
-  const std::vector<std::int32_t>& listed =
-      robot == turn_carrier_ ? bucket_lists_[static_cast<std::size_t>(robot)].buckets : bucket_list_of(robot);
-  for (const std::int32_t k : listed)
-    if (bucket_carrier_[k] < 0 && pred(k)) return true;
-  for (const std::int32_t b : loose_buckets_)
-    if (bucket_carrier_[b] < 0 && pred(b)) return true;
-  return false;
 }
 
 Fleet::Outcome Fleet::raise(int robot, EventKind kind, ObjectKind other_kind, std::int32_t other) {
@@ -1020,7 +818,7 @@ Fleet::Outcome Fleet::controller_evade(int robot) {
 ObjectKind Fleet::move_blocker(int robot, const Vec2& centre, std::int32_t* other) const {
   const double radius = robot_radii_[robot];
   const int bucket = carrying_[robot];
-  const Vec2 bucket_centre = centre + row_of(carry_offset_, robot);
+  const Vec2& bucket_centre = centre;  // a carried bucket sits on its robot's centre
   auto wall_hit = [&](const Vec2& c, double r) -> std::int32_t {
     if (c.x() - r < 0.0) return static_cast<std::int32_t>(Wall::kWest);
     if (c.x() + r > params_.map.width) return static_cast<std::int32_t>(Wall::kEast);
@@ -1045,7 +843,7 @@ ObjectKind Fleet::move_blocker(int robot, const Vec2& centre, std::int32_t* othe
                                          hit = j;
                                          return true;
                                        },
-                                       kTouchBand)) {
+                                       NeighbourLists::kTouchBand)) {
     *other = hit;
     return ObjectKind::kRobot;
   }
@@ -1058,7 +856,7 @@ ObjectKind Fleet::move_blocker(int robot, const Vec2& centre, std::int32_t* othe
     };
     // Under GoThru a carried bucket rides with its robot through the others, and through their buckets.
     if ((params_.robot_interaction &&
-         any_near(robot, [&](std::int32_t j) { return carrying_[j] >= 0 && touches(carrying_[j]); }, kTouchBand)) ||
+         any_near(robot, [&](std::int32_t j) { return carrying_[j] >= 0 && touches(carrying_[j]); }, NeighbourLists::kTouchBand)) ||
         any_listed_bucket(robot, touches)) {
       *other = hit;
       return ObjectKind::kBucket;
@@ -1128,7 +926,7 @@ Fleet::Outcome Fleet::integrate(int robot, bool& rejected) {
   distance_[robot] += (to - from).norm();
   const int bucket = carrying_[robot];
   if (bucket >= 0) {
-    set_row(bucket_positions_, bucket, to + row_of(carry_offset_, robot));
+    set_row(bucket_positions_, bucket, to);
     if (params_.quadtree_wait_quirk) bucket_tree_.moved(bucket, row_of(bucket_positions_, bucket));
   }
   return Outcome::kContinue;
@@ -1165,7 +963,7 @@ bool Fleet::position_free_among(int robot, const Vec2& p, RobotCounts&& robot_co
   const double radius = robot_radii_[robot];
   if (!disc_inside_map(p, radius, params_.map)) return false;
   // `p` may be anywhere, so this asks the grids rather than the robot's list.
-  if (params_.robot_interaction && robot_grid_.any_candidate(p, radius + max_robot_radius_ + pad_, [&](std::int32_t j) {
+  if (params_.robot_interaction && lists_.robot_grid().any_candidate(p, radius + max_robot_radius_ + lists_.pad(), [&](std::int32_t j) {
         return j != robot && discs_overlap(p, radius, row_of(positions_, j), robot_radii_[j]) &&
                robot_counts(row_of(positions_, j));
       })) {
@@ -1173,15 +971,15 @@ bool Fleet::position_free_among(int robot, const Vec2& p, RobotCounts&& robot_co
   }
   const int bucket = carrying_[robot];
   if (bucket < 0 || !params_.bucket_interaction) return true;
-  const Vec2 c = p + row_of(carry_offset_, robot);
+  const Vec2& c = p;  // where its bucket would be
   const double br = bucket_radii_[bucket];
   if (!disc_inside_map(c, br, params_.map)) return false;
   auto touches = [&](std::int32_t k) {
     return discs_overlap(c, br, row_of(bucket_positions_, k), bucket_radii_[k]) &&
            bucket_counts(row_of(bucket_positions_, k));
   };
-  if (any_stored_bucket(c, br + max_bucket_radius_, touches)) return false;
-  return !params_.robot_interaction || !robot_grid_.any_candidate(c, br + max_bucket_radius_ + max_carry_offset_ + pad_, [&](std::int32_t j) {
+  if (lists_.any_stored_bucket(c, br + max_bucket_radius_, discs(), touches)) return false;
+  return !params_.robot_interaction || !lists_.robot_grid().any_candidate(c, br + max_bucket_radius_ + lists_.pad(), [&](std::int32_t j) {
     return j != robot && carrying_[j] >= 0 && touches(carrying_[j]);
   });
 }
@@ -1199,27 +997,27 @@ bool Fleet::anything_visible(int robot, double radius) const {
     return b >= 0 && within(row_of(bucket_positions_, b), bucket_radii_[b]);
   };
   auto stored_seen = [&](std::int32_t k) { return within(row_of(bucket_positions_, k), bucket_radii_[k]); };
-  // The list holds every robot within core_reach_, and in a crowd something is nearly always there: look
+  // The list holds every robot within the lists' core reach, and in a crowd something is nearly always there: look
   // at it first, and beyond it only when the look reaches further.
   if (any_near(robot, [&](std::int32_t j) { return robot_seen(j) || carried_seen(j); })) return true;
   const double widest =
-      radius + std::max(max_robot_radius_, buckets ? max_bucket_radius_ + max_carry_offset_ : 0.0);
-  if (widest > core_reach_) {
+      radius + std::max(max_robot_radius_, buckets ? max_bucket_radius_ : 0.0);
+  if (widest > lists_.core_reach()) {
     // A committed cruise can look beyond the lists; then the grid, or a scan of every robot when the
     // look covers more cells than there are robots.
-    const double reach = widest + pad_;
-    const double cells_per_side = 2.0 * reach / robot_grid_.cell_size() + 1.0;
+    const double reach = widest + lists_.pad();
+    const double cells_per_side = 2.0 * reach / lists_.robot_grid().cell_size() + 1.0;
     auto seen = [&](std::int32_t j) { return j != robot && (robot_seen(j) || carried_seen(j)); };
     if (cells_per_side * cells_per_side > static_cast<double>(robot_count())) {
       for (std::int32_t j = 0; j < robot_count(); ++j)
         if (seen(j)) return true;
-    } else if (robot_grid_.any_candidate(p, reach, seen)) {
+    } else if (lists_.robot_grid().any_candidate(p, reach, seen)) {
       return true;
     }
   }
   if (!buckets) return false;
-  if (radius + max_bucket_radius_ <= bucket_core_reach_) return any_listed_bucket(robot, stored_seen);
-  return any_stored_bucket(p, radius + max_bucket_radius_, stored_seen);
+  if (radius + max_bucket_radius_ <= lists_.bucket_reach()) return any_listed_bucket(robot, stored_seen);
+  return lists_.any_stored_bucket(p, radius + max_bucket_radius_, discs(), stored_seen);
 }
 
 double Fleet::best_evade_heading_of(int robot) const {
@@ -1292,7 +1090,7 @@ Obstacle Fleet::cone_obstacle_of(int robot) const {
         if (b >= 0) search.offer_disc(ObjectKind::kBucket, b, row_of(bucket_positions_, b));
         return false;
       },
-      kConeBand);
+      NeighbourLists::kConeBand);
   if (buckets) {
     any_listed_bucket(robot, [&](std::int32_t k) {
       search.offer_disc(ObjectKind::kBucket, k, row_of(bucket_positions_, k));

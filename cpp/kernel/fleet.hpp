@@ -22,7 +22,7 @@
 #include "best_evade.hpp"
 #include "conflicts.hpp"
 #include "geometry.hpp"
-#include "neighbour_grid.hpp"
+#include "neighbour_lists.hpp"
 #include "reference_quadtree.hpp"
 #include "random.hpp"
 #include "state_features.hpp"
@@ -210,7 +210,7 @@ class Fleet {
   const FleetParams& params() const { return params_; }
 
   using Int8Vector = Eigen::Matrix<std::int8_t, Eigen::Dynamic, 1>;
-  using Int32Vector = Eigen::Matrix<std::int32_t, Eigen::Dynamic, 1>;
+  using Int32Vector = IndexVector;
   using Counts = Eigen::Matrix<std::int64_t, Eigen::Dynamic, 3, Eigen::RowMajor>;
   const Centres& positions() const { return positions_; }
   const Centres& velocities() const { return velocities_; }
@@ -234,37 +234,27 @@ class Fleet {
 
  private:
   enum class Outcome { kContinue, kStop };
-  // Called before every query; inline so that the common case (nothing to rebuild) costs one test.
-  void ensure_neighbours() const {
-    if (!robots_valid_ || !buckets_valid_) rebuild_neighbours();
+  static QueryReach query_reach(const FleetParams& p, const RadiiRef& robot_radii, Eigen::Index robot_count,
+                                const RadiiRef& bucket_radii, Eigen::Index bucket_count);
+  FleetDiscs discs() const {
+    return {positions_, robot_radii_, bucket_positions_, bucket_radii_, carrying_, bucket_carrier_};
   }
-  void rebuild_neighbours() const;
-  double core_reach(double carry_offset) const;
-  double touch_reach(double carry_offset) const;
-  double bucket_core_reach(double carry_offset) const;
-  double step_travel() const;
+  // Called before every query; inline so that the common case (nothing to rebuild) costs one test.
+  void ensure_neighbours() const { lists_.ensure(discs(), step_); }
   /// The length of the reference step that would start now, s, given the caller's until and wake times.
   double step_length(double until, double wake) const;
-  void set_list_budget(double step) const;
   double acceleration_gap_squared(int robot) const;
   double acceleration_end(int robot) const;
   double timed_event_of(int robot) const;
   bool pending_by_rounding(int robot) const;
+  /// The carrier's stored-bucket queries (NeighbourLists::any_listed_bucket) during its turn.
   template <class Predicate>
-  bool any_stored_bucket(const Vec2& p, double reach, Predicate&& pred) const;
-  template <class Predicate>
-  bool any_listed_bucket(int robot, Predicate&& pred) const;
-  const std::vector<std::int32_t>& bucket_list_of(int robot) const;
-  /// Calls visit(j) for every robot j on robot's neighbour list; stops early when visit returns true.
-  /// `bands` limits the scan to the nearest bands (kTouchBand: move validation; kConeBand: the cone test).
+  bool any_listed_bucket(int robot, Predicate&& pred) const {
+    return lists_.any_listed_bucket(robot, robot == turn_carrier_, discs(), pred);
+  }
   template <class Visit>
-  bool any_near(int robot, Visit&& visit, int bands = kNearBands) const {
-    const auto first = static_cast<std::size_t>(kNearBands) * static_cast<std::size_t>(robot);
-    const std::int32_t* k = near_.data() + near_start_[first];
-    const std::int32_t* end = near_.data() + near_start_[first + static_cast<std::size_t>(bands)];
-    for (; k != end; ++k)
-      if (visit(*k)) return true;
-    return false;
+  bool any_near(int robot, Visit&& visit, int bands = NeighbourLists::kAllBands) const {
+    return lists_.any_near(robot, visit, bands);
   }
   void begin_turn(int robot);
   Event end_turn();  ///< a stopping event ends the running turn: returns pending_
@@ -305,21 +295,13 @@ class Fleet {
   Event pending_{};
   std::vector<Event> log_;
   double cos_half_angle_ = 1.0;  // of the cone rule, for every cone test
-  mutable double pad_ = 0.0;  // map units a disc may have moved since the grids were built
   double nominal_step_ = 0.0;      // dt, or min_step with reference steps: what the list budget counts in
   double step_ = 0.0;              // length of the open (or last) step, s
-  mutable double list_step_ = 0.0; // the longest step the current lists cover, s
-  mutable double list_time_ = 0.0; // simulated time the current lists' pad covers, s
-  mutable double since_rebuild_ = 0.0;  // simulated time since the lists were built, s
   double wait_probability_ = 0.0, exit_probability_ = 0.0;  // per step of dt
-  mutable int steps_since_rebuild_ = 0;
-  int rebuild_steps_ = 1;    // steps between list rebuilds
-  bool all_pairs_ = false;   // lists are built by testing every pair of robots, not by a grid sweep
 
   Eigen::VectorXd robot_radii_, bucket_radii_;
   double max_robot_radius_ = 0.0, max_bucket_radius_ = 0.0;
   Centres positions_, velocities_, goal_, bucket_positions_;
-  Centres carry_offset_;  // bucket centre minus robot centre while carrying
   Centres heading_dir_;  // (cos, sin) of headings_, kept in step by point()
   std::vector<std::uint8_t> float_overspeed_;  // per robot: its heading overspeeds in single precision
   Eigen::VectorXd headings_, target_speed_, frozen_until_, distance_, last_conflict_, last_resume_;
@@ -349,42 +331,10 @@ class Fleet {
   std::optional<KernelLearner> learner_;
   std::vector<int> task_state_;
 
-  // Neighbour search. Every robot keeps a list of the robots that were within core_reach_ + skin_ of it when
-  // the lists were built (every rebuild_steps_ steps, or after a pickup moved a robot): two robots close
-  // in by at most skin_ in that time, so every robot within core_reach_ now is on the list. A robot's own
-  // per-step queries (cone test, gap seeking, move validation, near visibility) stay within core_reach_ and
-  // only scan its list. Carried buckets ride with their robots and are found through the same lists. Stored
-  // buckets do not move: they sit in a grid rebuilt with the lists when any was set down meanwhile; queries
-  // skip the ones picked up since and scan the few set down since (loose_buckets_). Carriers also keep a list
-  // of the stored buckets around them for their own queries, remade once they have moved kBucketListSlack
-  // pads away. The robot grid serves queries at other places (is_position_free) and far looks, with reach
-  // widened by pad_.
-  mutable NeighbourGrid robot_grid_, bucket_grid_;
-  mutable bool robots_valid_ = false, buckets_valid_ = false;
-  mutable std::vector<std::int32_t> near_start_, near_, cursor_near_, stored_buckets_;
-  mutable std::vector<std::int32_t> loose_buckets_;  // set down since the bucket grid was built
-  struct BucketList {
-    std::vector<std::int32_t> buckets;
-    Vec2 origin = Vec2::Zero();
-    std::uint64_t generation = 0;  // bucket_generation_ starts at 1: a new list is stale
-  };
-  mutable std::vector<BucketList> bucket_lists_;  // per robot; used while it carries
+  mutable NeighbourLists lists_;  // rebuilt lazily by const queries, hence mutable
   // The carrier whose turn of the step is running, its bucket list checked at the start of the turn: its
   // position, the grid and the reach hold still until its move, so its queries skip the check (-1 = none).
   int turn_carrier_ = -1;
-  mutable std::uint64_t bucket_generation_ = 1;
-  mutable double bucket_core_reach_ = 0.0;
-  // Each robot's list is stored in bands by the distance at the build: within the touching reach (what move
-  // validation needs), within the cone's look-ahead, and the rest. A query scans only the bands it needs;
-  // each band keeps the order of the pairs, so the first overlap a move finds is the same as in one list.
-  static constexpr int kTouchBand = 1, kConeBand = 2, kNearBands = 3;
-  struct NearPair {
-    std::int32_t i, j, band;
-  };
-  mutable std::vector<NearPair> pairs_;
-  mutable double max_carry_offset_ = 0.0;  // largest |bucket centre - robot centre| among carriers
-  mutable double core_reach_ = 0.0;
-  mutable double skin_ = 0.0;
   /// Gap-seeking obstacles with the rank that breaks bearing ties: robots, then buckets, each by index,
   /// then walls west, east, south, north.
   struct RankedGap {
