@@ -4,7 +4,7 @@
 // One step, read top to bottom (alphabet-soup reference, sections 3, 4, 7, 9):
 //   1. choose its length: a fixed dt, or the reference's step to the earliest robot or caller event,
 //      clamped to [min_step, max_step]; the clock moves to the step's end, when the robots act;
-//   2. file robots and buckets in neighbour grids (positions at the start of the step);
+//   2. bring the neighbour lists up to date (NeighbourLists: rebuilt every few steps);
 //   3. for each robot in index order (Gauss-Seidel: it sees the moves of robots before it):
 //        a. skip it while it is frozen by a collision penalty;
 //        b. move it: velocity follows the target velocity its last act set, within max speed and max
@@ -17,6 +17,10 @@
 //           new commands; the next call resumes with this robot (re-running its controller after an
 //           arrival or a finished command, so the next command acts at once);
 //   4. with quadtree_wait_quirk, rebalance the reference's quadtree shapes.
+//
+// The implementation is split by concept: fleet.cpp (construction, commands, the step loop and its length),
+// fleet_motion.cpp (step 3b), fleet_controllers.cpp (3c-d: controllers, decisions, reflexes) and
+// fleet_perception.cpp (what the controllers see: the cone, gaps, the look-ahead, legal positions).
 #pragma once
 
 #include "best_evade.hpp"
