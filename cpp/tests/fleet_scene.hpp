@@ -4,6 +4,7 @@
 
 #include "fleet.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -26,6 +27,13 @@ inline Fleet make_fleet(const FleetParams& params, const std::vector<Vec2>& robo
   const Centres rc = to_centres(robots);
   const Centres bc = to_centres(buckets);
   return Fleet(params, rc, Radii::Constant(rc.rows(), kRadius), bc, Radii::Constant(bc.rows(), kRadius));
+}
+
+/// How many events of `kind` (of `robot`, or of any robot when -1) the log holds.
+inline int count_events(const std::vector<Event>& log, EventKind kind, int robot = -1) {
+  return static_cast<int>(std::count_if(log.begin(), log.end(), [&](const Event& e) {
+    return e.kind == kind && (robot < 0 || e.robot == robot);
+  }));
 }
 
 inline Vec2 pos(const Fleet& f, int i) { return f.positions().row(i).transpose(); }
