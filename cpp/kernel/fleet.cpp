@@ -396,63 +396,74 @@ void Fleet::place_bucket(int bucket, const Vec2& centre) {
 
 // ---------------------------------------------------------------- stepping
 
+// The step of the header's comment, top to bottom; a stopping event suspends it inside step 3.
 std::optional<Event> Fleet::advance(double until, double wake, double checkpoint) {
   require(!std::isnan(until) && !std::isnan(wake) && !std::isnan(checkpoint),
           "until, wake and checkpoint must not be NaN");
-  const int n = robot_count();
   for (;;) {
     if (!step_open_) {
       if (time_ >= std::min({until, wake, checkpoint}) - kTimeSlack) return std::nullopt;
-      step_open_ = true;
-      cursor_ = 0;
-      const double end = params_.reference_steps ? std::min(time_ + step_length(until, wake), until)
-                                                 : static_cast<double>(steps_ + 1) * params_.dt;
-      step_ = end - time_;
-      // Robots act at the end of the step they move in, as the reference's do: the clock is there already,
-      // and the next step's length follows from what they decide then.
-      time_ = end;
-      lists_.open_step(step_);
+      open_step(until, wake);
     }
     ensure_neighbours();
-    while (cursor_ < n) {
-      const int i = cursor_;
-      if (suspended_ == i) {
-        // The caller has answered the robot's event: a decision ends its turn, an arrival lets the next
-        // command act at once, as the reference's state queue does.
-        suspended_ = -1;
-        if (!suspended_skip_controller_) {
-          begin_turn(i);
-          if (run_controller(i) == Outcome::kStop) return end_turn();
-        }
-        ++cursor_;
-        continue;
-      }
-      if (frozen_until_[i] > time_ + kTimeSlack) {
-        ++cursor_;
-        continue;
-      }
-      // Each robot first moves with the target its last act set, then acts where it now is; a rejected move
-      // ends its turn (reference section 3).
+    if (run_turns() == Outcome::kStop) return end_turn();
+    close_step();
+  }
+}
+
+// Robots act at the end of the step they move in, as the reference's do: the clock moves there at once, and
+// the next step's length follows from what they decide then.
+void Fleet::open_step(double until, double wake) {
+  step_open_ = true;
+  cursor_ = 0;
+  const double end = params_.reference_steps ? std::min(time_ + step_length(until, wake), until)
+                                             : static_cast<double>(steps_ + 1) * params_.dt;
+  step_ = end - time_;
+  time_ = end;
+  lists_.open_step(step_);
+}
+
+// Each robot in index order, from the cursor: it first moves with the target its last act set, then acts
+// where it now is; a rejected move ends its turn (reference section 3). A stop leaves the cursor on the
+// robot whose event the caller must answer; between calls no turn is running, so the caller may pick up or
+// set down buckets and query any robot.
+Fleet::Outcome Fleet::run_turns() {
+  const int n = robot_count();
+  for (; cursor_ < n; ++cursor_) {
+    const int i = cursor_;
+    if (suspended_ == i) {
+      // The caller has answered the robot's event: a decision ends its turn, an arrival lets the next
+      // command act at once, as the reference's state queue does.
+      suspended_ = -1;
+      if (suspended_skip_controller_) continue;
       begin_turn(i);
-      bool rejected = false;
-      const Outcome moved = integrate(i, rejected);
-      if (rejected) {
-        ++cursor_;
-        if (moved == Outcome::kStop) return end_turn();
-        continue;
+      if (run_controller(i) == Outcome::kStop) return Outcome::kStop;
+      continue;
+    }
+    if (frozen_until_[i] > time_ + kTimeSlack) continue;
+    begin_turn(i);
+    bool rejected = false;
+    const Outcome moved = integrate(i, rejected);
+    if (rejected) {
+      if (moved == Outcome::kStop) {
+        ++cursor_;  // motion was the robot's last act of the step: resume with the next robot
+        return Outcome::kStop;
       }
-      begin_turn(i);
-      // Between calls the caller may pick up or set down buckets and query any robot: no turn is running.
-      if (run_controller(i) == Outcome::kStop) return end_turn();
-      ++cursor_;
+      continue;
     }
-    turn_carrier_ = -1;
-    step_open_ = false;
-    ++steps_;
-    if (params_.quadtree_wait_quirk) {
-      robot_tree_.rebalance(positions_);
-      bucket_tree_.rebalance(bucket_positions_);
-    }
+    begin_turn(i);
+    if (run_controller(i) == Outcome::kStop) return Outcome::kStop;
+  }
+  return Outcome::kContinue;
+}
+
+void Fleet::close_step() {
+  turn_carrier_ = -1;
+  step_open_ = false;
+  ++steps_;
+  if (params_.quadtree_wait_quirk) {
+    robot_tree_.rebalance(positions_);
+    bucket_tree_.rebalance(bucket_positions_);
   }
 }
 

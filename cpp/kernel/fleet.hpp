@@ -260,6 +260,9 @@ class Fleet {
   bool any_near(int robot, Visit&& visit, int bands = NeighbourLists::kAllBands) const {
     return lists_.any_near(robot, visit, bands);
   }
+  void open_step(double until, double wake);
+  Outcome run_turns();  ///< kStop: a stopping event is pending_ and the turn is suspended
+  void close_step();
   void begin_turn(int robot);
   Event end_turn();  ///< a stopping event ends the running turn: returns pending_
   Outcome run_controller(int robot);
