@@ -6,7 +6,7 @@ Motion belongs to the kernel; everything here is called at event times by the si
 from ei_framework.world.config import WorldConfig
 from ei_framework.world.dictionary import Dictionary, load_dictionary
 from ei_framework.world.inventory import Inventory, initial_bundle_count, initial_inventory
-from ei_framework.world.layout import StorageGrid, StorageSpots, initial_robot_positions, scaled, storage_grid
+from ei_framework.world.layout import StorageSpots, initial_robot_positions, scaled, storage_grid
 from ei_framework.world.orders import (
     AvailableBundle,
     LetterManager,
@@ -17,6 +17,7 @@ from ei_framework.world.orders import (
     settle,
 )
 from ei_framework.world.stations import DropReason, LetterStation, Transfer, WordStation
+from ei_framework.world.storage_grid import StorageGrid
 from ei_framework.world.warehouse import Warehouse, build_warehouse
 
 __all__ = [

@@ -14,6 +14,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass, fields
 from typing import Any
 
+from ei_framework.world.storage_grid import StorageGrid
+
 # Zipf-like 1/k law over 16 colours as printed in the reference configuration. It sums to 1.001, not 1:
 # the reference keeps the rounded values, and so do we (see ``normalise_colour_probabilities``).
 REFERENCE_COLOUR_PROBABILITIES: tuple[float, ...] = (
@@ -220,16 +222,15 @@ class WorldConfig:
     def _validate_geometry(self) -> None:
         # Stations may overlap one another: they are not obstacles, so nothing physical forbids it (and
         # ``layout.scaled`` produces it for large factors).
-        # Imported here because layout depends on this module for its type.
-        from ei_framework.world.layout import storage_grid
-
         _require(
             self.station_radius * 2 < self.map_width,
             "station_radius",
             self.station_radius,
             f"< map_width / 2 ({self.map_width / 2})",
         )
-        grid = storage_grid(self)
+        grid = StorageGrid.fit(
+            self.map_width, self.map_height, self.station_radius, self.bucket_radius, self.n_buckets
+        )
         _require(
             grid.usable_width > 0 and grid.usable_height > 0,
             "map_width",

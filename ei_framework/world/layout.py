@@ -1,10 +1,6 @@
-"""Where things are: station positions, the bucket storage grid and its FIFO of free spots.
+"""Where things are: station positions, the bucket storage grid's cells and its FIFO of free spots.
 
-The storage grid follows the reference's formula. The usable area leaves, along x, a station radius plus
-8 bucket radii at each side (so stored buckets keep clear of the stations and of the station approach
-lanes) and, along y, 4 bucket radii at each side. Its columns are chosen so that cells are as close to
-square as possible for the number of buckets: ``columns = floor(w / sqrt(w * h / n))``, and
-``rows = ceil(n / columns)``. Buckets fill it row by row with x varying fastest.
+The grid's shape is the reference's formula (:class:`~ei_framework.world.storage_grid.StorageGrid`).
 """
 
 from __future__ import annotations
@@ -13,76 +9,21 @@ import dataclasses
 import math
 from collections import deque
 from collections.abc import Iterable
-from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
 
 from ei_framework.world.config import WorldConfig
+from ei_framework.world.storage_grid import StorageGrid
 
 FloatArray = npt.NDArray[np.float64]
 
 
-@dataclass(frozen=True)
-class StorageGrid:
-    """The rectangle of bucket storage cells; cell ``i`` is in row ``i // columns``, column ``i % columns``.
-
-    Attributes:
-        origin_x: x of the grid's lower-left corner, map units.
-        origin_y: y of the grid's lower-left corner, map units.
-        usable_width: Extent of the grid along x, map units.
-        usable_height: Extent of the grid along y, map units.
-        columns: Cells per row.
-        rows: Rows of cells.
-    """
-
-    origin_x: float
-    origin_y: float
-    usable_width: float
-    usable_height: float
-    columns: int
-    rows: int
-
-    @property
-    def cell_width(self) -> float:
-        """Cell extent along x, map units."""
-        return self.usable_width / self.columns
-
-    @property
-    def cell_height(self) -> float:
-        """Cell extent along y, map units."""
-        return self.usable_height / self.rows
-
-    @property
-    def n_cells(self) -> int:
-        """Cells in the grid, at least the number of buckets."""
-        return self.columns * self.rows
-
-    def centres(self) -> FloatArray:
-        """Centres of all cells in storage order (row by row, x fastest), shape (n_cells, 2)."""
-        cells = np.arange(self.n_cells)
-        x = self.origin_x + (cells % self.columns + 0.5) * self.cell_width
-        y = self.origin_y + (cells // self.columns + 0.5) * self.cell_height
-        return np.column_stack((x, y))
-
-
 def storage_grid(config: WorldConfig) -> StorageGrid:
-    """Compute the reference storage grid for a world.
-
-    The column count is clamped to [1, n_buckets]; the reference formula would give 0 columns (and
-    divide by zero) for a single bucket on a tall map, and more columns than buckets on a very wide one.
-    """
-    margin_x = config.station_radius + 8 * config.bucket_radius
-    margin_y = 4 * config.bucket_radius
-    width = config.map_width - 2 * margin_x
-    height = config.map_height - 2 * margin_y
-    n = config.n_buckets
-    if width <= 0 or height <= 0:
-        columns = 1
-    else:
-        columns = min(max(1, math.floor(width / math.sqrt(width * height / n))), n)
-    rows = math.ceil(n / columns)
-    return StorageGrid(margin_x, margin_y, width, height, columns, rows)
+    """The reference storage grid of a world (see :meth:`StorageGrid.fit`)."""
+    return StorageGrid.fit(
+        config.map_width, config.map_height, config.station_radius, config.bucket_radius, config.n_buckets
+    )
 
 
 def letter_station_positions(config: WorldConfig) -> FloatArray:
