@@ -1,7 +1,8 @@
 """The public plugin API: base classes and the decorators that register plugins by name.
 
 Built-in plugins (the ``ei_plugins`` package) and outside packages use exactly this module; see
-``docs/plugins.md``.
+``docs/plugins.md``. What a plugin sees of a running simulation is typed here too: the views
+(:class:`StateView`, :class:`AllocatorView`), the tasks an allocator returns and the world's parameters.
 """
 
 from ei_framework.api.allocation import TaskAllocator
@@ -16,10 +17,23 @@ from ei_framework.api.learning import (
     KernelReward,
     KernelTask,
     Learner,
+    RandomDraws,
     Reward,
     StateFeature,
 )
 from ei_framework.api.registry import Registry, build_params, load_plugins
+from ei_framework.api.tasks import DeliverLetter, FetchBundle, Roam, StoreBucket, Task, TaskKind
+from ei_framework.api.view import (
+    AllocatorView,
+    InventoryView,
+    LetterManagerView,
+    StateView,
+    StationView,
+    StorageView,
+    WordManagerView,
+)
+from ei_framework.world.config import WorldConfig
+from ei_framework.world.orders import AvailableBundle, OpenRequest
 
 METHODS: Registry = Registry("method", CoordinationMethod)
 ALLOCATORS: Registry = Registry("allocator", TaskAllocator)
@@ -40,9 +54,14 @@ __all__ = [
     "REWARDS",
     "STATE_FEATURES",
     "ActionSet",
+    "AllocatorView",
+    "AvailableBundle",
     "ConfigError",
     "Conflict",
     "CoordinationMethod",
+    "DeliverLetter",
+    "FetchBundle",
+    "InventoryView",
     "KernelFeature",
     "KernelHeading",
     "KernelPosition",
@@ -50,12 +69,24 @@ __all__ = [
     "KernelReward",
     "KernelTask",
     "Learner",
+    "LetterManagerView",
+    "OpenRequest",
     "PluginError",
+    "RandomDraws",
     "Reflex",
     "Registry",
     "Reward",
+    "Roam",
     "StateFeature",
+    "StateView",
+    "StationView",
+    "StorageView",
+    "StoreBucket",
+    "Task",
     "TaskAllocator",
+    "TaskKind",
+    "WordManagerView",
+    "WorldConfig",
     "build_params",
     "load_plugins",
     "register_allocator",

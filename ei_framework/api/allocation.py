@@ -1,20 +1,20 @@
 """The task-allocator plugin interface: which job an idle robot takes next.
 
 The warehouse asks the allocator whenever a robot's task queue runs empty; the allocator answers with a
-:class:`~ei_framework.world.tasks.Task`. It may read the warehouse freely but changes it only through the
-reservation helpers the warehouse offers, so that two robots never get the same bucket or bundle.
+:class:`~ei_framework.api.tasks.Task`. It sees the warehouse through an
+:class:`~ei_framework.api.view.AllocatorView`: it may read it freely but changes it only through the view's
+claims, so that two robots never get the same bucket, request or bundle.
 """
 
 from __future__ import annotations
 
 import abc
-from typing import TYPE_CHECKING, Any, ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
 
-if TYPE_CHECKING:
-    from ei_framework.sim.tasks import Task
-    from ei_framework.sim.warehouse_state import WarehouseState
+from ei_framework.api.tasks import Task
+from ei_framework.api.view import AllocatorView
 
 
 class TaskAllocator(abc.ABC):
@@ -23,9 +23,9 @@ class TaskAllocator(abc.ABC):
     Params: ClassVar[type]
     plugin_name: ClassVar[str]
 
-    def __init__(self, params: Any, warehouse: WarehouseState, rng: np.random.Generator) -> None:
+    def __init__(self, params: Any, view: AllocatorView, rng: np.random.Generator) -> None:
         self.params = params
-        self.warehouse = warehouse
+        self.view = view
         self.rng = rng
 
     @abc.abstractmethod

@@ -21,11 +21,16 @@ from __future__ import annotations
 import abc
 import enum
 import random
+from collections.abc import Iterable
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import Any, ClassVar, Protocol
 
 import numpy as np
 import numpy.typing as npt
+
+from ei_framework.api.errors import ConfigError
+from ei_framework.api.view import StateView
+from ei_framework.world.config import WorldConfig
 
 
 @dataclass(frozen=True)
@@ -44,6 +49,46 @@ class ActionSet:
     def members(self, cls: int) -> list[int]:
         """Action indices of one class, in set order."""
         return [a for a, c in enumerate(self.class_of) if c == cls]
+
+    @classmethod
+    def of(cls, actions: Iterable[tuple[str, str]]) -> ActionSet:
+        """The set of ``(class name, label)`` pairs, in order; the core passes (plugin name, ``describe()``).
+
+        Raises:
+            ConfigError: A label appears twice: a learner could not tell those actions apart.
+        """
+        classes: list[str] = []
+        class_of: list[int] = []
+        labels: list[str] = []
+        for name, label in actions:
+            if name not in classes:
+                classes.append(name)
+            class_of.append(classes.index(name))
+            labels.append(label)
+        if len(set(labels)) != len(labels):
+            duplicates = sorted({label for label in labels if labels.count(label) > 1})
+            raise ConfigError(f"actions: the action set lists {', '.join(duplicates)} more than once")
+        return cls(tuple(labels), tuple(class_of), tuple(classes))
+
+
+class RandomDraws(Protocol):
+    """What a learner draws: ``random.Random`` and ``_kernel.Random`` both qualify."""
+
+    def random(self) -> float:
+        """Uniform in [0, 1)."""
+        ...
+
+    def randrange(self, n: int, /) -> int:
+        """Uniform in 0 .. n-1."""
+        ...
+
+
+class RandomSource(Protocol):
+    """A generator class, called with a seed: ``random.Random`` or ``_kernel.Random``."""
+
+    def __call__(self, seed: int, /) -> RandomDraws:
+        """A generator seeded with ``seed``."""
+        ...
 
 
 @dataclass(frozen=True)
@@ -104,6 +149,10 @@ class Learner(abc.ABC):
     plugin_name: ClassVar[str]
     #: Whether choose/update look at the state; stateless learners let the core skip computing it.
     uses_state: ClassVar[bool] = False
+    #: The generator ``self.random`` is made of, from ``self.seed``. Per-conflict draws are cheap from the
+    #: standard library's; a learner with a ``kernel_program`` names ``_kernel.Random``, the kernel
+    #: learner's own, so that deciding in Python or in the kernel draws the same numbers.
+    random_source: ClassVar[RandomSource] = random.Random
 
     def __init__(
         self, params: Any, actions: ActionSet, n_robots: int, n_states: int, rng: np.random.Generator
@@ -113,10 +162,9 @@ class Learner(abc.ABC):
         self.n_robots = n_robots
         self.n_states = n_states
         self.rng = rng
-        # Per-conflict draws are cheaper from the standard library generator; it is seeded from ``rng``
-        # so the run stays reproducible from its seed. The seed is kept for a kernel backend's own stream.
+        # Seeded from ``rng``, so the run stays reproducible from its seed; a kernel backend gets the seed.
         self.seed = int(rng.integers(2**63))
-        self.random = random.Random(self.seed)
+        self.random: RandomDraws = type(self).random_source(self.seed)
 
     @property
     def constant_action(self) -> int | None:
@@ -134,6 +182,14 @@ class Learner(abc.ABC):
     def greedy_action(self, robot: int, state: int) -> int:
         """The action the robot would take without exploring (for telemetry)."""
         return self.choose(robot, state)
+
+    def greedy_member(self, robot: int, cls: int) -> int | None:
+        """The action of class ``cls`` the robot would use now, for a learner that picks a member per class.
+
+        The telemetry reports, per class, the member most robots would use (the paper fixes a method's
+        parameter from it). None, the default, means the learner does not choose within classes.
+        """
+        return None
 
     def kernel_program(self) -> KernelQ | None:
         """This learner in the kernel's terms, or None (the default): then every decision calls Python."""
@@ -174,7 +230,7 @@ class StateFeature(abc.ABC):
     Params: ClassVar[type]
     plugin_name: ClassVar[str]
 
-    def __init__(self, params: Any, world: Any) -> None:
+    def __init__(self, params: Any, world: WorldConfig) -> None:
         self.params = params
         self.world = world
 
@@ -184,8 +240,8 @@ class StateFeature(abc.ABC):
         """Number of values the feature takes (0 .. size-1)."""
 
     @abc.abstractmethod
-    def observe(self, robot: int, view: Any) -> int:
-        """The feature's value for ``robot`` now; ``view`` is the simulation's :class:`StateView`."""
+    def observe(self, robot: int, view: StateView) -> int:
+        """The feature's value for ``robot`` now, read from ``view`` (all a feature sees of the run)."""
 
     def kernel_feature(self) -> KernelFeature | None:
         """The kernel feature equal to ``observe``, or None (the default: only Python can observe it)."""

@@ -29,6 +29,7 @@ from ei_framework.api.learning import (
     Reward,
     StateFeature,
 )
+from ei_framework.api.view import StateView
 
 TRIGGERS = (_kernel.CONFLICT, _kernel.BLOCKED)
 
@@ -42,7 +43,7 @@ class Coordinator:
         learner: Learner,
         reward: Reward,
         features: list[StateFeature],
-        view: object,
+        view: StateView,
         fleet: _kernel.Fleet,
         *,
         use_reflexes: bool = True,

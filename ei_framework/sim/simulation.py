@@ -15,9 +15,17 @@ from typing import Any
 import numpy as np
 
 from ei_framework import _kernel
-from ei_framework.api import ALLOCATORS, LEARNERS, METHODS, REWARDS, STATE_FEATURES, ConfigError
+from ei_framework.api import (
+    ALLOCATORS,
+    LEARNERS,
+    METHODS,
+    REWARDS,
+    STATE_FEATURES,
+    ActionSet,
+    AllocatorView,
+    ConfigError,
+)
 from ei_framework.api.coordination import Conflict
-from ei_framework.sim.action_set import action_set
 from ei_framework.sim.coordinator import Coordinator
 from ei_framework.sim.intervals import IntervalBook
 from ei_framework.sim.motion import fleet_params
@@ -78,8 +86,9 @@ class Simulation:
             np.full(world.n_buckets, world.bucket_radius),
         )
         self.state = WarehouseState(self.warehouse, self.fleet)
+        view: AllocatorView = self.state  # all the allocator and the state features see of the run
         allocator_cls = ALLOCATORS.get(spec.allocator.name)
-        self.allocator = allocator_cls(_params(allocator_cls, spec.allocator), self.state, allocator_rng)
+        self.allocator = allocator_cls(_params(allocator_cls, spec.allocator), view, allocator_rng)
         self.shares = TimeShares(spec.robots)
         self.intervals = IntervalBook(spec.robots)
         self._agenda = StationAgenda(self._all_stations())
@@ -90,14 +99,15 @@ class Simulation:
         methods = [_instance(METHODS, c, self.fleet, method_rng) for c in choices]
         features = [_instance(STATE_FEATURES, c, world) for c in spec.state]
         n_states = int(np.prod([f.size for f in features])) if features else 1
-        learner = _instance(LEARNERS, spec.learner, action_set(methods), spec.robots, n_states, learner_rng)
+        actions = ActionSet.of((m.plugin_name, m.describe()) for m in methods)
+        learner = _instance(LEARNERS, spec.learner, actions, spec.robots, n_states, learner_rng)
         reward = _instance(REWARDS, spec.reward)
         self.coordinator = Coordinator(
             methods,
             learner,
             reward,
             features,
-            self,
+            view,
             self.fleet,
             use_reflexes=spec.use_reflexes,
             use_kernel_learner=spec.use_kernel_learner,

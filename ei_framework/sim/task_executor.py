@@ -15,17 +15,13 @@ import numpy as np
 import numpy.typing as npt
 
 from ei_framework import _kernel
-from ei_framework.sim.tasks import (
+from ei_framework.api.tasks import DeliverLetter, FetchBundle, Roam, StoreBucket, Task
+from ei_framework.sim.steps import (
     BundleTransferStep,
-    DeliverLetter,
-    FetchBundle,
     MoveStep,
     PickupStep,
-    Roam,
     SetdownStep,
     Step,
-    StoreBucket,
-    Task,
     WordTransferStep,
 )
 from ei_framework.sim.time_shares import TimeShares
@@ -56,7 +52,8 @@ class TaskExecutor:
         self._on_station_request = on_station_request
         self.shares = shares
         n = self.fleet.robot_count
-        self.tasks: list[Task | None] = [None] * n
+        # The state's list, so that what the views report as a robot's task is what runs.
+        self.tasks = state.tasks
         self.steps: list[deque[Step]] = [deque() for _ in range(n)]
         self.current: list[Step | None] = [None] * n
         self.pickups_aborted = 0

@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 
+from ei_framework.api.learning import Learner
 from ei_framework.sim.coordinator import Coordinator
 from ei_framework.sim.intervals import IntervalBook
 
@@ -75,13 +76,24 @@ def learning_telemetry(
         "timeline": timeline,
         "final_greedy": final_greedy,
     }
-    greedy_member = getattr(learner, "greedy_member", None)
-    if callable(greedy_member):
-        # The paper fixes each method's parameter at what learning converged to: the most common greedy
-        # member of each class across robots.
-        chosen: dict[str, str] = {}
-        for c, name in enumerate(learner.actions.classes):
-            members = [greedy_member(r, c) for r in range(learner.n_robots)]
-            chosen[name] = labels[max(set(members), key=members.count)]
-        record["final_parameter"] = chosen
+    final_parameter = _final_parameters(learner)
+    if final_parameter is not None:
+        record["final_parameter"] = final_parameter
     return record
+
+
+def _final_parameters(learner: Learner) -> dict[str, str] | None:
+    """Per class, the member most robots would use now; None for a learner that does not choose members.
+
+    The paper fixes each method's parameter at what learning converged to: the most common greedy member
+    of each class across robots.
+    """
+    labels = learner.actions.labels
+    chosen: dict[str, str] = {}
+    for c, name in enumerate(learner.actions.classes):
+        members = [learner.greedy_member(r, c) for r in range(learner.n_robots)]
+        known = [m for m in members if m is not None]
+        if len(known) < len(members):
+            return None
+        chosen[name] = labels[max(set(known), key=known.count)]
+    return chosen

@@ -1,8 +1,9 @@
-"""The warehouse as task allocators see it: stock, orders, bucket availability and robot positions.
+"""The warehouse as task allocators and state features see it (the public views' implementation).
 
-Allocators read this freely and claim work only through the ``claim_*`` methods, which keep the books
-(open requests, offered bundles, storage spots, busy buckets) consistent so that no two robots are ever
-sent for the same bucket, request or bundle.
+It implements :class:`~ei_framework.api.view.AllocatorView`: stock, orders, stations, storage, bucket
+availability, robot positions and tasks. Allocators read it freely and claim work only through the
+``claim_*`` methods, which keep the books (open requests, offered bundles, storage spots, busy buckets)
+consistent so that no two robots are ever sent for the same bucket, request or bundle.
 """
 
 from __future__ import annotations
@@ -13,17 +14,23 @@ import numpy as np
 import numpy.typing as npt
 
 from ei_framework import _kernel
-from ei_framework.sim.tasks import DeliverLetter, FetchBundle, Roam, StoreBucket
+from ei_framework.api.tasks import DeliverLetter, FetchBundle, Roam, StoreBucket, Task
+from ei_framework.world.inventory import Inventory
+from ei_framework.world.layout import StorageSpots
+from ei_framework.world.orders import LetterManager, WordOrderManager
+from ei_framework.world.stations import LetterStation, WordStation
 from ei_framework.world.warehouse import Warehouse
 
 
 class WarehouseState:
-    """A warehouse plus the fleet that serves it."""
+    """A warehouse, the fleet that serves it and each robot's current task."""
 
     def __init__(self, warehouse: Warehouse, fleet: _kernel.Fleet) -> None:
         self.warehouse = warehouse
         self.fleet = fleet
         self.config = warehouse.config
+        # Each robot's current task: written by the task executor, read by the views' ``task_of``.
+        self.tasks: list[Task | None] = [None] * fleet.robot_count
         # A bucket is busy from the moment a task claims it until it is set down in storage again.
         self.bucket_busy = np.zeros(warehouse.config.n_buckets, dtype=bool)
         # When each bucket last became idle, as a rank: the reference keeps its idle buckets in a set that
@@ -36,20 +43,66 @@ class WarehouseState:
         # numpy object at every access and carried_bucket runs several times per task.
         self._carrying = fleet.carrying
 
-    # ---- reading
+    # ---- reading: robots
+    @property
+    def robot_count(self) -> int:
+        """Robots in the fleet."""
+        return self.fleet.robot_count
+
     @property
     def robot_positions(self) -> npt.NDArray[np.float64]:
         """Robot centres now, (N, 2) map units (a read-only view into the kernel)."""
         return self.fleet.positions
 
     @property
-    def bucket_positions(self) -> npt.NDArray[np.float64]:
-        """Bucket centres now, (M, 2) map units."""
-        return self.fleet.bucket_positions
+    def robot_headings(self) -> npt.NDArray[np.float64]:
+        """Robot headings now, (N,) radians (a read-only view into the kernel)."""
+        return self.fleet.headings
 
     def carried_bucket(self, robot: int) -> int:
         """The bucket a robot carries, -1 if none."""
         return int(self._carrying[robot])
+
+    def task_of(self, robot: int) -> Task | None:
+        """The robot's current task, None before its first and between two tasks."""
+        return self.tasks[robot]
+
+    # ---- reading: the world's parts, as the views type them
+    @property
+    def inventory(self) -> Inventory:
+        """What every bucket holds."""
+        return self.warehouse.inventory
+
+    @property
+    def word_manager(self) -> WordOrderManager:
+        """Open letter requests of the word stations."""
+        return self.warehouse.word_manager
+
+    @property
+    def letter_manager(self) -> LetterManager:
+        """Bundles offered by the letter stations."""
+        return self.warehouse.letter_manager
+
+    @property
+    def word_stations(self) -> list[WordStation]:
+        """Word stations, by index."""
+        return self.warehouse.word_stations
+
+    @property
+    def letter_stations(self) -> list[LetterStation]:
+        """Letter stations, by index."""
+        return self.warehouse.letter_stations
+
+    @property
+    def storage(self) -> StorageSpots:
+        """Storage spots and their free FIFO."""
+        return self.warehouse.storage
+
+    # ---- reading: buckets
+    @property
+    def bucket_positions(self) -> npt.NDArray[np.float64]:
+        """Bucket centres now, (M, 2) map units."""
+        return self.fleet.bucket_positions
 
     def idle_stored_buckets(self) -> list[int]:
         """Buckets resting in storage that no task has claimed, in bucket-array order."""

@@ -6,11 +6,19 @@ import numpy as np
 import pytest
 
 from ei_framework import _kernel
-from ei_framework.api import ALLOCATORS, METHODS, ConfigError, build_params
+from ei_framework.api import (
+    ALLOCATORS,
+    METHODS,
+    ConfigError,
+    DeliverLetter,
+    FetchBundle,
+    Roam,
+    StoreBucket,
+    build_params,
+)
 from ei_framework.sim.motion import MotionConfig, fleet_params
 from ei_framework.sim.run_spec import PluginChoice, RunSpec
 from ei_framework.sim.simulation import Simulation
-from ei_framework.sim.tasks import DeliverLetter, FetchBundle, Roam, StoreBucket
 from ei_framework.sim.warehouse_state import WarehouseState
 from ei_framework.world.config import WorldConfig
 from ei_framework.world.inventory import Inventory

@@ -9,9 +9,8 @@ import numpy as np
 import pytest
 from learnkit import FakeFleet, actions, learner
 
-from ei_framework.api import STATE_FEATURES, build_params
+from ei_framework.api import STATE_FEATURES, TaskKind, build_params
 from ei_framework.sim.coordinator import Coordinator
-from ei_framework.sim.tasks import TaskKind
 from ei_framework.world.config import WorldConfig
 
 WORLD = WorldConfig()  # the reference map, 200 x 300 map units
@@ -23,10 +22,12 @@ def feature(name: str, **params):
 
 
 def view(positions=None, headings=None, tasks=None):
-    fleet = SimpleNamespace(
-        positions=np.array(positions or [], float), headings=np.array(headings or [], float)
+    """The StateView members the built-in features read, and nothing else."""
+    return SimpleNamespace(
+        robot_positions=np.array(positions or [], float),
+        robot_headings=np.array(headings or [], float),
+        task_of=(tasks or []).__getitem__,
     )
-    return SimpleNamespace(fleet=fleet, executor=SimpleNamespace(tasks=tasks or []))
 
 
 def test_the_reference_map_is_200_by_300():

@@ -14,8 +14,9 @@ import numpy as np
 import pytest
 from simkit import make_spec
 
+from ei_framework.api import StoreBucket
 from ei_framework.sim.simulation import Simulation
-from ei_framework.sim.tasks import SetdownStep, StoreBucket
+from ei_framework.sim.steps import SetdownStep
 from ei_framework.world.config import WorldConfig
 
 

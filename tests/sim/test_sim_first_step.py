@@ -11,8 +11,8 @@ from __future__ import annotations
 import pytest
 from simkit import make_spec
 
+from ei_framework.api import Roam
 from ei_framework.sim.simulation import Simulation
-from ei_framework.sim.tasks import Roam
 
 DT = 1.0 / 60.0
 

@@ -34,9 +34,9 @@ from simkit import make_spec
 
 import ei_framework.world.warehouse as warehouse_module
 from ei_framework import _kernel
+from ei_framework.api import Roam
 from ei_framework.sim.motion import MotionConfig, fleet_params
 from ei_framework.sim.simulation import Simulation
-from ei_framework.sim.tasks import Roam
 from ei_framework.world.config import WorldConfig
 from ei_framework.world.dictionary import parse_words
 

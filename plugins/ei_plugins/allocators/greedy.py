@@ -25,9 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from ei_framework.api import TaskAllocator, register_allocator
-from ei_framework.sim.tasks import Roam, Task
-from ei_framework.sim.warehouse_state import WarehouseState
+from ei_framework.api import AllocatorView, Roam, Task, TaskAllocator, register_allocator
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -65,9 +63,9 @@ class GreedyAllocator(TaskAllocator):
             if not (math.isfinite(self.roam_distance) and self.roam_distance >= 0):
                 raise ValueError(f"roam_distance={self.roam_distance}: must be a finite distance >= 0")
 
-    def __init__(self, params: Params, warehouse: WarehouseState, rng: np.random.Generator) -> None:
-        super().__init__(params, warehouse, rng)
-        n_robots = warehouse.fleet.robot_count
+    def __init__(self, params: Params, view: AllocatorView, rng: np.random.Generator) -> None:
+        super().__init__(params, view, rng)
+        n_robots = view.robot_count
         # The station each robot's current trip goes to, NO_STATION if none: a robot asks for a task only
         # when its previous one is done, so these are exactly the trips in progress.
         self._to_word_station = np.full(n_robots, NO_STATION, dtype=np.int64)
@@ -77,44 +75,44 @@ class GreedyAllocator(TaskAllocator):
         """Carrying: deliver with the bucket, refill it, or store it. Empty: deliver, refill or roam."""
         self._to_word_station[robot] = NO_STATION
         self._to_letter_station[robot] = NO_STATION
-        if self.warehouse.carried_bucket(robot) >= 0:
+        if self.view.carried_bucket(robot) >= 0:
             return self._task_with_carried(robot)
         return self._task_from_storage(robot)
 
     # ---- the two situations
     def _task_with_carried(self, robot: int) -> Task:
-        state = self.warehouse
-        bucket = state.carried_bucket(robot)
-        here = state.robot_positions[robot]
+        view = self.view
+        bucket = view.carried_bucket(robot)
+        here = view.robot_positions[robot]
         if self.params.use_carried_bucket:
             carried = np.array([bucket])
             request, _ = self._best_delivery(here, carried, from_storage=False)
             if request >= 0:
-                task = state.claim_carried_delivery(robot, request)
+                task = view.claim_carried_delivery(robot, request)
                 if task is not None:
                     self._to_word_station[robot] = task.request.station
                     return task
             bundle, _, eta = self._best_refill(here, carried, from_storage=False)
             if bundle >= 0 and eta <= self.params.replenish_threshold_s:
-                refill = state.claim_carried_bundle(robot, bundle)
+                refill = view.claim_carried_bundle(robot, bundle)
                 if refill is not None:
                     self._to_letter_station[robot] = refill.bundle.station
                     return refill
         spot = self._nearest_free_spot(here)
-        return state.claim_spot(robot, spot) if spot >= 0 else self._roam(here)
+        return view.claim_spot(robot, spot) if spot >= 0 else self._roam(here)
 
     def _task_from_storage(self, robot: int) -> Task:
-        state = self.warehouse
-        here = state.robot_positions[robot]
-        idle = np.flatnonzero(~state.bucket_busy)
+        view = self.view
+        here = view.robot_positions[robot]
+        idle = np.flatnonzero(~view.bucket_busy)
         request, bucket_of_request = self._best_delivery(here, idle, from_storage=True)
         bundle, bucket_of_bundle, eta = self._best_refill(here, idle, from_storage=True)
         if bundle >= 0 and (request < 0 or eta <= self.params.replenish_threshold_s):
-            refill = state.claim_bundle(bucket_of_bundle, bundle)
+            refill = view.claim_bundle(bucket_of_bundle, bundle)
             self._to_letter_station[robot] = refill.bundle.station
             return refill
         if request >= 0:
-            delivery = state.claim_delivery(bucket_of_request, request)
+            delivery = view.claim_delivery(bucket_of_request, request)
             self._to_word_station[robot] = delivery.request.station
             return delivery
         return self._roam(here)
@@ -127,18 +125,18 @@ class GreedyAllocator(TaskAllocator):
 
         For a carried bucket (``from_storage`` False) the pickup leg and its handling time are zero.
         """
-        state = self.warehouse
-        requests = state.warehouse.word_manager.open_requests
+        view = self.view
+        requests = view.word_manager.open_requests
         if not requests or buckets.size == 0:
             return -1, -1
         letters = np.fromiter((r.letter for r in requests), dtype=np.int64, count=len(requests))
         stations = np.fromiter((r.station for r in requests), dtype=np.int64, count=len(requests))
-        holds = state.warehouse.inventory.counts[np.ix_(buckets, letters)] > 0
+        holds = view.inventory.counts[np.ix_(buckets, letters)] > 0
         if not holds.any():
             return -1, -1
-        config = state.config
+        config = view.config
         queue_s = self._word_queue_lengths()[stations] * config.bucket_to_letter_time
-        eta = self._trip_times(here, buckets, state.word_station_xy[stations], from_storage) + queue_s
+        eta = self._trip_times(here, buckets, view.word_station_xy[stations], from_storage) + queue_s
         eta = np.where(holds, eta, np.inf)
         row, col = np.unravel_index(int(np.argmin(eta)), eta.shape)
         return int(col), int(buckets[row])
@@ -147,19 +145,19 @@ class GreedyAllocator(TaskAllocator):
         self, here: FloatArray, buckets: npt.NDArray[np.int64], from_storage: bool
     ) -> tuple[int, int, float]:
         """(offered-bundle index, bucket, estimated time s) of the quickest refill, (-1, -1, inf) if none."""
-        state = self.warehouse
-        config = state.config
-        bundles = state.warehouse.letter_manager.available
+        view = self.view
+        config = view.config
+        bundles = view.letter_manager.available
         if not bundles or buckets.size == 0:
             return -1, -1, math.inf
-        counts = state.warehouse.inventory.counts
-        room = state.warehouse.inventory.capacity - counts[buckets].sum(axis=1)
+        counts = view.inventory.counts
+        room = view.inventory.capacity - counts[buckets].sum(axis=1)
         fits = room >= config.bundle_size
         if not fits.any():
             return -1, -1, math.inf
         stations = np.fromiter((b.station for b in bundles), dtype=np.int64, count=len(bundles))
         queue_s = self._letter_queue_lengths()[stations] * config.letter_to_bucket_time
-        eta = self._trip_times(here, buckets, state.letter_station_xy[stations], from_storage)
+        eta = self._trip_times(here, buckets, view.letter_station_xy[stations], from_storage)
         eta = eta + queue_s + config.letter_to_bucket_time
         eta[~fits] = np.inf
         row, col = np.unravel_index(int(np.argmin(eta)), eta.shape)
@@ -173,9 +171,9 @@ class GreedyAllocator(TaskAllocator):
         The service at the target is added by the caller; for word stations it is the same for every
         option and does not change the choice.
         """
-        state = self.warehouse
-        config = state.config
-        bucket_xy = state.bucket_positions[buckets]
+        view = self.view
+        config = view.config
+        bucket_xy = view.bucket_positions[buckets]
         to_target = np.hypot(*(bucket_xy[:, None, :] - targets[None, :, :]).transpose(2, 0, 1))
         if not from_storage:
             return to_target / config.max_velocity
@@ -184,17 +182,17 @@ class GreedyAllocator(TaskAllocator):
 
     def _word_queue_lengths(self) -> FloatArray:
         """Per word station: requests waiting or in service plus robots still on their way there."""
-        state = self.warehouse
-        stations = state.warehouse.word_stations
+        view = self.view
+        stations = view.word_stations
         queued = np.array([s.pending_requests + s.busy for s in stations], dtype=np.float64)
-        return queued + self._on_the_way(self._to_word_station, state.word_station_xy)
+        return queued + self._on_the_way(self._to_word_station, view.word_station_xy)
 
     def _letter_queue_lengths(self) -> FloatArray:
         """Per letter station: as :meth:`_word_queue_lengths`."""
-        state = self.warehouse
-        stations = state.warehouse.letter_stations
+        view = self.view
+        stations = view.letter_stations
         queued = np.array([s.pending_requests + s.busy for s in stations], dtype=np.float64)
-        return queued + self._on_the_way(self._to_letter_station, state.letter_station_xy)
+        return queued + self._on_the_way(self._to_letter_station, view.letter_station_xy)
 
     def _on_the_way(self, targets: npt.NDArray[np.int64], station_xy: FloatArray) -> FloatArray:
         """Robots with a trip to each station that are not yet parked at it (parked ones have filed).
@@ -206,16 +204,13 @@ class GreedyAllocator(TaskAllocator):
         if travelling.size == 0:
             return np.zeros(len(station_xy))
         where = station_xy[targets[travelling]]
-        away = (
-            np.hypot(*(self.warehouse.robot_positions[travelling] - where).T)
-            > self.warehouse.config.station_radius
-        )
+        away = np.hypot(*(self.view.robot_positions[travelling] - where).T) > self.view.config.station_radius
         return np.bincount(targets[travelling][away], minlength=len(station_xy)).astype(np.float64)
 
     # ---- storing and roaming
     def _nearest_free_spot(self, here: FloatArray) -> int:
         """The free storage spot closest to ``here``, -1 if none is free."""
-        storage = self.warehouse.warehouse.storage
+        storage = self.view.storage
         free = storage.free_spots()
         if not free:
             return -1
@@ -224,4 +219,4 @@ class GreedyAllocator(TaskAllocator):
 
     def _roam(self, here: FloatArray) -> Roam:
         """A point uniform over where a robot centre can be, within ``roam_distance`` per axis of ``here``."""
-        return self.warehouse.roam(self.rng, near=here, within=self.params.roam_distance)
+        return self.view.roam(self.rng, near=here, within=self.params.roam_distance)

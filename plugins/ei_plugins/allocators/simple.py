@@ -8,8 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ei_framework.api import TaskAllocator, register_allocator
-from ei_framework.sim.tasks import Task
+from ei_framework.api import Task, TaskAllocator, register_allocator
 
 
 @register_allocator("simple")
@@ -21,30 +20,30 @@ class SimpleAllocator(TaskAllocator):
         """The reference allocator has no parameters: every rule of it is the reference's."""
 
     def _roam(self) -> Task:
-        return self.warehouse.roam(self.rng)
+        return self.view.roam(self.rng)
 
     def next_task(self, robot: int) -> Task:
         """Try the reference's four options in order."""
-        state = self.warehouse
-        if state.carried_bucket(robot) >= 0:
-            store = state.claim_oldest_spot(robot)
+        view = self.view
+        if view.carried_bucket(robot) >= 0:
+            store = view.claim_oldest_spot(robot)
             # With one more spot than buckets a free spot always exists; roaming keeps the robot busy
             # (and the bucket with it) in a world configured otherwise.
             return store if store is not None else self._roam()
-        words = state.warehouse.word_manager
-        inventory = state.warehouse.inventory
+        words = view.word_manager
+        inventory = view.inventory
         # The two scans use different orders because the reference's do: deliveries walk its inventory
         # list, built in bucket-array order; refills walk its idle-bucket set, in the order buckets were
         # last stored. With every request claimed (common in a crowded warehouse) the first cannot succeed.
         if words.has_open_requests:
-            for bucket in state.idle_stored_buckets():
+            for bucket in view.idle_stored_buckets():
                 for letter in inventory.letters_in(bucket):
                     request = words.first_request_for(letter)
                     if request >= 0:
-                        return state.claim_delivery(bucket, request)
-        if state.warehouse.letter_manager.available:
-            bundle_letters = state.config.bundle_size
-            for bucket in state.idle_stored_buckets_by_release():
+                        return view.claim_delivery(bucket, request)
+        if view.letter_manager.available:
+            bundle_letters = view.config.bundle_size
+            for bucket in view.idle_stored_buckets_by_release():
                 if inventory.has_room_for(bucket, bundle_letters):
-                    return state.claim_bundle(bucket, 0)
+                    return view.claim_bundle(bucket, 0)
         return self._roam()

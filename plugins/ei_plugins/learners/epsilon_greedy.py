@@ -7,22 +7,11 @@ in an action set, numpy's per-call overhead would cost more than the arithmetic.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Protocol
+
+from ei_framework.api import RandomDraws
 
 
-class Draws(Protocol):
-    """What the choice needs of a generator: ``random.Random`` and ``_kernel.Random`` both qualify."""
-
-    def random(self) -> float:
-        """Uniform in [0, 1)."""
-        ...
-
-    def randrange(self, n: int) -> int:
-        """Uniform in 0 .. n-1."""
-        ...
-
-
-def epsilon_greedy_min(q: Sequence[float], epsilon: float, rng: Draws) -> int:
+def epsilon_greedy_min(q: Sequence[float], epsilon: float, rng: RandomDraws) -> int:
     """With probability epsilon a uniformly random index, else an index of the smallest cost.
 
     Ties among the smallest costs are broken uniformly at random: with all tables starting at zero,
@@ -33,7 +22,7 @@ def epsilon_greedy_min(q: Sequence[float], epsilon: float, rng: Draws) -> int:
     return greedy_min(q, rng)
 
 
-def greedy_min(q: Sequence[float], rng: Draws | None = None) -> int:
+def greedy_min(q: Sequence[float], rng: RandomDraws | None = None) -> int:
     """An index of the smallest cost; ties at random when a generator is given, else the first."""
     smallest = min(q)
     best = [i for i, value in enumerate(q) if value == smallest]

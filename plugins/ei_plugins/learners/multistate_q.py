@@ -31,10 +31,11 @@ class MultiStateQ(Learner):
             if not 0.0 <= self.gamma <= 1.0:
                 raise ValueError(f"gamma={self.gamma} is invalid: must be in [0, 1]")
 
+    # The kernel backend's stream, as for stateless_q: both paths draw the same numbers.
+    random_source = _kernel.Random
+
     def __init__(self, *args: object, **kwargs: object) -> None:
         super().__init__(*args, **kwargs)  # type: ignore[arg-type]
-        # The kernel backend's stream, as for stateless_q: both paths draw the same numbers.
-        self.random = _kernel.Random(self.seed)
         # Rows are created on first visit: most (state, robot) pairs of a large state space never occur.
         self.q: list[dict[int, list[float]]] = [{} for _ in range(self.n_robots)]
 

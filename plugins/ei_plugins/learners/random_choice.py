@@ -22,9 +22,10 @@ class RandomChoice(Learner):
     class Params:
         """Random choice has no parameters."""
 
+    random_source = _kernel.Random  # the kernel learner's stream, so either path draws the same numbers
+
     def __init__(self, *args: object, **kwargs: object) -> None:
         super().__init__(*args, **kwargs)  # type: ignore[arg-type]
-        self.random = _kernel.Random(self.seed)
         self._flat = [0.0] * self.actions.size
 
     def choose(self, robot: int, state: int) -> int:

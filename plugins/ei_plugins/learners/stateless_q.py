@@ -33,12 +33,12 @@ class StatelessQ(Learner):
     """One Q value per action and robot (plain lists: read and written once per conflict)."""
 
     Params = QParams
+    # The kernel backend's own stream: deciding here or in the kernel then draws the same numbers, so
+    # use_kernel_learner changes the speed of a run, never its results.
+    random_source = _kernel.Random
 
     def __init__(self, *args: object, **kwargs: object) -> None:
         super().__init__(*args, **kwargs)  # type: ignore[arg-type]
-        # The kernel backend's own stream: deciding here or in the kernel then draws the same numbers, so
-        # use_kernel_learner changes the speed of a run, never its results.
-        self.random = _kernel.Random(self.seed)
         self.q = [[0.0] * self.actions.size for _ in range(self.n_robots)]
 
     def choose(self, robot: int, state: int) -> int:

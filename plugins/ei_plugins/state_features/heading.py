@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ei_framework.api import KernelHeading, StateFeature, register_state_feature
+from ei_framework.api import KernelHeading, StateFeature, StateView, register_state_feature
 
 
 @register_state_feature("heading")
@@ -28,9 +28,9 @@ class Heading(StateFeature):
         """Number of bins."""
         return self.params.bins
 
-    def observe(self, robot: int, view: object) -> int:
+    def observe(self, robot: int, view: StateView) -> int:
         """The bin of the robot's heading, wrapped to [-pi, pi)."""
-        heading = float(view.fleet.headings[robot])  # type: ignore[attr-defined]
+        heading = float(view.robot_headings[robot])
         fraction = ((heading + math.pi) % (2 * math.pi)) / (2 * math.pi)
         return min(int(fraction * self.params.bins), self.params.bins - 1)
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ei_framework.api import KernelPosition, StateFeature, register_state_feature
+from ei_framework.api import KernelPosition, StateFeature, StateView, register_state_feature
 
 
 @register_state_feature("position")
@@ -29,9 +29,9 @@ class Position(StateFeature):
         """Number of cells."""
         return self.params.x_cells * self.params.y_cells
 
-    def observe(self, robot: int, view: object) -> int:
+    def observe(self, robot: int, view: StateView) -> int:
         """The robot's cell now."""
-        x, y = view.fleet.positions[robot]  # type: ignore[attr-defined]
+        x, y = view.robot_positions[robot]
         nx, ny = self.params.x_cells, self.params.y_cells
         column = min(max(int(x / self.world.map_width * nx), 0), nx - 1)
         row = min(max(int(y / self.world.map_height * ny), 0), ny - 1)

@@ -4,8 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ei_framework.api import KernelTask, StateFeature, register_state_feature
-from ei_framework.sim.tasks import TaskKind
+from ei_framework.api import KernelTask, StateFeature, StateView, TaskKind, register_state_feature
 
 _KINDS = list(TaskKind)
 
@@ -23,9 +22,9 @@ class Task(StateFeature):
         """Number of task kinds."""
         return len(_KINDS)
 
-    def observe(self, robot: int, view: object) -> int:
+    def observe(self, robot: int, view: StateView) -> int:
         """Index of the current task's kind (roam while between tasks)."""
-        task = view.executor.tasks[robot]  # type: ignore[attr-defined]
+        task = view.task_of(robot)
         return _KINDS.index(task.kind) if task is not None else _KINDS.index(TaskKind.ROAM)
 
     def kernel_feature(self) -> KernelTask:

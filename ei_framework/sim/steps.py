@@ -1,0 +1,69 @@
+"""The steps a robot task expands into: what the robot executes, one kernel command per step.
+
+Tasks themselves are public (:mod:`ei_framework.api.tasks`: allocators return them); their steps are the
+executor's business. The expansion follows the reference's BucketbotExample (alphabet-soup reference,
+section 6): a station trip is drive to the bucket, pick it up, drive to the approach point on the station's
++y side, drive to the centre, have the station transfer, and leave to the exit point on the -y side.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+
+from ei_framework.world.letters import Letter
+
+
+class StepKind(enum.Enum):
+    """Step categories, used for time shares in the results."""
+
+    MOVE = "move"
+    PICKUP = "pickup"
+    SETDOWN = "setdown"
+    TRANSFER = "transfer"  # parked at a station, waiting for the letter or bundle
+
+
+@dataclass(frozen=True)
+class MoveStep:
+    """Drive to (x, y) with the reference's move behaviour."""
+
+    x: float
+    y: float
+    kind: StepKind = StepKind.MOVE
+
+
+@dataclass(frozen=True)
+class PickupStep:
+    """Pick up ``bucket`` (the robot has arrived at its centre)."""
+
+    bucket: int
+    kind: StepKind = StepKind.PICKUP
+
+
+@dataclass(frozen=True)
+class SetdownStep:
+    """Set the carried bucket down; it now holds storage spot ``spot``."""
+
+    spot: int
+    kind: StepKind = StepKind.SETDOWN
+
+
+@dataclass(frozen=True)
+class WordTransferStep:
+    """Ask word station ``station`` to take ``letter`` from the carried bucket, and wait."""
+
+    station: int
+    letter: Letter
+    kind: StepKind = StepKind.TRANSFER
+
+
+@dataclass(frozen=True)
+class BundleTransferStep:
+    """Ask letter station ``station`` to put a bundle of ``letter`` into the carried bucket, and wait."""
+
+    station: int
+    letter: Letter
+    kind: StepKind = StepKind.TRANSFER
+
+
+Step = MoveStep | PickupStep | SetdownStep | WordTransferStep | BundleTransferStep
