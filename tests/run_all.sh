@@ -29,8 +29,9 @@ install_gtest() {
 echo "== ruff check"
 ruff check . || failed+=(ruff)
 
-# The pytest script, unlike `python -m pytest`, keeps the source tree off sys.path, so the tests
-# import the installed package with its compiled _kernel.
+# The pytest script, unlike `python -m pytest`, does not put the current directory first on sys.path,
+# and pytest's --import-mode=append (pyproject.toml) puts the repository root, which the tests package
+# needs, last: the tests import the installed package with its compiled _kernel.
 echo "== pytest"
 pytest
 status=$?

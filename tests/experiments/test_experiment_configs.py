@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import pytest
-from expkit import FIGURES, LINES, PAPER_ROBOTS
 from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
 from ei_framework.cli.conf_dir import conf_dir
 from ei_framework.cli.run_config import specs_from_config
+from tests.experiments.expkit import FIGURES, LINES, PAPER_ROBOTS
 
 
 @pytest.fixture(scope="module")

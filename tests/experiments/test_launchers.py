@@ -11,9 +11,9 @@ import importlib.util
 from pathlib import Path
 
 import pytest
-from expkit import console, run
 
 from ei_framework.results_file import read_jsonl
+from tests.experiments.expkit import console, run
 
 pytestmark = pytest.mark.launcher
 

@@ -9,10 +9,10 @@ import statistics
 from pathlib import Path
 
 import pytest
-from expkit import console, run
 
 from ei_framework.report.table import load_rows, markdown_table
 from ei_framework.results_file import read_jsonl, write_jsonl_atomically
+from tests.experiments.expkit import console, run
 
 pytest.importorskip("hydra_plugins.hydra_joblib_launcher", reason="pip install hydra-joblib-launcher")
 

@@ -10,9 +10,9 @@ import statistics
 
 import pytest
 import yaml
-from expkit import console, run
 
 from ei_framework.results_file import read_jsonl
+from tests.experiments.expkit import console, run
 
 pytestmark = pytest.mark.launcher
 

@@ -15,15 +15,8 @@ from ei_framework.cli.conf_dir import conf_dir
 
 
 def actions(*labels: str) -> ActionSet:
-    """An action set from labels like ``repel(200ms)``; the class is the part before the parenthesis."""
-    classes: list[str] = []
-    class_of = []
-    for label in labels:
-        name = label.split("(")[0]
-        if name not in classes:
-            classes.append(name)
-        class_of.append(classes.index(name))
-    return ActionSet(tuple(labels), tuple(class_of), tuple(classes))
+    """The action set the core builds for methods labelled so, e.g. ``repel(200ms)`` of class ``repel``."""
+    return ActionSet.of((label.split("(")[0], label) for label in labels)
 
 
 def learner(

@@ -10,11 +10,11 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
-from learnkit import FakeFleet, actions
 
 from ei_framework import _kernel
 from ei_framework.api import REWARDS, Conflict, Learner, Reflex
 from ei_framework.sim.coordinator import Coordinator
+from tests.learning.learnkit import FakeFleet, actions
 
 
 class StubLearner(Learner):

@@ -5,9 +5,9 @@ from __future__ import annotations
 from collections import Counter
 
 import pytest
-from learnkit import actions, assert_frequencies, learner
 
 from ei_framework.api import ConfigError
+from tests.learning.learnkit import actions, assert_frequencies, learner
 
 THREE = actions("repel(200ms)", "noise(500ms)", "best_evade(200ms)")
 

@@ -5,7 +5,8 @@ from __future__ import annotations
 from collections import Counter
 
 import pytest
-from learnkit import actions, assert_frequencies, learner
+
+from tests.learning.learnkit import actions, assert_frequencies, learner
 
 # Classes in first-appearance order: repel = 0 (actions 0, 1), noise = 1 (actions 2, 4), best_evade = 2 (3).
 SET = actions("repel(200ms)", "repel(500ms)", "noise(200ms)", "best_evade(200ms)", "noise(500ms)")

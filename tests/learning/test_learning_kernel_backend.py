@@ -22,6 +22,7 @@ from ei_framework.sim.motion import MotionConfig
 from ei_framework.sim.run_spec import PluginChoice, RunSpec
 from ei_framework.sim.simulation import Simulation
 from ei_framework.world.config import WorldConfig
+from tests.sim.simkit import comparable
 
 PAPER_BASE = configured_action_set("paper_base")
 CASES = {
@@ -34,11 +35,6 @@ CASES = {
 
 def choice(registry, name, kind, **params):
     return PluginChoice(name, build_params(registry.get(name), kind, params))
-
-
-def comparable(summary):
-    """A summary without the fields that may differ between identical runs."""
-    return {k: v for k, v in summary.items() if k not in ("wall_seconds", "config")}
 
 
 def learning_spec(learner: str, state: tuple[str, ...] = (), actions=PAPER_BASE, **fields) -> RunSpec:

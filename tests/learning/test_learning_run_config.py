@@ -5,11 +5,11 @@ from __future__ import annotations
 import dataclasses
 
 import pytest
-from learnkit import composed_config
 
 from ei_framework.api import METHODS, ConfigError
 from ei_framework.cli.run_config import specs_from_config
 from ei_framework.sim.simulation import Simulation
+from tests.learning.learnkit import composed_config
 
 
 def specs(*overrides):

@@ -7,11 +7,11 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
-from learnkit import FakeFleet, actions, learner
 
 from ei_framework.api import STATE_FEATURES, TaskKind, build_params
 from ei_framework.sim.coordinator import Coordinator
 from ei_framework.world.config import WorldConfig
+from tests.learning.learnkit import FakeFleet, actions, learner
 
 WORLD = WorldConfig()  # the reference map, 200 x 300 map units
 

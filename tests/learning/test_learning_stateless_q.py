@@ -5,7 +5,8 @@ from __future__ import annotations
 from collections import Counter
 
 import pytest
-from learnkit import actions, assert_frequencies, learner
+
+from tests.learning.learnkit import actions, assert_frequencies, learner
 
 FOUR = actions("original", "repel(200ms)", "noise(500ms)", "best_evade(200ms)")
 

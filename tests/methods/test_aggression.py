@@ -3,9 +3,9 @@
 import math
 
 import pytest
-from methodkit import CENTRE, DT, angle_between, conflict, fleet_of, make_method
 
 from ei_framework import _kernel as k
+from tests.methods.methodkit import CENTRE, DT, angle_between, conflict, fleet_of, make_method
 
 
 def head_on():

@@ -4,9 +4,9 @@ import math
 
 import numpy as np
 import pytest
-from methodkit import CENTRE, DT, angle_between, conflict, done_times, fleet_of, make_method
 
 from ei_framework import _kernel as k
+from tests.methods.methodkit import CENTRE, DT, angle_between, conflict, done_times, fleet_of, make_method
 
 H = 0.3  # start heading of the robot, radians: not a multiple of 90 degrees, so directions are told apart
 

@@ -3,9 +3,9 @@
 import math
 
 import pytest
-from methodkit import CENTRE, fleet_of, make_method
 
 from ei_framework.api import METHODS, ConfigError, build_params
+from tests.methods.methodkit import CENTRE, fleet_of, make_method
 
 TIMED = [
     "best_evade", "repel", "noise", "aggression", "dynamic_window",

@@ -6,12 +6,13 @@ from typing import Any
 
 import pytest
 from hydra import compose, initialize_config_dir
-from methodkit import BUILTIN
 from omegaconf import OmegaConf
 
 from ei_framework.cli.conf_dir import conf_dir
 from ei_framework.cli.run_config import specs_from_config
 from ei_framework.sim.simulation import Simulation
+from tests.methods.methodkit import BUILTIN
+from tests.sim.simkit import comparable
 
 REFLEX = [
     "original",
@@ -30,7 +31,6 @@ DIRECTIONS = ["north", "east", "south", "west", "left", "right", "forward", "bac
 # Those that keep the warehouse working; the fixed directions, repel and aggression jam a 20-robot
 # warehouse within a minute (as the paper finds for the reactive methods, section 4.1.3).
 PRODUCTIVE = ["original", "best_evade", "noise", "dynamic_window"]
-VARYING = ("wall_seconds", "config", "python_decisions")
 
 
 def summary(name: str, *overrides: str) -> dict[str, Any]:
@@ -40,10 +40,6 @@ def summary(name: str, *overrides: str) -> dict[str, Any]:
         )
     (spec,) = specs_from_config(OmegaConf.to_container(cfg, resolve=True))
     return Simulation(spec).run()
-
-
-def comparable(result: dict[str, Any]) -> dict[str, Any]:
-    return {k: v for k, v in result.items() if k not in VARYING}
 
 
 def test_every_method_has_a_config_naming_it():
@@ -70,4 +66,4 @@ def test_use_reflexes_does_not_change_the_run(name):
     in_python = summary(name, "use_reflexes=false")
     assert with_reflexes["python_decisions"] == 0
     assert in_python["python_decisions"] == in_python["conflicts"] > 0
-    assert comparable(with_reflexes) == comparable(in_python)
+    assert comparable(with_reflexes, "python_decisions") == comparable(in_python, "python_decisions")

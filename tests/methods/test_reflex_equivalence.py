@@ -6,10 +6,10 @@ Any difference -- a heading off in the last bit, a different draw -- would make 
 
 import numpy as np
 import pytest
-from methodkit import BUILTIN, R, make_method
 
 from ei_framework import _kernel as k
 from ei_framework.api import METHODS, Conflict
+from tests.methods.methodkit import BUILTIN, R, make_method
 
 REFLEX_METHODS = [
     "original", "best_evade", "repel", "noise", "aggression",

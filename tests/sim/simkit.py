@@ -31,6 +31,11 @@ def make_spec(
     )
 
 
-def comparable(summary: dict[str, Any]) -> dict[str, Any]:
-    """A run summary without the fields that may legitimately differ between identical runs."""
-    return {k: v for k, v in summary.items() if k not in ("wall_seconds", "config")}
+def comparable(summary: dict[str, Any], *also: str) -> dict[str, Any]:
+    """A run summary without the fields that may legitimately differ between identical runs (and ``also``).
+
+    ``wall_seconds`` is timing; ``config`` echoes how the run was asked for, which two equivalent runs
+    may spell differently (``use_reflexes``, say).
+    """
+    left_out = {"wall_seconds", "config", *also}
+    return {k: v for k, v in summary.items() if k not in left_out}

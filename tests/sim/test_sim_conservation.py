@@ -12,12 +12,12 @@ from collections import Counter
 
 import numpy as np
 import pytest
-from simkit import make_spec
 
 from ei_framework.api import StoreBucket
 from ei_framework.sim.simulation import Simulation
 from ei_framework.sim.steps import SetdownStep
 from ei_framework.world.config import WorldConfig
+from tests.sim.simkit import make_spec
 
 
 class InvariantChecker:

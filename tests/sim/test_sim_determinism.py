@@ -2,9 +2,8 @@
 
 from __future__ import annotations
 
-from simkit import comparable, make_spec
-
 from ei_framework.sim.simulation import Simulation
+from tests.sim.simkit import comparable, make_spec
 
 
 def test_same_spec_same_summary():

@@ -12,9 +12,9 @@ cone test (at most dt of each ~0.25 s manoeuvre cycle, 7 %) yet tight enough to 
 from __future__ import annotations
 
 import numpy as np
-from simkit import make_spec
 
 from ei_framework.sim.simulation import Simulation
+from tests.sim.simkit import make_spec
 
 SEEDS = range(8)
 ROBOTS = 20

@@ -9,10 +9,10 @@ the stations. The expectations below are counted from the reference's capacities
 from __future__ import annotations
 
 import pytest
-from simkit import make_spec
 
 from ei_framework.api import Roam
 from ei_framework.sim.simulation import Simulation
+from tests.sim.simkit import make_spec
 
 DT = 1.0 / 60.0
 

@@ -15,9 +15,8 @@ import json
 import os
 from pathlib import Path
 
-from simkit import comparable, make_spec
-
 from ei_framework.sim.simulation import Simulation
+from tests.sim.simkit import comparable, make_spec
 
 GOLDEN = Path(__file__).parent / "golden" / "default_short.json"
 

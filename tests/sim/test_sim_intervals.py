@@ -9,10 +9,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from simkit import make_spec
 
 from ei_framework import _kernel
 from ei_framework.sim.simulation import Simulation
+from tests.sim.simkit import make_spec
 
 
 def run_capturing_log(**fields):

@@ -10,9 +10,9 @@ from __future__ import annotations
 import signal
 
 import pytest
-from simkit import make_spec
 
 from ei_framework.sim.simulation import Simulation
+from tests.sim.simkit import make_spec
 
 
 @pytest.fixture

@@ -7,9 +7,9 @@ The reflex is documented as a pure speed-up: the kernel installs the same evade 
 from __future__ import annotations
 
 import pytest
-from simkit import comparable, make_spec
 
 from ei_framework.sim.simulation import Simulation
+from tests.sim.simkit import comparable, make_spec
 
 
 @pytest.mark.parametrize("seed", [0, 1])

@@ -30,7 +30,6 @@ import math
 
 import numpy as np
 import pytest
-from simkit import make_spec
 
 import ei_framework.world.warehouse as warehouse_module
 from ei_framework import _kernel
@@ -39,6 +38,7 @@ from ei_framework.sim.motion import MotionConfig, fleet_params
 from ei_framework.sim.simulation import Simulation
 from ei_framework.world.config import WorldConfig
 from ei_framework.world.dictionary import parse_words
+from tests.sim.simkit import make_spec
 
 DT = 1.0 / 60.0
 V, A = 50.0, 100.0
