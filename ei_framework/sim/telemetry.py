@@ -76,13 +76,13 @@ def learning_telemetry(
         "timeline": timeline,
         "final_greedy": final_greedy,
     }
-    final_parameter = _final_parameters(learner)
+    final_parameter = final_parameters(learner)
     if final_parameter is not None:
         record["final_parameter"] = final_parameter
     return record
 
 
-def _final_parameters(learner: Learner) -> dict[str, str] | None:
+def final_parameters(learner: Learner) -> dict[str, str] | None:
     """Per class, the member most robots would use now; None for a learner that does not choose members.
 
     The paper fixes each method's parameter at what learning converged to: the most common greedy member

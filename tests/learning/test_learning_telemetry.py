@@ -12,10 +12,11 @@ from collections import defaultdict
 import numpy as np
 import pytest
 
-from ei_framework.api import LEARNERS, METHODS, build_params
+from ei_framework.api import LEARNERS, METHODS, ActionSet, Learner, build_params
 from ei_framework.sim.motion import MotionConfig
 from ei_framework.sim.run_spec import PluginChoice, RunSpec
 from ei_framework.sim.simulation import Simulation
+from ei_framework.sim.telemetry import final_parameters
 from ei_framework.world.config import WorldConfig
 
 DURATION_S, WINDOW_S = 60.0, 30.0
@@ -121,3 +122,47 @@ def test_timeline_bins_cover_every_rewarded_decision():
     assert [b["t0_s"] for b in bins] == [0.0]  # a 60-s run fits in one 60-s bin
     assert sum(e["chosen"] for e in bins[0]["actions"].values()) == len(online)
     assert sum(learning["final_greedy"].values()) == 20
+
+
+class MemberTable(Learner):
+    """A learner whose greedy member per (robot, class) is a fixed table (None: does not choose members)."""
+
+    Params = None
+    plugin_name = "member_table"
+
+    def __init__(self, table):
+        labels = ("a(1)", "a(2)", "b(1)", "b(2)", "b(3)")
+        super().__init__(
+            None, ActionSet.of((label[0], label) for label in labels), len(table), 1, np.random.default_rng(0)
+        )
+        self.table = table
+
+    def choose(self, robot, state):
+        return 0
+
+    def update(self, robot, action, cost, state, next_state):
+        pass
+
+    def greedy_member(self, robot, cls):
+        return self.table[robot][cls]
+
+
+def test_final_parameters_are_the_member_most_robots_would_use():
+    # Class a: members 0, 0, 1 -> a(1); class b: 4, 3, 4 -> b(3).
+    learner = MemberTable([[0, 4], [0, 3], [1, 4]])
+    assert final_parameters(learner) == {"a": "a(1)", "b": "b(3)"}
+
+
+def test_a_learner_that_does_not_choose_members_has_no_final_parameters():
+    assert final_parameters(MemberTable([[None, None], [None, None]])) is None
+    stateless = LEARNERS.get("stateless_q")
+    learner = stateless(
+        stateless.Params(), ActionSet.of([("a", "a(1)"), ("a", "a(2)")]), 2, 1, np.random.default_rng(0)
+    )
+    assert learner.greedy_member(0, 0) is None
+    assert final_parameters(learner) is None
+
+
+def test_the_record_has_final_parameters_only_for_a_learner_with_members():
+    _, summary = run([method("repel", duration_ms=200), method("repel", duration_ms=500)], seed=1)
+    assert "final_parameter" not in summary["learning"]  # stateless_q
