@@ -13,8 +13,8 @@ Rows, all 100 robots on the reference map, 600 s, dt 1/60 s, same seed, each the
   so their time is compared per simulated second.
 
 Every learning row runs twice: decided by the kernel learner (the default) and on the Python path
-(``use_kernel_learner=False``, the reference implementation), for comparison. The two paths draw from
-different generators, so their paper_base trajectories differ in detail, not in distribution.
+(``use_kernel_learner=False``, the reference implementation), for comparison. The two paths draw the same
+numbers from the same generator, so each pair has identical trajectories and differs only in time.
 
 Cost per decision = (loop wall - baseline loop wall) / conflicts, for the rows with the baseline's
 trajectories; for the others it is n/a.

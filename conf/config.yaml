@@ -18,7 +18,7 @@ duration: 600.0       # simulated seconds per replication
 window: 300.0         # the last `window` seconds are the measurement window
 dt: reference         # reference: to the earliest robot or station event, in [1/60, 0.144] s; or a fixed step in seconds
 use_reflexes: true    # let the kernel apply fixed methods' answers itself (identical results, faster)
-use_kernel_learner: true  # let the kernel run stateless_q/multistate_q itself (same rules, own random stream)
+use_kernel_learner: true  # let the kernel run stateless_q/multistate_q/random itself (identical results, faster)
 render: none          # none | png | gif: a picture of the first replication
 results_file: results.jsonl
 

@@ -31,9 +31,9 @@ class RunSpec:
         use_reflexes: Let the kernel apply fixed methods' answers itself (a speed-up; results are equal).
             False sends every conflict to Python, learning included.
         use_kernel_learner: Let the kernel run a learner that has a kernel backend (stateless_q,
-            multistate_q over reflex actions) instead of Python. Same rules; the Python learner draws from
-            ``random.Random``, the kernel from its own generator, so the two paths agree in distribution
-            (and exactly when the Python learner is given a ``_kernel.Random`` of the same seed).
+            multistate_q and random over reflex actions) instead of Python. Same rules and the same draws:
+            those learners draw from a ``_kernel.Random`` of the kernel learner's seed on the Python path
+            too, so the results are identical and only the speed differs.
         learner, reward, actions, state: What robots learn with; an empty ``actions`` means ``(method,)``.
     """
 
