@@ -57,8 +57,8 @@ class IntervalBook:
         """Account a chunk of drained log (events in time order).
 
         A chunk holds tens of thousands of events at 1000 robots, so this runs on contiguous copies of the
-        fields, counts every (robot, event kind) pair in one bincount and selects with index arrays: each
-        boolean-mask selection of a strided log field cost as much as all the arithmetic.
+        fields, counts every (robot, event kind) pair in one bincount and selects with index arrays, which
+        are cheaper than boolean masks over the strided log fields.
         """
         if len(log) == 0:
             return

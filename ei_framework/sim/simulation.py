@@ -40,8 +40,8 @@ from ei_framework.world.stations import Station
 from ei_framework.world.warehouse import build_warehouse
 
 LOG_DRAIN_INTERVAL_S = 120.0
-"""Simulated seconds between bulk reads of the kernel log: bounds its memory (about 10 MB at 1000 robots), and
-each read costs a fixed few numpy calls, which at 30 s was 2 % of a 20-robot run."""
+"""Simulated seconds between bulk reads of the kernel log: bounds its memory (about 10 MB at 1000 robots)
+while keeping the fixed cost of a read (a few numpy calls) small beside a small fleet's run."""
 
 
 def _params(cls: type, choice: PluginChoice) -> Any:

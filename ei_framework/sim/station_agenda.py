@@ -1,10 +1,10 @@
 """When each station next changes state by itself, kept in a heap so the loop never scans every station.
 
 The simulation loop needs the earliest station event after every kernel event, and at a wake-up the
-stations that are due. Scanning all stations for both cost O(stations) per event, which on the 1000-robot
-scaled map (500 stations, a few busy) was most of Python's share of the loop. A station's clock changes
-only when a robot files a request there or when it is advanced, so those two moments push its new time;
-entries a later change made obsolete stay in the heap and are dropped when they surface.
+stations that are due. Scanning all stations for both would cost O(stations) per event, while on a large
+map only a few of the hundreds of stations are busy at a time. A station's clock changes only when a robot
+files a request there or when it is advanced, so those two moments push its new time; entries a later
+change made obsolete stay in the heap and are dropped when they surface.
 """
 
 from __future__ import annotations

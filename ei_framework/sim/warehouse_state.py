@@ -106,8 +106,8 @@ class WarehouseState:
 
     def idle_stored_buckets(self) -> list[int]:
         """Buckets resting in storage that no task has claimed, in bucket-array order."""
-        # tolist() makes the Python ints in C; a comprehension over numpy scalars costs 0.3 ms per call
-        # with the scaled map's 3 400 buckets, once per task assignment.
+        # tolist() makes the Python ints in C: this runs once per task assignment, over thousands of buckets
+        # on a large map.
         return (~self.bucket_busy).nonzero()[0].tolist()
 
     def idle_stored_buckets_by_release(self) -> list[int]:

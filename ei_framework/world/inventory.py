@@ -58,8 +58,8 @@ class Inventory:
 
     def letters_in(self, bucket: int) -> list[Letter]:
         """Distinct letters present in a bucket, in ascending code order."""
-        # nonzero() on the 1-D row skips flatnonzero's ravel wrapper: half the cost of a call the simple
-        # allocator makes once per bucket it considers.
+        # nonzero() on the 1-D row skips flatnonzero's ravel wrapper; the simple allocator calls this once
+        # per bucket it considers.
         return self._counts[bucket].nonzero()[0].tolist()
 
     def buckets_holding(self, letter: Letter) -> npt.NDArray[np.int64]:

@@ -55,9 +55,9 @@ class AvailableBundle:
 class StationsWithRoom(Generic[_S]):
     """The stations of a manager that have room, in list order, without testing every station each round.
 
-    Settling runs after every station wake-up; on the scaled map, testing all 250 stations of each kind in
-    every round cost about 0.25 s of a 1000-robot run. A station gains room only when it says so (its room
-    listeners); it is dropped from the candidates when a round finds it full, so the candidates always
+    Settling runs after every station wake-up, and on a large map most stations are full at any moment, so
+    testing every station in every round would dominate it. A station gains room only when it says so (its
+    room listeners); it is dropped from the candidates when a round finds it full, so the candidates always
     include every station with room and a round visits the same stations as a scan of all of them.
     """
 
