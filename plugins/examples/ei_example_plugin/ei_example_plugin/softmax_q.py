@@ -8,14 +8,13 @@ smallest Q is the likeliest, and an action worse by ``temperature`` is e times l
 from __future__ import annotations
 
 import math
-import random
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from ei_framework.api import Learner, register_learner
+from ei_framework.api import Learner, RandomDraws, register_learner
 
 
-def boltzmann_min(q: Sequence[float], temperature: float, rng: random.Random) -> int:
+def boltzmann_min(q: Sequence[float], temperature: float, rng: RandomDraws) -> int:
     """An index drawn with probability proportional to exp(-q[i] / temperature)."""
     smallest = min(q)
     # Shifting by the smallest cost keeps every weight in (0, 1]: no overflow for any temperature.
