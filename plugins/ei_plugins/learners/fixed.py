@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 from ei_framework.api import ConfigError, Learner, register_learner
 
@@ -22,8 +23,8 @@ class Fixed(Learner):
             if self.action < 0:
                 raise ValueError(f"action={self.action} is invalid: must be >= 0")
 
-    def __init__(self, *args: object, **kwargs: object) -> None:
-        super().__init__(*args, **kwargs)  # type: ignore[arg-type]
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
         if self.params.action >= self.actions.size:
             # Only here is the action set known; a ConfigError still reaches ei-run as a config mistake.
             raise ConfigError(

@@ -7,6 +7,8 @@ updated with the same EI, with the same rate, simultaneously.
 
 from __future__ import annotations
 
+from typing import Any
+
 from ei_framework.api import Learner, register_learner
 from ei_plugins.learners.epsilon_greedy import epsilon_greedy_min, greedy_min
 from ei_plugins.learners.stateless_q import QParams
@@ -18,8 +20,8 @@ class HierarchicalQ(Learner):
 
     Params = QParams
 
-    def __init__(self, *args: object, **kwargs: object) -> None:
-        super().__init__(*args, **kwargs)  # type: ignore[arg-type]
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
         self.members = [self.actions.members(c) for c in range(len(self.actions.classes))]
         self.class_q = [[0.0] * len(self.members) for _ in range(self.n_robots)]
         # Member tables per class, in member order.

@@ -8,6 +8,7 @@ previous conflict and s' the state at the current one.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 from ei_framework import _kernel
 from ei_framework.api import KernelQ, Learner, register_learner
@@ -34,8 +35,8 @@ class MultiStateQ(Learner):
     # The kernel backend's stream, as for stateless_q: both paths draw the same numbers.
     random_source = _kernel.Random
 
-    def __init__(self, *args: object, **kwargs: object) -> None:
-        super().__init__(*args, **kwargs)  # type: ignore[arg-type]
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
         # Rows are created on first visit: most (state, robot) pairs of a large state space never occur.
         self.q: list[dict[int, list[float]]] = [{} for _ in range(self.n_robots)]
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 from ei_framework import _kernel
 from ei_framework.api import KernelQ, Learner, register_learner
@@ -24,8 +25,8 @@ class RandomChoice(Learner):
 
     random_source = _kernel.Random  # the kernel learner's stream, so either path draws the same numbers
 
-    def __init__(self, *args: object, **kwargs: object) -> None:
-        super().__init__(*args, **kwargs)  # type: ignore[arg-type]
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
         self._flat = [0.0] * self.actions.size
 
     def choose(self, robot: int, state: int) -> int:

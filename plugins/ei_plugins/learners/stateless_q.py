@@ -7,6 +7,7 @@ EI, so every untried action looks attractive until tried once (optimism in the f
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 from ei_framework import _kernel
 from ei_framework.api import KernelQ, Learner, register_learner
@@ -37,8 +38,8 @@ class StatelessQ(Learner):
     # use_kernel_learner changes the speed of a run, never its results.
     random_source = _kernel.Random
 
-    def __init__(self, *args: object, **kwargs: object) -> None:
-        super().__init__(*args, **kwargs)  # type: ignore[arg-type]
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
         self.q = [[0.0] * self.actions.size for _ in range(self.n_robots)]
 
     def choose(self, robot: int, state: int) -> int:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 from ei_framework.api import Learner, RandomDraws, register_learner
 
@@ -45,8 +46,8 @@ class SoftmaxQ(Learner):
             if not (math.isfinite(self.temperature) and self.temperature > 0.0):
                 raise ValueError(f"temperature={self.temperature} is invalid: must be finite and > 0")
 
-    def __init__(self, *args: object, **kwargs: object) -> None:
-        super().__init__(*args, **kwargs)  # type: ignore[arg-type]
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
         # Tables start at 0, the best EI, so every action looks good until tried.
         self.q = [[0.0] * self.actions.size for _ in range(self.n_robots)]
 
