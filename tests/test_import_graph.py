@@ -1,10 +1,11 @@
-"""The built-in plugins use only the public API, as an outside package must; the API never needs the core.
+"""The import graph: plugins use only the public API, the API never the loop, and no module cycle.
 
 Every import statement of every module of the installed ``ei_plugins`` (function bodies and
 ``TYPE_CHECKING`` blocks included) may name, of ei_framework, only ``ei_framework.api`` and the kernel
 ``ei_framework._kernel``. A plugin that imported ``ei_framework.sim`` or ``ei_framework.world`` would tie
 itself to the core's internals, which are free to change. The API in turn never imports the simulation
-loop or the command line, which are built on it.
+loop or the command line, which are built on it. And no two modules of ei_framework import each other,
+even for types only: a cycle means neither can be read, or changed, without the other.
 """
 
 from __future__ import annotations
@@ -51,11 +52,63 @@ def plugin_violations(source: str, package: str) -> list[str]:
     ]
 
 
+def module_graph(package: str) -> dict[str, set[str]]:
+    """Module -> the modules of the same installed package it imports (``from a import b`` counts as ``a.b``
+    when ``a.b`` is a module, else as ``a``)."""
+    files = {}
+    for parent, path in modules_of(package):
+        files[parent if path.name == "__init__.py" else f"{parent}.{path.stem}"] = (parent, path)
+    graph: dict[str, set[str]] = {}
+    for name, (parent, path) in files.items():
+        graph[name] = set()
+        for _, imported in imported_modules(path.read_text(), parent):
+            parts = imported.split(".")
+            known = next(
+                (".".join(parts[:k]) for k in range(len(parts), 0, -1) if ".".join(parts[:k]) in files), None
+            )
+            if known is not None and known != name:
+                graph[name].add(known)
+    return graph
+
+
+def cycles(graph: dict[str, set[str]]) -> list[list[str]]:
+    """The strongly connected components of more than one module (Tarjan), each sorted."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    found: list[list[str]] = []
+
+    def visit(v: str) -> None:
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        for w in sorted(graph.get(v, ())):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            component = []
+            while True:
+                w = stack.pop()
+                component.append(w)
+                if w == v:
+                    break
+            if len(component) > 1:
+                found.append(sorted(component))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return sorted(found)
+
+
 def modules_of(package: str) -> list[tuple[str, Path]]:
     """(dotted name of the package each module is in, file) for every module of an installed package."""
     spec = importlib.util.find_spec(package)
-    assert spec is not None and spec.submodule_search_locations, f"{package} is not installed"
-    root = Path(next(iter(spec.submodule_search_locations)))
+    assert spec is not None and spec.origin is not None, f"{package} is not installed"
+    # The directory of its __init__.py: an editable install also lists one holding only the compiled kernel.
+    root = Path(spec.origin).parent
     out = []
     for path in sorted(root.rglob("*.py")):
         parts = path.relative_to(root).parent.parts
@@ -124,3 +177,21 @@ def test_the_check_lets_the_public_api_through(source):
 def test_relative_imports_resolve_against_the_package():
     found = imported_modules("from ..methods import _timed\nfrom . import x\n", "ei_plugins.learners")
     assert found == [(1, "ei_plugins.methods._timed"), (2, "ei_plugins.learners.x")]
+
+
+def test_the_core_has_no_import_cycle():
+    graph = module_graph("ei_framework")
+    assert "ei_framework.world.layout" in graph["ei_framework.world.warehouse"]  # the graph is real
+    assert cycles(graph) == []
+
+
+def test_cycles_are_found_through_type_only_and_function_level_imports():
+    graph = {
+        "a.config": {"a.layout"},
+        "a.layout": {"a.config"},
+        "a.x": {"a.y"},
+        "a.y": {"a.z"},
+        "a.z": {"a.x"},
+    }
+    assert cycles(graph) == [["a.config", "a.layout"], ["a.x", "a.y", "a.z"]]
+    assert cycles({"a": {"b"}, "b": {"c"}, "c": set()}) == []
