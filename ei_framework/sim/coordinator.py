@@ -163,16 +163,30 @@ class Coordinator:
     def on_conflict(self, conflict: Conflict) -> None:
         """Reward the previous choice, choose anew, and let the chosen method answer."""
         robot = conflict.robot
-        now = conflict.time_s
         learner = self.learner
         state = self.state_of(robot) if learner.uses_state else 0
-        previous = self.previous_action[robot]
-        if previous >= 0:
-            resumed = float(self._last_resume[robot])
-            cost = self.reward.cost(resumed - self.previous_conflict[robot], now - resumed)
-            learner.update(robot, previous, cost, self.previous_state[robot], state)
-            self.costs.append(cost)
-        action = learner.choose(robot, state)
+        cost = self.previous_cost(robot, conflict.time_s)
+        if cost is not None:
+            learner.update(robot, self.previous_action[robot], cost, self.previous_state[robot], state)
+        self.answer(conflict, learner.choose(robot, state), state)
+
+    def previous_cost(self, robot: int, now: float) -> float | None:
+        """The cost of the robot's previous choice, ended by its conflict at ``now``; None at its first.
+
+        Read at the conflict itself, before any answer: the robot's latest resume closes the active interval.
+        ``ei_framework.env`` calls this and :meth:`answer` in place of ``on_conflict``, so an outside learner
+        sees the same costs in the same order as the built-in ones.
+        """
+        if self.previous_action[robot] < 0:
+            return None
+        resumed = float(self._last_resume[robot])
+        cost = self.reward.cost(resumed - self.previous_conflict[robot], now - resumed)
+        self.costs.append(cost)
+        return cost
+
+    def answer(self, conflict: Conflict, action: int, state: int) -> None:
+        """Let action ``action`` answer the conflict and remember the choice (observed in ``state``)."""
+        robot = conflict.robot
         self.actions[action].respond(conflict)
         if self._manoeuvre[robot] == _kernel.MANOEUVRE_NONE:
             # A method may decide to carry on; a zero-length manoeuvre records that as an instant answer,
@@ -180,11 +194,10 @@ class Coordinator:
             self.fleet.begin_proceed(robot, 0.0)
         self.previous_action[robot] = action
         self.previous_state[robot] = state
-        self.previous_conflict[robot] = now
-        self.decision_times.append(now)
+        self.previous_conflict[robot] = conflict.time_s
+        self.decision_times.append(conflict.time_s)
         self.decision_robots.append(robot)
         self.decision_actions.append(action)
-
 
 def _kernel_feature(spec: KernelFeature) -> _kernel.StateFeature:
     """The kernel object of a feature description."""

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from typing import Any
 
 import numpy as np
@@ -17,6 +17,7 @@ import numpy as np
 from ei_framework import _kernel
 from ei_framework.api import ALLOCATORS, LEARNERS, METHODS, REWARDS, STATE_FEATURES, ConfigError
 from ei_framework.api.coordination import Conflict
+from ei_framework.api.learning import Learner
 from ei_framework.sim.action_set import action_set
 from ei_framework.sim.coordinator import Coordinator
 from ei_framework.sim.intervals import IntervalBook
@@ -50,7 +51,12 @@ def _instance(registry: Any, choice: PluginChoice, *args: Any) -> Any:
 class Simulation:
     """A warehouse, its fleet and its plugins, ready to run once."""
 
-    def __init__(self, spec: RunSpec) -> None:
+    def __init__(self, spec: RunSpec, learner_cls: type[Learner] | None = None) -> None:
+        """Build the world of ``spec``; ``learner_cls`` (default parameters) replaces ``spec.learner``.
+
+        ``ei_framework.env`` passes a stand-in whose decisions come from outside: it draws the same learner
+        stream as ``spec.learner`` would, so every other part of the run is seeded as in ``ei-run``.
+        """
         self.spec = spec
         world = spec.world
         streams = np.random.SeedSequence(spec.seed).spawn(5)
@@ -90,7 +96,11 @@ class Simulation:
         methods = [_instance(METHODS, c, self.fleet, method_rng) for c in choices]
         features = [_instance(STATE_FEATURES, c, world) for c in spec.state]
         n_states = int(np.prod([f.size for f in features])) if features else 1
-        learner = _instance(LEARNERS, spec.learner, action_set(methods), spec.robots, n_states, learner_rng)
+        learner_args = (action_set(methods), spec.robots, n_states, learner_rng)
+        if learner_cls is None:
+            learner = _instance(LEARNERS, spec.learner, *learner_args)
+        else:
+            learner = learner_cls(learner_cls.Params(), *learner_args)
         reward = _instance(REWARDS, spec.reward)
         self.coordinator = Coordinator(
             methods,
@@ -108,6 +118,7 @@ class Simulation:
         self._station_wake = math.inf
         self._stations_dirty = True
         self._window_snapshot: dict[str, Any] | None = None
+        self._wall_seconds: float | None = None
 
     # ---- the loop
     def run(self, observer: Callable[[Simulation], None] | None = None) -> dict[str, Any]:
@@ -116,12 +127,23 @@ class Simulation:
         ``observer``, if given, is called after every event Python handles and every station or window
         wake-up; tests use it to check invariants at every event. It costs nothing when absent.
         """
+        on_conflict = self.coordinator.on_conflict
+        for conflict in self.decisions(observer):
+            on_conflict(conflict)
+        return self.summary()
+
+    def decisions(self, observer: Callable[[Simulation], None] | None = None) -> Iterator[Conflict]:
+        """Run to the end, yielding each conflict the kernel stops for; the caller answers it before resuming.
+
+        :meth:`run` answers with the coordinator's learner; ``ei_framework.env`` hands each conflict to an
+        outside learner instead (``Coordinator.previous_cost`` and ``Coordinator.answer``). ``observer``
+        runs after each answer, as in :meth:`run`. Once exhausted, :meth:`summary` gives the record.
+        """
         spec = self.spec
         fleet = self.fleet
         end = spec.duration_s
         window_start = end - spec.window_s
         next_drain = LOG_DRAIN_INTERVAL_S
-        on_conflict = self.coordinator.on_conflict
         step_finished = self.executor.step_finished
         ends_step = (_kernel.ARRIVED, _kernel.COMMAND_DONE)
         started = time.perf_counter()
@@ -144,7 +166,7 @@ class Simulation:
                 if kind in ends_step:
                     step_finished(robot, t)
                 else:
-                    on_conflict(Conflict(t, robot, kind, other_kind, other))
+                    yield Conflict(t, robot, kind, other_kind, other)
                 if observer is not None:
                     observer(self)
                 continue
@@ -163,10 +185,15 @@ class Simulation:
             if reached >= end:
                 break
             next_stop = min(end, window_start if self._window_snapshot is None else math.inf)
-        wall = time.perf_counter() - started
+        self._wall_seconds = time.perf_counter() - started
         self.intervals.record(fleet.drain_log())
         self.shares.close(fleet.time)
-        return self._summary(wall)
+
+    def summary(self) -> dict[str, Any]:
+        """The finished run's record (RuntimeError before :meth:`decisions` has run to the end)."""
+        if self._wall_seconds is None:
+            raise RuntimeError("the run has not finished: summary() needs decisions() run to its end")
+        return self._summary(self._wall_seconds)
 
     def _all_stations(self) -> list[Station]:
         return [*self.warehouse.word_stations, *self.warehouse.letter_stations]
