@@ -160,8 +160,12 @@ def _world(values: dict[str, Any]) -> WorldConfig:
         raise ConfigError(f"world.{error}") from None
 
 
-def specs_from_config(cfg: dict[str, Any]) -> list[RunSpec]:
-    """One RunSpec per replication of the job described by ``cfg`` (a plain, resolved mapping)."""
+def specs_from_config(cfg: dict[str, Any], *, outside_learner: bool = False) -> list[RunSpec]:
+    """One RunSpec per replication of the job described by ``cfg`` (a plain, resolved mapping).
+
+    ``outside_learner``: the decisions come from outside (``ei_framework.env``), so ``state`` features are
+    observations and need no multi-state learner.
+    """
     unknown = sorted(set(cfg) - TOP_LEVEL_KEYS)
     if unknown:
         raise ConfigError(
@@ -176,7 +180,7 @@ def specs_from_config(cfg: dict[str, Any]) -> list[RunSpec]:
     actions_name, actions = _actions(cfg)
     state = _state(cfg)
     # A state given to a learner that ignores it would be silently dropped: refuse it instead.
-    if state and not LEARNERS.get(learner.name).uses_state:
+    if state and not outside_learner and not LEARNERS.get(learner.name).uses_state:
         raise ConfigError(
             f"state={[c.name for c in state]} has no effect with learner={learner.name}; "
             "state features need a multi-state learner such as multistate_q"

@@ -8,7 +8,16 @@ Typical use::
     render_gif(recorder.frames, "run.gif")
 """
 
-from ei_framework.render.drawing import render_frame_png, render_gif, render_png
+from ei_framework.render.drawing import render_frame_png, render_frame_rgb, render_gif, render_png
 from ei_framework.render.frames import Frame, FrameRecorder, Scene, snapshot
 
-__all__ = ["Frame", "FrameRecorder", "Scene", "render_frame_png", "render_gif", "render_png", "snapshot"]
+__all__ = [
+    "Frame",
+    "FrameRecorder",
+    "Scene",
+    "render_frame_png",
+    "render_frame_rgb",
+    "render_gif",
+    "render_png",
+    "snapshot",
+]

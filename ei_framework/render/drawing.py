@@ -131,6 +131,15 @@ def render_frame_png(frame: Frame, path: str | os.PathLike[str], size_px: tuple[
     picture.figure.savefig(path, dpi=DPI)
 
 
+def render_frame_rgb(frame: Frame, size_px: tuple[int, int] = SIZE_PX) -> np.ndarray:
+    """One recorded frame as a (height, width, 3) uint8 RGB array: Gymnasium's ``rgb_array`` render."""
+    picture = _Picture(frame.scene, size_px)
+    picture.show(frame)
+    canvas = picture.figure.canvas
+    canvas.draw()
+    return np.asarray(canvas.buffer_rgba())[..., :3].copy()  # type: ignore[attr-defined]
+
+
 def render_gif(
     frames: Sequence[Frame],
     path: str | os.PathLike[str],
