@@ -101,33 +101,34 @@ def cone_obstacles(
     Ordered nearest first, then by kind (robot, bucket, wall) and index, as the kernel breaks ties; the
     bearing is relative to ``heading``, in [-half_angle, half_angle]. The membership test is the kernel's
     own arithmetic (d . h >= |d| cos(half_angle)), so the nearest is the object a cone conflict names.
+    ``robot_xy`` and ``bucket_xy`` are C-contiguous (n, 2) float64 arrays, as the fleet's views are.
     """
-    p = robot_xy[robot]
-    direction = np.array([math.cos(heading), math.sin(heading)])
+    x, y = float(robot_xy[robot, 0]), float(robot_xy[robot, 1])
+    hx, hy = math.cos(heading), math.sin(heading)
     cos_half = math.cos(rule.half_angle)
-    candidates: list[tuple[float, int, int, tuple[float, float]]] = []
+    found: list[tuple[float, int, int, float]] = []
     groups = []
     if rule.robots:
         groups.append((_kernel.ROBOT, robot_xy, robot))
     if rule.buckets and carried_bucket >= 0:
         groups.append((_kernel.BUCKET, bucket_xy, carried_bucket))
     for kind, centres, skip in groups:
-        d = centres - p
-        squared = d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]
-        near = np.flatnonzero(squared < rule.lookahead * rule.lookahead)
+        # Each numpy call costs microseconds whatever its size, so the near objects are found in three:
+        # the (n, 2) rows read as complex numbers, a distance each, the few nearer than the look-ahead.
+        near = np.flatnonzero(np.abs(centres.view(np.complex128)[:, 0] - complex(x, y)) < rule.lookahead)
         for j in near.tolist():
             if j == skip:
                 continue
-            distance = math.sqrt(float(squared[j]))
-            along = float(d[j] @ direction) if distance > 0.0 else float(direction[0])
+            dx, dy = float(centres[j, 0]) - x, float(centres[j, 1]) - y
+            squared = dx * dx + dy * dy
+            if not squared < rule.lookahead * rule.lookahead:
+                continue
+            distance = math.sqrt(squared)
+            along = dx * hx + dy * hy if distance > 0.0 else hx
             if along >= (distance if distance > 0.0 else 1.0) * cos_half:
-                candidates.append((distance, kind, j, (float(d[j, 0]), float(d[j, 1]))))
-    found = [
-        (distance, kind, j, wrap_angle(math.atan2(v[1], v[0]) - heading) if distance > 0 else 0.0)
-        for distance, kind, j, v in candidates
-    ]
+                bearing = wrap_angle(math.atan2(dy, dx) - heading) if distance > 0.0 else 0.0
+                found.append((distance, kind, j, bearing))
     if rule.walls:
-        x, y = float(p[0]), float(p[1])
         walls = (
             (_kernel.WEST, max(x, 0.0), math.pi),
             (_kernel.EAST, max(rule.width - x, 0.0), 0.0),
@@ -138,8 +139,32 @@ def cone_obstacles(
             bearing = wrap_angle(normal - heading)
             if distance < rule.lookahead and abs(bearing) <= rule.half_angle:
                 found.append((distance, _kernel.WALL, index, bearing))
-    found.sort(key=lambda item: (item[0], item[1], item[2]))
+    found.sort()
     return [(kind, distance, bearing) for distance, kind, _, bearing in found[:count]]
+
+
+@dataclass(frozen=True)
+class FleetViews:
+    """The fleet's state arrays, fetched once: views into kernel memory, valid for the fleet's life."""
+
+    positions: npt.NDArray[np.float64]
+    velocities: npt.NDArray[np.float64]
+    headings: npt.NDArray[np.float64]
+    goals: npt.NDArray[np.float64]
+    carrying: npt.NDArray[np.int32]
+    bucket_positions: npt.NDArray[np.float64]
+
+    @classmethod
+    def of(cls, fleet: _kernel.Fleet) -> FleetViews:
+        """The views of ``fleet``."""
+        return cls(
+            fleet.positions,
+            fleet.velocities,
+            fleet.headings,
+            fleet.goals,
+            fleet.carrying,
+            fleet.bucket_positions,
+        )
 
 
 class ObservationLayout:
@@ -165,7 +190,6 @@ class ObservationLayout:
         names += ["goal_distance", "goal_bearing_cos", "goal_bearing_sin", "since_decision_s"]
         for k in range(obstacles):
             names += [f"obstacle{k}_{field}" for field in _OBSTACLE_FIELDS]
-        self._feature_start = len(names)
         for feature in features:
             names += [f"{feature.plugin_name}[{v}]" for v in range(feature.size)]
         self.names: tuple[str, ...] = tuple(names)
@@ -188,52 +212,48 @@ class ObservationLayout:
         self,
         robot: int,
         *,
-        fleet: _kernel.Fleet,
+        fleet: FleetViews,
         task: TaskKind | None,
         blocked: bool,
         since_decision_s: float,
         view: object,
     ) -> npt.NDArray[np.float32]:
         """The robot's observation now (``view`` is what the state features read, the simulation)."""
-        out = np.zeros(self.size, dtype=np.float32)
         heading = float(fleet.headings[robot])
-        x, y = fleet.positions[robot]
-        vx, vy = fleet.velocities[robot]
-        gx, gy = fleet.goals[robot]
+        x, y = float(fleet.positions[robot, 0]), float(fleet.positions[robot, 1])
+        gx, gy = float(fleet.goals[robot, 0]) - x, float(fleet.goals[robot, 1]) - y
         carried = int(fleet.carrying[robot])
-        out[0] = 1.0 if blocked else 0.0
-        out[1] = math.cos(heading)
-        out[2] = math.sin(heading)
-        # Only rounding can take these past their bounds (speed <= max_speed; both points lie on the map).
-        out[3] = min(math.hypot(vx, vy) / self.max_speed, 1.0)
-        out[4] = 1.0 if carried >= 0 else 0.0
-        out[5 + TASK_KINDS.index(task if task is not None else TaskKind.ROAM)] = 1.0
-        at = 5 + len(TASK_KINDS)
-        goal_distance = math.hypot(gx - x, gy - y)
-        goal_bearing = math.atan2(gy - y, gx - x) - heading if goal_distance > 0 else 0.0
-        out[at] = min(goal_distance / self.diagonal, 1.0)
-        out[at + 1] = math.cos(goal_bearing)
-        out[at + 2] = math.sin(goal_bearing)
-        out[at + 3] = min(max(since_decision_s, 0.0), self._duration_s)
-        at += 4
+        speed = math.hypot(float(fleet.velocities[robot, 0]), float(fleet.velocities[robot, 1]))
+        goal_distance = math.hypot(gx, gy)
+        goal_bearing = math.atan2(gy, gx) - heading if goal_distance > 0 else 0.0
+        task_index = TASK_KINDS.index(task if task is not None else TaskKind.ROAM)
+        values = [
+            1.0 if blocked else 0.0,
+            math.cos(heading),
+            math.sin(heading),
+            # Only rounding can take these past their bounds (speed <= max_speed; both points lie on the map).
+            min(speed / self.max_speed, 1.0),
+            1.0 if carried >= 0 else 0.0,
+            *(1.0 if k == task_index else 0.0 for k in range(len(TASK_KINDS))),
+            min(goal_distance / self.diagonal, 1.0),
+            math.cos(goal_bearing),
+            math.sin(goal_bearing),
+            min(max(since_decision_s, 0.0), self._duration_s),
+        ]
         if self.obstacles:
             found = cone_obstacles(
                 self.rule, robot, heading, fleet.positions, fleet.bucket_positions, carried, self.obstacles
             )
-            for k in range(self.obstacles):
-                slot = at + k * len(_OBSTACLE_FIELDS)
-                if k < len(found):
-                    kind, distance, bearing = found[k]
-                    out[slot] = distance / self.rule.lookahead
-                    # The cone test is the kernel's dot product; atan2 may put a boundary object a rounding
-                    # error outside the half-angle.
-                    ratio = bearing / self.rule.half_angle if self.rule.half_angle > 0 else 0.0
-                    out[slot + 1] = min(max(ratio, -1.0), 1.0)
-                    out[slot + 2 + OBSTACLE_KINDS.index(kind)] = 1.0
-                else:
-                    out[slot] = 1.0
-        at = self._feature_start
+            half_angle = self.rule.half_angle
+            for kind, distance, bearing in found:
+                # The cone test is the kernel's dot product; atan2 may put a boundary object a rounding
+                # error outside the half-angle.
+                ratio = bearing / half_angle if half_angle > 0 else 0.0
+                values += [distance / self.rule.lookahead, min(max(ratio, -1.0), 1.0)]
+                values += [1.0 if kind == k else 0.0 for k in OBSTACLE_KINDS]
+            values += [1.0, 0.0, 0.0, 0.0, 0.0] * (self.obstacles - len(found))
         for feature in self.features:
-            out[at + feature.observe(robot, view)] = 1.0
-            at += feature.size
-        return out
+            one_hot = [0.0] * feature.size
+            one_hot[feature.observe(robot, view)] = 1.0
+            values += one_hot
+        return np.array(values, dtype=np.float32)

@@ -34,7 +34,7 @@ from ei_framework import _kernel
 from ei_framework.api import STATE_FEATURES
 from ei_framework.api.coordination import Conflict
 from ei_framework.env.config import env_spec
-from ei_framework.env.observation import ConeRule, ObservationLayout
+from ei_framework.env.observation import ConeRule, FleetViews, ObservationLayout
 from ei_framework.env.outside_learner import OutsideLearner
 from ei_framework.run_api import Overrides
 from ei_framework.sim.motion import fleet_params
@@ -135,6 +135,7 @@ class WarehouseEnv(AECEnv):  # type: ignore[misc]
         self._next_seed += 1
         self._sim = Simulation(spec, OutsideLearner)
         self._coordinator = self._sim.coordinator
+        self._views = FleetViews.of(self._sim.fleet)
         self.action_labels = self._coordinator.learner.actions.labels
         self._decisions = self._sim.decisions()
         self._conflict: Conflict | None = None
@@ -203,7 +204,7 @@ class WarehouseEnv(AECEnv):  # type: ignore[misc]
         robot = self._index[agent]
         return self._layout.observe(
             robot,
-            fleet=sim.fleet,
+            fleet=self._views,
             task=None if (task := sim.executor.tasks[robot]) is None else task.kind,
             blocked=bool(self._blocked[robot]),
             since_decision_s=float(sim.fleet.time) - self._coordinator.previous_conflict[robot],
