@@ -38,8 +38,13 @@ def raw_env(overrides: Overrides = None, **kwargs: Any) -> WarehouseEnv:
 
 
 def env(overrides: Overrides = None, **kwargs: Any) -> Any:
-    """The environment in PettingZoo's usual wrappers: actions checked against the space, calls in order."""
-    return wrappers.OrderEnforcingWrapper(wrappers.AssertOutOfBoundsWrapper(raw_env(overrides, **kwargs)))
+    """The environment in PettingZoo's ``OrderEnforcingWrapper``, which checks that calls come in order.
+
+    ``AssertOutOfBoundsWrapper`` is left out: ``step`` itself refuses an action outside the space with a
+    ValueError that lists the actions, and the second wrapper's attribute forwarding cost about 40 us per
+    decision here, as much as building the observation.
+    """
+    return wrappers.OrderEnforcingWrapper(raw_env(overrides, **kwargs))
 
 
 __all__ = ["WarehouseEnv", "env", "raw_env"]

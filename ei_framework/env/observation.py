@@ -95,13 +95,16 @@ def cone_obstacles(
     bucket_xy: npt.NDArray[np.float64],
     carried_bucket: int,
     count: int,
+    robot_z: npt.NDArray[np.complex128] | None = None,
+    bucket_z: npt.NDArray[np.complex128] | None = None,
 ) -> list[tuple[int, float, float]]:
     """The ``count`` nearest objects in the robot's forward cone as (kind, centre distance, bearing).
 
     Ordered nearest first, then by kind (robot, bucket, wall) and index, as the kernel breaks ties; the
     bearing is relative to ``heading``, in [-half_angle, half_angle]. The membership test is the kernel's
     own arithmetic (d . h >= |d| cos(half_angle)), so the nearest is the object a cone conflict names.
-    ``robot_xy`` and ``bucket_xy`` are C-contiguous (n, 2) float64 arrays, as the fleet's views are.
+    ``robot_xy`` and ``bucket_xy`` are C-contiguous (n, 2) float64 arrays, as the fleet's views are;
+    ``robot_z`` and ``bucket_z``, if given, are the same centres as complex numbers (``FleetViews``).
     """
     x, y = float(robot_xy[robot, 0]), float(robot_xy[robot, 1])
     hx, hy = math.cos(heading), math.sin(heading)
@@ -109,13 +112,16 @@ def cone_obstacles(
     found: list[tuple[float, int, int, float]] = []
     groups = []
     if rule.robots:
-        groups.append((_kernel.ROBOT, robot_xy, robot))
+        groups.append((_kernel.ROBOT, robot_xy, robot_z, robot))
     if rule.buckets and carried_bucket >= 0:
-        groups.append((_kernel.BUCKET, bucket_xy, carried_bucket))
-    for kind, centres, skip in groups:
-        # Each numpy call costs microseconds whatever its size, so the near objects are found in three:
-        # the (n, 2) rows read as complex numbers, a distance each, the few nearer than the look-ahead.
-        near = np.flatnonzero(np.abs(centres.view(np.complex128)[:, 0] - complex(x, y)) < rule.lookahead)
+        groups.append((_kernel.BUCKET, bucket_xy, bucket_z, carried_bucket))
+    here = complex(x, y)
+    for kind, centres, z, skip in groups:
+        # Each numpy call costs microseconds whatever its size, so the near objects are found in four:
+        # the rows read as complex numbers, their distances, the few nearer than the look-ahead.
+        if z is None:
+            z = centres.view(np.complex128)[:, 0]
+        near = (np.abs(z - here) < rule.lookahead).nonzero()[0]
         for j in near.tolist():
             if j == skip:
                 continue
@@ -153,17 +159,24 @@ class FleetViews:
     goals: npt.NDArray[np.float64]
     carrying: npt.NDArray[np.int32]
     bucket_positions: npt.NDArray[np.float64]
+    robot_z: npt.NDArray[np.complex128]
+    bucket_z: npt.NDArray[np.complex128]
 
     @classmethod
     def of(cls, fleet: _kernel.Fleet) -> FleetViews:
         """The views of ``fleet``."""
+        positions, buckets = fleet.positions, fleet.bucket_positions
         return cls(
-            fleet.positions,
+            positions,
             fleet.velocities,
             fleet.headings,
             fleet.goals,
             fleet.carrying,
-            fleet.bucket_positions,
+            buckets,
+            # (x, y) rows read as x + iy, still the kernel's memory: one subtraction and one abs give every
+            # centre distance.
+            positions.view(np.complex128)[:, 0],
+            buckets.view(np.complex128)[:, 0],
         )
 
 
@@ -242,7 +255,15 @@ class ObservationLayout:
         ]
         if self.obstacles:
             found = cone_obstacles(
-                self.rule, robot, heading, fleet.positions, fleet.bucket_positions, carried, self.obstacles
+                self.rule,
+                robot,
+                heading,
+                fleet.positions,
+                fleet.bucket_positions,
+                carried,
+                self.obstacles,
+                fleet.robot_z,
+                fleet.bucket_z,
             )
             half_angle = self.rule.half_angle
             for kind, distance, bearing in found:
