@@ -84,6 +84,84 @@ def drive(overrides: list[str], seed: int) -> tuple[dict[str, Any], TabularQ]:
     return summary, learner
 
 
+class MultiStateTabularQ:
+    """Q-learning over the state the observation's one-hot feature blocks spell, one table per agent.
+
+    Q(s,a) <- Q(s,a) + rho (cost + gamma min Q(s') - Q(s,a)), s the state observed at the agent's previous
+    decision and s' at this one; the choice as TabularQ's, on the row of s'.
+    """
+
+    def __init__(self, blocks: list[slice], n_actions: int, draws: Any, gamma: float = 0.7) -> None:
+        self.blocks = blocks
+        self.n_actions = n_actions
+        self.draws = draws
+        self.gamma = gamma
+        self.q: dict[str, dict[tuple[int, ...], list[float]]] = {}
+        self.previous: dict[str, tuple[tuple[int, ...], int]] = {}
+
+    def state(self, observation: np.ndarray) -> tuple[int, ...]:
+        return tuple(int(np.argmax(observation[block])) for block in self.blocks)
+
+    def row(self, agent: str, state: tuple[int, ...]) -> list[float]:
+        return self.q.setdefault(agent, {}).setdefault(state, [0.0] * self.n_actions)
+
+    def act(self, agent: str, observation: np.ndarray, reward: float) -> int:
+        state = self.state(observation)
+        if agent in self.previous:
+            before, a = self.previous[agent]
+            row = self.row(agent, before)
+            target = -reward + self.gamma * min(self.row(agent, state))
+            row[a] += RHO * (target - row[a])
+        q = self.row(agent, state)
+        if self.draws.random() < EPSILON:
+            action = self.draws.randrange(self.n_actions)
+        else:
+            smallest = min(q)
+            tied = [a for a, value in enumerate(q) if value == smallest]
+            action = tied[0] if len(tied) == 1 else tied[self.draws.randrange(len(tied))]
+        self.previous[agent] = (state, action)
+        return action
+
+    def greedy(self, agent: str, observation: np.ndarray) -> int:
+        q = self.row(agent, self.state(observation))
+        return q.index(min(q))
+
+
+def test_env_multistate_learner_equals_multistate_q():
+    """The same for multistate_q over state=[position,heading], its state read from the observation."""
+    overrides = ["robots=20", "actions=paper_base", "duration=60", "window=30", "state=[position,heading]"]
+    warehouse = env(overrides)
+    warehouse.reset(seed=1)
+    names = warehouse.unwrapped.observation_names
+    blocks = [
+        slice(names.index(f"{feature}[0]"), names.index(f"{feature}[{size - 1}]") + 1)
+        for feature, size in (("position", 40), ("heading", 40))
+    ]
+    learner = MultiStateTabularQ(blocks, 5, _kernel.Random(warehouse.unwrapped.learner_seed))
+    final = {}
+    for agent in warehouse.agent_iter():
+        observation, reward, terminated, truncated, _ = warehouse.last()
+        if terminated or truncated:
+            final[agent] = learner.greedy(agent, observation)  # the state the run ends in
+            warehouse.step(None)
+        else:
+            warehouse.step(learner.act(agent, observation, reward))
+    through_env = warehouse.unwrapped.summary(final_greedy=final)
+    builtin = [
+        *overrides,
+        "seed=1",
+        "learner=multistate_q",
+        f"learner.rho={RHO}",
+        f"learner.epsilon={EPSILON}",
+    ]
+    python_path = ei_framework.run([*builtin, "use_kernel_learner=false"])[0]
+    kernel_path = ei_framework.run(builtin)[0]
+    assert kernel_path["python_decisions"] == 0
+    assert comparable(through_env) == comparable(python_path)
+    assert comparable(through_env, decisions=False) == comparable(kernel_path, decisions=False)
+    assert sum(len(rows) for rows in learner.q.values()) > 2 * len(learner.q)  # several states per robot
+
+
 def comparable(record: dict[str, Any], *, decisions: bool = True) -> dict[str, Any]:
     """A record without what names the learner, the measured wall time and the echoed config."""
     out = copy.deepcopy({k: v for k, v in record.items() if k not in ("wall_seconds", "config", "method")})
