@@ -10,12 +10,15 @@ reference world over the ``paper_base`` action set, from the same seed, timed in
   always choosing action 0, observations built at every ``last()``;
 * ``env, Q learner``: the same loop with a tabular Q learner on the environment's rewards, drawing from the
   built-in learner's stream, so its run decides exactly as the Python-path row (same decisions, same
-  world): its ratio is the environment's cost on the very same run.
+  world): its ratio is the environment's cost on the very same run;
+* ``raw_env, Q learner``: the same without PettingZoo's ``OrderEnforcingWrapper``, whose attribute
+  forwarding is part of the cost above.
 
-Columns: decisions (conflicts decided), wall s (construction and the whole run), decisions per wall s,
-wall time over the Python path's, and the per-decision cost beyond the Python path's (wall s per decision
-minus the Python path's). The target: an environment run with a trivial policy takes at most 5 times the
-Python path's wall time at 100 robots.
+Columns: decisions (conflicts decided); wall s (the whole call: Hydra's compose, about 0.3 s here, world
+building and the run; a warm-up call first keeps imports out); decisions per wall s; wall time over the
+Python path's; and, for the runs that decide the very same conflicts, the cost per decision beyond the
+Python path's (the wall-time difference over the decisions). The target: an environment run with a
+trivial policy takes at most 5 times the Python path's wall time at 100 robots.
 
 Each row is timed ``--repeats`` times (default 1) and the fastest kept. The numbers are this machine's at
 the moment of the run: on a shared, loaded 2-core machine they are indicative only.
@@ -35,7 +38,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import ei_framework
 from ei_framework import _kernel
-from ei_framework.env import env
+from ei_framework.env import env, raw_env
 
 TARGET_RATIO = 5.0
 
@@ -48,11 +51,14 @@ def builtin(overrides: list[str]) -> tuple[int, float]:
 
 
 def through_env(
-    overrides: list[str], seed: int, make_policy: Callable[[Any], Callable[[str, Any, float], int]]
-):
-    """(decisions, wall s) of one run driven through the wrapped environment."""
+    overrides: list[str],
+    seed: int,
+    make_policy: Callable[[Any], Callable[[str, Any, float], int]],
+    make_env: Callable[[list[str]], Any] = env,
+) -> tuple[int, float]:
+    """(decisions, wall s) of one run driven through the environment ``make_env`` makes."""
     started = time.perf_counter()
-    warehouse = env(overrides)
+    warehouse = make_env(overrides)
     warehouse.reset(seed=seed)
     policy = make_policy(warehouse)
     decisions = 0
@@ -105,6 +111,7 @@ def table(robots: int, duration: float, seed: int, repeats: int) -> str:
         "built-in, kernel learner": fastest(lambda: builtin(learner), repeats),
         "env, trivial policy": fastest(lambda: through_env(world, seed, trivial), repeats),
         "env, Q learner": fastest(lambda: through_env(world, seed, q_learner), repeats),
+        "raw_env, Q learner": fastest(lambda: through_env(world, seed, q_learner, raw_env), repeats),
     }
     base_decisions, base_wall = rows["built-in, Python path"]
     lines = [
@@ -114,10 +121,13 @@ def table(robots: int, duration: float, seed: int, repeats: int) -> str:
         "| --- | ---: | ---: | ---: | ---: | ---: |",
     ]
     for name, (decisions, wall) in rows.items():
-        extra = (wall / decisions - base_wall / base_decisions) * 1e6
+        # Per decision, only a run that decided the same conflicts compares: the trivial policy's world
+        # evolves differently (fewer conflicts, more kernel time between them).
+        same_run = decisions == base_decisions
+        extra = f"{(wall - base_wall) / decisions * 1e6:+.1f}" if same_run else "-"
+        rate = decisions / wall
         lines.append(
-            f"| {name} | {decisions} | {wall:.2f} | {decisions / wall:,.0f} | {wall / base_wall:.2f} | "
-            f"{extra:+.1f} |"
+            f"| {name} | {decisions} | {wall:.2f} | {rate:,.0f} | {wall / base_wall:.2f} | {extra} |"
         )
     ratio = rows["env, trivial policy"][1] / base_wall
     verdict = "met" if ratio <= TARGET_RATIO else "NOT met"
@@ -135,6 +145,9 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--repeats", type=int, default=1)
     args = parser.parse_args()
+    # The first call imports the plugins and Hydra's config machinery: not part of any row.
+    builtin(["robots=2", "duration=1", "window=1"])
+    through_env(["robots=2", "duration=1", "window=1"], 0, trivial)
     for robots in args.robots:
         print(table(robots, args.duration, args.seed, args.repeats))
         print()

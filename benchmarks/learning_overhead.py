@@ -34,7 +34,6 @@ from ei_framework.sim.simulation import Simulation
 LEARNING_TARGET = 1.30  # learning may cost at most 30 % over fixed original (issue target)
 
 
-
 def _choice(registry: Any, name: str, kind: str, values: dict[str, Any] | None = None) -> PluginChoice:
     return PluginChoice(name, build_params(registry.get(name), kind, dict(values or {})))
 
