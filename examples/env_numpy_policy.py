@@ -72,6 +72,8 @@ def play(overrides: list[str], seed: int, policy: LinearBandit) -> dict[str, Any
 
 
 def row(name: str, records: list[dict[str, Any]]) -> str:
+    """One table row: the mean (and spread over seeds) of the measures in the results records."""
+
     def mean_sd(values: list[float], digits: int) -> str:
         if len(values) == 1:
             return f"{values[0]:.{digits}f}"
@@ -84,6 +86,7 @@ def row(name: str, records: list[dict[str, Any]]) -> str:
 
 
 def main() -> None:
+    """Train within the time budget, then compare on the held-out seeds."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--minutes", type=float, default=3.0, help="wall-time budget for training")
     parser.add_argument("--robots", type=int, default=20)
