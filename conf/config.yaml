@@ -7,6 +7,8 @@ defaults:
   - learner: fixed
   - actions: none
   - reward: ei
+  - override hydra/job_logging: ei   # plain console messages; the same, time-stamped, in run.log
+  - override hydra/help: ei          # ei-run --help describes this app's keys and groups
   - _self_
 
 state: []            # state features of multistate_q: any of position, heading, task (or {name: ..., params})
@@ -30,3 +32,6 @@ hydra:
   sweep:
     dir: multirun/${now:%Y-%m-%d}/${now:%H-%M-%S}
     subdir: ${hydra.job.num}
+  callbacks:
+    progress:   # every multirun: a line after each job, the failed jobs at the end, exit status 1 if any
+      _target_: ei_framework.report.progress.SweepProgress

@@ -18,9 +18,6 @@ hydra:
     config:
       override_dirname:
         exclude_keys: [experiment, replications, jobs]
-  callbacks:
-    progress:
-      _target_: ei_framework.report.progress.SweepProgress
   sweeper:
     params:
       robots: 10,20,30,40,50,60,70,80,90,100

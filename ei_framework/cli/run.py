@@ -2,12 +2,14 @@
 
 Examples: ``ei-run``, ``ei-run robots=60 seed=3``, ``ei-run world.gothru=true``, ``ei-run -m robots=10,20``.
 Each job writes ``results.jsonl`` (one record per replication, rewritten atomically after each one) in its
-Hydra output directory and prints a short summary. The job's return value, for a sweeper such as Optuna's,
-is the mean of ``letters_placed_window`` over its replications.
+Hydra output directory and logs a short summary (on the console and in the job's ``run.log``). The job's
+return value, for a sweeper such as Optuna's, is the mean of ``letters_placed_window`` over its replications.
+A sweep with any failed job exits with status 1 once every job has run (``ei_framework.report.progress``).
 """
 
 from __future__ import annotations
 
+import logging
 import math
 import statistics
 import sys
@@ -23,11 +25,17 @@ from omegaconf import DictConfig, OmegaConf
 
 from ei_framework.api import ConfigError, PluginError
 from ei_framework.cli.conf_dir import conf_dir
+from ei_framework.cli.job_progress import replication_progress
+from ei_framework.cli.overrides import force_plugin_overrides
 from ei_framework.cli.resume import finished_records, write_error
 from ei_framework.cli.run_config import specs_from_config
 from ei_framework.cli.summary import format_summary
+from ei_framework.report import progress
 from ei_framework.results_file import write_jsonl_atomically
 from ei_framework.sim.run_spec import RunSpec
+
+log = logging.getLogger("ei_framework.run")
+SWEEP_FAILED_STATUS = 1
 
 
 def run_one(spec: RunSpec) -> dict[str, Any]:
@@ -50,6 +58,8 @@ def _render(spec: RunSpec, kind: str) -> dict[str, Any]:
     else:
         record = sim.run()
     render_png(sim, Path("final.png"))
+    pictures = [Path("final.png")] + ([Path("run.gif")] if kind == "gif" else [])
+    log.info("  pictures: %s", ", ".join(str(p.resolve()) for p in pictures))
     return record
 
 
@@ -76,16 +86,16 @@ def run_job(cfg: dict[str, Any]) -> list[dict[str, Any]]:
     done = {record["seed"] for record in records}
     todo = [spec for spec in specs if spec.seed not in done]
     if not todo:
-        print(f"ei-run: already done: {len(records)} replications in {path.resolve()}")
+        log.info("ei-run: already done: %d replications in %s", len(records), path.resolve())
     elif records:
-        print(f"ei-run: resuming: {len(records)} replications done, running {len(todo)} more")
+        log.info("ei-run: resuming: %d replications done, running %d more", len(records), len(todo))
     render = cfg["render"] if todo and todo[0] is specs[0] else "none"
-    for record in _results(todo, cfg["jobs"], render):
+    for record in replication_progress(_results(todo, cfg["jobs"], render), len(todo)):
         records.append(record)
         records.sort(key=lambda r: r["seed"])
         write_jsonl_atomically(path, records)
-    print(format_summary(records))
-    print(f"  results: {path.resolve()}")
+    log.info("%s", format_summary(records))
+    log.info("  results: %s", path.resolve())
     return records
 
 
@@ -112,7 +122,7 @@ def _hydra_main(cfg: DictConfig) -> float:
         Path("error.json").unlink(missing_ok=True)  # a re-run that succeeds clears an earlier failure
         return objective(records)
     except (ConfigError, PluginError) as error:
-        print(f"ei-run: configuration error: {error}", file=sys.stderr)
+        log.error("ei-run: configuration error: %s", error)
         if not sweeping:
             sys.exit(2)
         write_error(Path("error.json"), config, list(HydraConfig.get().overrides.task), error)
@@ -121,13 +131,17 @@ def _hydra_main(cfg: DictConfig) -> float:
             raise
         # In a sweep one failed job must not stop the others: report it beside its results and go on.
         write_error(Path("error.json"), config, list(HydraConfig.get().overrides.task), error)
-        print(f"ei-run: job failed ({error}); details in {Path('error.json').resolve()}", file=sys.stderr)
+        log.error("ei-run: job failed (%s); details in %s", error, Path("error.json").resolve())
     return objective([])
 
 
 def main() -> None:
-    """Console-script entry point."""
+    """Console-script entry point: a sweep with failed jobs exits non-zero after all of them have run."""
+    progress.FAILED_JOBS.clear()
+    sys.argv[1:] = force_plugin_overrides(sys.argv[1:])
     _hydra_main()
+    if progress.FAILED_JOBS:
+        sys.exit(SWEEP_FAILED_STATUS)
 
 
 if __name__ == "__main__":

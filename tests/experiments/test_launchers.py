@@ -57,7 +57,7 @@ def test_ray_local_runs_a_sweep_and_resumes_it(tmp_path):
         f"hydra.sweep.dir={tmp_path / 'sweep'}",
     ]
     first = run(command, cwd=tmp_path, timeout=300)
-    assert "sweep: all jobs finished without error" in first.stdout
+    assert "sweep: all 2 jobs finished without error" in first.stdout
     stamps = _check_both_jobs(tmp_path / "sweep")
     again = run(command, cwd=tmp_path, timeout=300)
     # The jobs' prints come back through Ray's log streaming (log_to_driver).

@@ -9,7 +9,7 @@ import pytest
 from ei_framework.cli.resume import finished_records
 from ei_framework.report.auc import areas, format_areas, trapezoid
 from ei_framework.report.learned import format_learned, learned_parameters
-from ei_framework.report.progress import format_duration
+from ei_framework.report.progress import progress_line
 from ei_framework.report.table import flatten, line_label, row_of
 from ei_framework.results_file import read_jsonl, write_jsonl_atomically
 
@@ -79,8 +79,12 @@ def test_finished_records_keep_matching_seeds_and_set_others_aside(tmp_path):
     assert len(read_jsonl(tmp_path / "results.jsonl.old")) == 2
 
 
-def test_format_duration():
-    assert [format_duration(s) for s in (5, 200, 3725)] == ["5s", "3m20s", "1h02m"]
+def test_progress_line_counts_and_extrapolates_the_time_left():
+    # 3 of 12 jobs in 60 s: the 9 left take 180 s at the same pace.
+    assert progress_line(3, 12, 60.0) == "sweep: 3/12 jobs done [01:00 elapsed, about 03:00 left]"
+    failed = progress_line(3, 12, 60.0, failed=1)
+    assert failed == "sweep: 3/12 jobs done, 1 FAILED [01:00 elapsed, about 03:00 left]"
+    assert progress_line(12, 12, 3725.0) == "sweep: 12/12 jobs done [1:02:05 elapsed, about 00:00 left]"
 
 
 def test_window_choices_sum_choices_and_weight_costs_over_runs():

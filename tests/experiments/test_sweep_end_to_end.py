@@ -6,6 +6,7 @@ import csv
 import json
 import os
 import statistics
+import subprocess
 from pathlib import Path
 
 import pytest
@@ -116,11 +117,12 @@ def test_a_failing_job_leaves_error_json_and_the_others_finish(tmp_path):
         "window=5",
         f"hydra.sweep.dir={tmp_path / 'sweep'}",
     ]
-    done = run(command, cwd=tmp_path)
+    done = subprocess.run(command, cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 1, done.stderr  # the sweep ran every job, then reports the failure
     errors = list((tmp_path / "sweep").rglob("error.json"))
     assert len(errors) == 1
     error = json.loads(errors[0].read_text())
     assert error["config"]["robots"] == 100000 and "robots=100000" in error["overrides"]
     assert "ConfigError" in error["error"] and "Traceback" in error["traceback"]
     assert len(list((tmp_path / "sweep").rglob("results.jsonl"))) == 1
-    assert "sweep: 1 job(s) FAILED" in done.stdout
+    assert "sweep: 1 of 2 job(s) FAILED" in done.stdout

@@ -1,0 +1,41 @@
+# @package hydra.help
+# `ei-run --help`: the app's own keys and groups instead of Hydra's stock text (`--hydra-help` still shows Hydra's).
+app_name: ei-run
+header: |-
+  ei-run: simulate the Alphabet Soup warehouse for `replications` seeds of one configuration and write
+  results.jsonl (one record per seed), run.log and, with render=png|gif, final.png / run.gif into the
+  job's output folder. Every key below is a command-line override (key=value); -m sweeps comma lists.
+footer: |-
+  Examples:
+    ei-run robots=60 seed=3                      one job, another fleet and seed
+    ei-run method=repel method.duration_ms=200   one coordination method for every robot
+    ei-run learner=stateless_q actions=paper_base
+    ei-run -m robots=10,20,40 replications=5     a sweep: progress after each job, failed jobs listed
+    ei-run -m +experiment=fig2                   a figure of the paper (then: ei-report multirun/fig2)
+  Exit status: 0 done; 2 a configuration error (single run); 1 a sweep in which any job failed
+  (each failed job leaves error.json in its folder).
+  ei-plugins lists every method, learner, allocator and state feature with its parameters;
+  docs/reproduction.md has every figure's command. Hydra's own options: ei-run --hydra-help.
+template: |-
+  ${hydra.help.header}
+
+  == Top-level keys ==
+    robots=20          fleet size
+    seed=0             first seed; replication k uses seed + k
+    replications=1     seeds simulated by this job (a sweep resumes the missing ones)
+    jobs=1             processes for this job's replications
+    duration=600.0     simulated seconds per replication
+    window=300.0       the last `window` seconds are the measurement window
+    dt=reference       the reference's variable time step, or a fixed step in seconds
+    render=none        none | png | gif: pictures of the first replication
+    state=[]           state features of multistate_q: position, heading, task
+    use_reflexes=true, use_kernel_learner=true   kernel fast paths (identical results)
+    results_file=results.jsonl
+
+  == Config groups (choose one with group=option; set a parameter with group.key=value) ==
+  $APP_CONFIG_GROUPS
+
+  == Resolved config (with the overrides given) ==
+  $CONFIG
+
+  ${hydra.help.footer}
