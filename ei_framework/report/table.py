@@ -4,16 +4,17 @@ from __future__ import annotations
 
 import csv
 import json
-import statistics
-from collections import defaultdict
 from pathlib import Path
 from typing import Any
 
+from ei_framework.cli.resume import comparable
+from ei_framework.report.series import SETTINGS, group_series, stat
 from ei_framework.results_file import read_jsonl
 
 RESULTS_NAME = "results.jsonl"
 # Columns shown first in the CSV; the rest follow alphabetically.
 LEADING = (
+    "line",
     "label",
     "robots",
     "seed",
@@ -66,6 +67,7 @@ def row_of(record: dict[str, Any], job: str) -> dict[str, Any]:
             row[f"learning.{key}"] = json.dumps(value, sort_keys=True) if isinstance(value, dict) else value
     row["label"] = line_label(record)
     row["job"] = job
+    row[SETTINGS] = flatten(comparable(record.get("config", {})))
     return row
 
 
@@ -85,15 +87,15 @@ def load_rows(root: Path) -> list[dict[str, Any]]:
 
 
 def columns(rows: list[dict[str, Any]]) -> list[str]:
-    """Every column any row has, the leading ones first."""
-    present = set().union(*(row.keys() for row in rows)) if rows else set()
+    """Every column any row has, the leading ones first (the settings are already columns of their own)."""
+    present = set().union(*(row.keys() for row in rows)) - {SETTINGS} if rows else set()
     return [c for c in LEADING if c in present] + sorted(present - set(LEADING))
 
 
 def write_csv(rows: list[dict[str, Any]], path: Path) -> None:
     """The table as CSV (missing cells empty)."""
     with Path(path).open("w", newline="", encoding="utf-8") as out:
-        writer = csv.DictWriter(out, fieldnames=columns(rows), restval="")
+        writer = csv.DictWriter(out, fieldnames=columns(rows), restval="", extrasaction="ignore")
         writer.writeheader()
         writer.writerows(rows)
 
@@ -116,36 +118,23 @@ def write_parquet(rows: list[dict[str, Any]], path: Path) -> bool:
     return True
 
 
-def mean_sd(values: list[float]) -> tuple[float, float]:
-    """Mean and sample standard deviation (0 for a single value)."""
-    return statistics.fmean(values), statistics.stdev(values) if len(values) > 1 else 0.0
-
-
-def by_line(
-    rows: list[dict[str, Any]], metric: str = "letters_placed_window"
-) -> dict[str, dict[int, list[float]]]:
-    """``{label: {robots: [metric of each run]}}``, labels in order of first appearance."""
-    lines: dict[str, dict[int, list[float]]] = defaultdict(lambda: defaultdict(list))
-    for row in rows:
-        lines[row["label"]][int(row["robots"])].append(float(row[metric]))
-    return {label: dict(sorted(points.items())) for label, points in lines.items()}
-
-
-def markdown_table(rows: list[dict[str, Any]], metric: str = "letters_placed_window") -> str:
-    """Mean ± sd (n runs) of ``metric`` per line (rows) and robot count (columns)."""
-    lines = by_line(rows, metric)
-    robots = sorted({r for points in lines.values() for r in points})
+def markdown_table(
+    rows: list[dict[str, Any]], metric: str = "letters_placed_window", x: str = "robots", mixed: str = "split"
+) -> str:
+    """Mean ± sd (n runs) of ``metric`` per line (rows) and ``x`` value (columns), never mixing settings."""
+    series = group_series(rows, x, metric, mixed)
+    xs = sorted({value for line in series for value in line.points})
     out = [
-        f"| line \\ robots ({metric}) | " + " | ".join(str(r) for r in robots) + " |",
-        "| --- |" + " ---: |" * len(robots),
+        f"| line \\ {x} ({metric}) | " + " | ".join(f"{v:g}" for v in xs) + " |",
+        "| --- |" + " ---: |" * len(xs),
     ]
-    for label, points in lines.items():
+    for line in series:
         cells = []
-        for r in robots:
-            if r in points:
-                mean, sd = mean_sd(points[r])
-                cells.append(f"{mean:.1f} ± {sd:.1f} ({len(points[r])})")
+        for value in xs:
+            if value in line.points:
+                s = stat([v for _, v in line.points[value]])
+                cells.append(f"{s.mean:.1f} ± {s.sd:.1f} ({s.n})")
             else:
                 cells.append("")
-        out.append(f"| {label} | " + " | ".join(cells) + " |")
+        out.append(f"| {line.label} | " + " | ".join(cells) + " |")
     return "\n".join(out)
