@@ -7,7 +7,7 @@ Built-in plugins (the ``ei_plugins`` package) and outside packages use exactly t
 
 from ei_framework.api.allocation import TaskAllocator
 from ei_framework.api.coordination import Conflict, CoordinationMethod, Reflex
-from ei_framework.api.errors import ConfigError, PluginError
+from ei_framework.api.errors import ConfigError, PluginError, PluginFailure
 from ei_framework.api.learning import (
     ActionSet,
     KernelFeature,
@@ -72,6 +72,7 @@ __all__ = [
     "LetterManagerView",
     "OpenRequest",
     "PluginError",
+    "PluginFailure",
     "RandomDraws",
     "Reflex",
     "Registry",

@@ -7,3 +7,7 @@ class ConfigError(ValueError):
 
 class PluginError(TypeError):
     """A plugin is malformed (wrong base class, duplicate name, bad parameter declaration)."""
+
+
+class PluginFailure(RuntimeError):
+    """A plugin failed while a simulation ran (raised, or returned something unusable); names the plugin."""

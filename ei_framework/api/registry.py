@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import importlib
+import sys
 from collections.abc import Callable, Iterator
 from importlib.metadata import entry_points
 from typing import Any, Generic, TypeVar
@@ -63,7 +64,11 @@ class Registry(Generic[T]):
             return self._classes[name]
         except KeyError:
             allowed = ", ".join(sorted(self._classes)) or "(none registered)"
-            raise ConfigError(f"unknown {self.kind} {name!r}; allowed: {allowed}") from None
+            broken = "".join(
+                f"; plugin package {package!r} failed to import ({error}), so its plugins are missing"
+                for package, error in sorted(BROKEN_PACKAGES.items())
+            )
+            raise ConfigError(f"unknown {self.kind} {name!r}; allowed: {allowed}{broken}") from None
 
     def names(self) -> list[str]:
         """Registered names, sorted."""
@@ -78,10 +83,19 @@ class Registry(Generic[T]):
 
 
 _loaded = False
+BUILTIN_PACKAGE = "builtin"
+
+BROKEN_PACKAGES: dict[str, str] = {}
+"""Outside plugin packages whose import failed: entry-point name -> the error (reported, then skipped)."""
 
 
 def load_plugins() -> None:
-    """Imports every module the entry-point group names, once per process."""
+    """Imports every module the entry-point group names, once per process.
+
+    One broken outside package must not stop every run: its error is reported on stderr and kept in
+    :data:`BROKEN_PACKAGES`, and a run that asks for one of its plugins is refused with that error
+    (``Registry.get``). The built-in plugins are part of this distribution, so their failure still raises.
+    """
     global _loaded
     if _loaded:
         return
@@ -90,9 +104,11 @@ def load_plugins() -> None:
         try:
             importlib.import_module(entry.value.split(":")[0])
         except Exception as error:
-            raise PluginError(
-                f"plugin package {entry.name!r} ({entry.value}) failed to import: {error}"
-            ) from error
+            message = f"plugin package {entry.name!r} ({entry.value}) failed to import: {error}"
+            if entry.name == BUILTIN_PACKAGE:
+                raise PluginError(message) from error
+            BROKEN_PACKAGES[entry.name] = f"{type(error).__name__}: {error}"
+            print(f"ei_framework: {message}; its plugins are skipped", file=sys.stderr)
 
 
 def build_params(cls: type, kind: str, values: dict[str, Any]) -> Any:

@@ -17,8 +17,11 @@ column. The Python classes remain the reference; everything else takes the Pytho
 
 from __future__ import annotations
 
+from numbers import Integral
+
 from ei_framework import _kernel
 from ei_framework.api.coordination import Conflict, CoordinationMethod, Reflex
+from ei_framework.api.errors import PluginFailure
 from ei_framework.api.learning import (
     KernelFeature,
     KernelHeading,
@@ -171,10 +174,27 @@ class Coordinator:
         if previous >= 0:
             resumed = float(self._last_resume[robot])
             cost = self.reward.cost(resumed - self.previous_conflict[robot], now - resumed)
-            learner.update(robot, previous, cost, self.previous_state[robot], state)
+            try:
+                learner.update(robot, previous, cost, self.previous_state[robot], state)
+            except Exception as error:
+                raise _failure("learner", learner, f"update(robot={robot})", error) from error
             self.costs.append(cost)
-        action = learner.choose(robot, state)
-        self.actions[action].respond(conflict)
+        try:
+            action = learner.choose(robot, state)
+        except Exception as error:
+            raise _failure("learner", learner, f"choose(robot={robot}, state={state})", error) from error
+        # A negative index would silently pick an action from the end of the list.
+        if not ((type(action) is int or isinstance(action, Integral)) and 0 <= action < len(self.actions)):
+            labels = ", ".join(f"{k} {a.describe()}" for k, a in enumerate(self.actions))
+            raise PluginFailure(
+                f"learner {learner.plugin_name!r}: choose(robot={robot}, state={state}) returned {action!r}, "
+                f"not an action index; allowed: 0..{len(self.actions) - 1} ({labels})"
+            )
+        method = self.actions[action]
+        try:
+            method.respond(conflict)
+        except Exception as error:
+            raise _failure("method", method, f"respond(robot={robot}, t={now:g} s)", error) from error
         if self._manoeuvre[robot] == _kernel.MANOEUVRE_NONE:
             # A method may decide to carry on; a zero-length manoeuvre records that as an instant answer,
             # which keeps conflicts and manoeuvre ends paired for the interval books.
@@ -185,6 +205,13 @@ class Coordinator:
         self.decision_times.append(now)
         self.decision_robots.append(robot)
         self.decision_actions.append(action)
+
+
+def _failure(kind: str, plugin: object, call: str, error: Exception) -> PluginFailure:
+    """The error of a plugin call, naming the plugin, its class and the call."""
+    name = getattr(plugin, "plugin_name", type(plugin).__name__)
+    where = f"{type(plugin).__module__}.{type(plugin).__qualname__}"
+    return PluginFailure(f"{kind} {name!r} ({where}): {call} raised {type(error).__name__}: {error}")
 
 
 def _kernel_feature(spec: KernelFeature) -> _kernel.StateFeature:
