@@ -58,8 +58,6 @@ def _render(spec: RunSpec, kind: str) -> dict[str, Any]:
     else:
         record = sim.run()
     render_png(sim, Path("final.png"))
-    pictures = [Path("final.png")] + ([Path("run.gif")] if kind == "gif" else [])
-    log.info("  pictures: %s", ", ".join(str(p.resolve()) for p in pictures))
     return record
 
 
@@ -96,6 +94,9 @@ def run_job(cfg: dict[str, Any]) -> list[dict[str, Any]]:
         write_jsonl_atomically(path, records)
     log.info("%s", format_summary(records))
     log.info("  results: %s", path.resolve())
+    if render != "none":
+        pictures = [Path("final.png")] + ([Path("run.gif")] if render == "gif" else [])
+        log.info("  pictures: %s", ", ".join(str(p.resolve()) for p in pictures))
     return records
 
 

@@ -8,11 +8,13 @@ noticeable time; the map, stations and storage spots live in one shared :class:`
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import numpy as np
 import numpy.typing as npt
+
+from ei_framework import _kernel
 
 if TYPE_CHECKING:
     from ei_framework.sim.simulation import Simulation
@@ -34,6 +36,10 @@ class Scene:
         robot_radius: Robot disc radius.
         bucket_radius: Bucket disc radius.
         bucket_capacity: Letters a bucket holds at most (the fill fraction's denominator).
+        duration_s: Simulated seconds of the whole run (the clock's end).
+        action_labels: The action set's labels (``repel(20ms)``), indexed by ``Frame.robot_action``.
+        choices_known: Whether frames carry each robot's current action. The kernel-resident learner
+            decides inside the kernel and logs its choices in bulk, so its current choices are not known.
     """
 
     width: float
@@ -45,6 +51,9 @@ class Scene:
     robot_radius: float
     bucket_radius: float
     bucket_capacity: int
+    duration_s: float = math.nan
+    action_labels: tuple[str, ...] = ()
+    choices_known: bool = False
 
     @classmethod
     def of(cls, sim: Simulation) -> Scene:
@@ -61,6 +70,9 @@ class Scene:
             robot_radius=config.robot_radius,
             bucket_radius=config.bucket_radius,
             bucket_capacity=config.bucket_capacity,
+            duration_s=sim.spec.duration_s,
+            action_labels=tuple(action.describe() for action in sim.coordinator.actions),
+            choices_known=not sim.coordinator.kernel_learner,
         )
 
 
@@ -78,6 +90,11 @@ class Frame:
         bucket_carried: Whether a robot carries the bucket, shape (M,).
         letters_placed: Letters moved into words so far (the paper's measure).
         words_completed: Words finished so far.
+        robot_action: Per robot, the index of the action it chose at its latest conflict (-1: none yet,
+            or not known), shape (N,).
+        robot_resolving: Whether the robot is in a coordination manoeuvre now, shape (N,).
+        robot_frozen: Whether the robot is frozen after a collision now, shape (N,).
+        robot_collisions: Collisions of each robot so far (with robots, buckets and walls), shape (N,).
     """
 
     scene: Scene
@@ -89,6 +106,21 @@ class Frame:
     bucket_carried: npt.NDArray[np.bool_]
     letters_placed: int
     words_completed: int
+    robot_action: npt.NDArray[np.int16] = field(default_factory=lambda: np.zeros(0, dtype=np.int16))
+    robot_resolving: npt.NDArray[np.bool_] = field(default_factory=lambda: np.zeros(0, dtype=bool))
+    robot_frozen: npt.NDArray[np.bool_] = field(default_factory=lambda: np.zeros(0, dtype=bool))
+    robot_collisions: npt.NDArray[np.int64] = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+
+
+def _current_actions(sim: Simulation) -> npt.NDArray[np.int16]:
+    """Each robot's latest choice: the constant action, the Python learner's, or -1 where unknown."""
+    coordinator = sim.coordinator
+    n = sim.fleet.robot_count
+    if coordinator.reflex_action is not None:
+        return np.full(n, coordinator.reflex_action, dtype=np.int16)
+    if coordinator.kernel_learner:
+        return np.full(n, -1, dtype=np.int16)
+    return np.array(coordinator.previous_action, dtype=np.int16)
 
 
 def snapshot(sim: Simulation, scene: Scene | None = None) -> Frame:
@@ -96,9 +128,10 @@ def snapshot(sim: Simulation, scene: Scene | None = None) -> Frame:
     fleet = sim.fleet
     inventory = sim.warehouse.inventory
     loads = np.asarray(inventory.counts).sum(axis=1)
+    now = float(fleet.time)
     return Frame(
         scene=Scene.of(sim) if scene is None else scene,
-        time_s=float(fleet.time),
+        time_s=now,
         robot_xy=np.array(fleet.positions, dtype=np.float64),
         robot_heading_rad=np.array(fleet.headings, dtype=np.float64),
         bucket_xy=np.array(fleet.bucket_positions, dtype=np.float64),
@@ -106,6 +139,10 @@ def snapshot(sim: Simulation, scene: Scene | None = None) -> Frame:
         bucket_carried=np.asarray(fleet.bucket_carriers) >= 0,
         letters_placed=sim.warehouse.letters_placed,
         words_completed=sim.warehouse.words_completed,
+        robot_action=_current_actions(sim),
+        robot_resolving=np.asarray(fleet.manoeuvre_kinds) != _kernel.MANOEUVRE_NONE,
+        robot_frozen=np.asarray(fleet.frozen_until) > now,
+        robot_collisions=np.asarray(fleet.collisions).sum(axis=1).astype(np.int64),
     )
 
 

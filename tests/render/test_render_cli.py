@@ -37,6 +37,8 @@ def test_render_writes_the_pictures(tmp_path, kind):
     height, width = image.imread(job / "final.png").shape[:2]
     assert width > 100 and height > 100
     assert (job / "results.jsonl").read_text().count("\n") == 1
+    pictures = [job / "final.png"] + ([job / "run.gif"] if kind == "gif" else [])
+    assert f"  pictures: {', '.join(str(p) for p in pictures)}" in done.stdout  # the summary says where
     if kind == "gif":
         with Image.open(job / "run.gif") as gif:
             assert gif.n_frames > 1  # spread over the 10 s run
