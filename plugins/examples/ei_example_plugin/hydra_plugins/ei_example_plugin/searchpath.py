@@ -1,4 +1,7 @@
-"""Adds the example package's configs to Hydra's search path, so ``ei-run method=zigzag`` resolves.
+"""Adds the example package's configs to Hydra's search path, so ``ei-run actions=zigzag_mix`` resolves.
+
+``method=zigzag`` and ``learner=softmax_q`` need no file: ei-run generates their nodes from the plugins'
+``Params`` dataclasses.
 
 Hydra imports every module under the ``hydra_plugins`` namespace package at start-up and calls each
 search-path plugin it finds; this module must stay cheap to import, since every Hydra app pays for it.
@@ -9,7 +12,7 @@ from hydra.plugins.search_path_plugin import SearchPathPlugin
 
 
 class EiExamplePluginSearchPath(SearchPathPlugin):
-    """Appends ``pkg://ei_example_plugin.conf``: its groups merge with ei-run's (method, learner, actions)."""
+    """Appends ``pkg://ei_example_plugin.conf``: its ``actions`` group merges with ei-run's."""
 
     def manipulate_search_path(self, search_path: ConfigSearchPath) -> None:
         """Append after ei-run's own configs, so a built-in config of the same name wins."""

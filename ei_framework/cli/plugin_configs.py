@@ -1,0 +1,71 @@
+"""One source of truth for plugin defaults: each plugin's Hydra node is generated from its ``Params``.
+
+For every registered coordination method, learner, allocator and reward, a node ``{name: <plugin>,
+<field>: <default>, ...}`` is stored in Hydra's ConfigStore under the plugin's group (``method/repel``,
+``learner/stateless_q``), so ``method=repel`` selects it and ``method.duration_ms=50`` overrides it, and
+no YAML file restates the defaults that ``ei-plugins`` shows and the run uses. The nodes are plain
+mappings, not typed structured configs: ``ei-run`` checks the values itself (``build_params``) and names
+the plugin's allowed parameters, and a ``++`` override of a parameter another sweep choice lacks
+(``cli.overrides``) must still compose. A YAML file of the same name earlier in the search path (ei-run's
+own ``conf/`` or a package's) replaces the generated node; the built-in groups have none.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import enum
+from typing import Any
+
+from hydra.core.config_store import ConfigStore
+
+from ei_framework.api import ALLOCATORS, LEARNERS, METHODS, REWARDS, Registry
+
+GROUPS: dict[str, Registry] = {
+    "method": METHODS,
+    "learner": LEARNERS,
+    "allocator": ALLOCATORS,
+    "reward": REWARDS,
+}
+MISSING = "???"
+"""OmegaConf's mark of a value that must be given: a parameter without a default."""
+
+_registered = False
+
+
+def _plain(value: Any) -> Any:
+    """A default as YAML would hold it: tuples become lists, enums their values."""
+    if isinstance(value, enum.Enum):
+        return value.value
+    if isinstance(value, tuple | list):
+        return [_plain(v) for v in value]
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    return value
+
+
+def _default(field: dataclasses.Field[Any]) -> Any:
+    if field.default is not dataclasses.MISSING:
+        return _plain(field.default)
+    if field.default_factory is not dataclasses.MISSING:
+        return _plain(field.default_factory())
+    return MISSING
+
+
+def plugin_node(name: str, cls: type) -> dict[str, Any]:
+    """The config node of plugin ``name``: its name and every ``Params`` field with its default."""
+    node: dict[str, Any] = {"name": name}
+    for field in dataclasses.fields(cls.Params):  # type: ignore[attr-defined]
+        node[field.name] = _default(field)
+    return node
+
+
+def register_plugin_configs() -> None:
+    """Store every registered plugin's node in the ConfigStore (once per process)."""
+    global _registered
+    if _registered:
+        return
+    _registered = True
+    store = ConfigStore.instance()
+    for group, registry in GROUPS.items():
+        for name, cls in registry.items():
+            store.store(group=group, name=name, node=plugin_node(name, cls), provider="ei_framework")
