@@ -27,34 +27,42 @@ PROGRESS_FILE = ".progress.jsonl"
 ERROR_FILE = "error.json"
 # tqdm formats the count and the time estimate; the words stay ours so that logs read as sentences.
 SWEEP_FORMAT = "sweep: {n_fmt}/{total_fmt} jobs done{postfix} [{elapsed} elapsed, about {remaining} left]"
+OPEN_FORMAT = "sweep: {n_fmt} jobs done{postfix} [{elapsed} elapsed]"
 
 FAILED_JOBS: list[str] = []
 """Folders of the failed jobs of the last multirun in this process (set by ``on_multirun_end``)."""
 
 
-def sweep_size(config: DictConfig) -> int:
-    """Number of jobs of the sweep: the product of the sweep lengths, command line over sweeper params."""
+def sweep_size(config: DictConfig) -> int | None:
+    """Number of jobs of the sweep, or None when it cannot be known before it runs.
+
+    A sweeper that runs trials (Optuna's) says how many (``n_trials``); otherwise it is the product of the
+    sweep lengths, command line over sweeper params. An interval sweep has no count of its own.
+    """
+    trials = config.hydra.sweeper.get("n_trials")
+    if isinstance(trials, int):
+        return trials
     params = [f"{k}={v}" for k, v in (config.hydra.sweeper.get("params") or {}).items()]
     overrides = OverridesParser.create().parse_overrides([*params, *config.hydra.overrides.task])
     lengths: dict[str, int] = {}
     for override in overrides:
+        if override.is_sweep_override() and not (override.is_choice_sweep() or override.is_range_sweep()):
+            return None
         key = override.get_key_element()
         lengths[key] = len(list(override.sweep_string_iterator())) if override.is_sweep_override() else 1
     return len(list(itertools.product(*(range(n) for n in lengths.values()))))
 
 
-def progress_line(done: int, total: int, elapsed_s: float, failed: int = 0) -> str:
+def progress_line(done: int, total: int | None, elapsed_s: float, failed: int = 0) -> str:
     """``sweep: 12/70 jobs done [01:05 elapsed, about 05:14 left]``, with ``, 1 FAILED`` when jobs failed.
 
-    The estimate assumes the remaining jobs cost what the finished ones did.
+    The estimate assumes the remaining jobs cost what the finished ones did; without a total there is
+    none (``sweep: 12 jobs done [01:05 elapsed]``).
     """
-    return tqdm.format_meter(
-        done,
-        total,
-        elapsed_s,
-        bar_format=SWEEP_FORMAT,
-        postfix=f"{failed} FAILED" if failed else None,
-    )
+    postfix = f"{failed} FAILED" if failed else None
+    if total is None:
+        return tqdm.format_meter(done, None, elapsed_s, bar_format=OPEN_FORMAT, postfix=postfix)
+    return tqdm.format_meter(done, total, elapsed_s, bar_format=SWEEP_FORMAT, postfix=postfix)
 
 
 def _sweep_file(config: DictConfig) -> Path:
@@ -77,7 +85,7 @@ class SweepProgress(Callback):
         path.parent.mkdir(parents=True, exist_ok=True)
         total = sweep_size(config)
         path.write_text(json.dumps({"total": total, "start": time.time()}) + "\n", encoding="utf-8")
-        print(f"sweep: {total} jobs into {path.parent}", flush=True)
+        print(f"sweep: {'an open number of' if total is None else total} jobs into {path.parent}", flush=True)
 
     def on_job_end(self, config: DictConfig, job_return: Any, **kwargs: Any) -> None:
         """Count this job (failed if it left an ``error.json`` or raised) and print the progress line."""

@@ -115,3 +115,25 @@ def test_parquet_holds_one_row_per_run(tmp_path):
     assert table.num_rows == 6
     assert table.column("letters_placed_window").to_pylist() == [r["letters_placed_window"] for r in rows]
     assert table.column("mixed").to_pylist()[:3] == ["1", "x", None]
+
+
+def test_sweep_size_counts_choices_trials_and_admits_intervals():
+    from omegaconf import OmegaConf
+
+    from ei_framework.report.progress import sweep_size
+
+    def config(params, task, **sweeper):
+        return OmegaConf.create(
+            {"hydra": {"sweeper": {"params": params, **sweeper}, "overrides": {"task": task}}}
+        )
+
+    # 3 lines x 2 robot counts; the command line's robots replace the config's 10 robot counts.
+    assert (
+        sweep_size(config({"robots": "10,20,30,40,50,60,70,80,90,100", "line": "a,b,c"}, ["robots=10,20"]))
+        == 6
+    )
+    assert sweep_size(config({}, ["seed=range(0,4)", "duration=20"])) == 4
+    assert (
+        sweep_size(config({"method.duration_ms": "tag(log, int(interval(20, 2000)))"}, [], n_trials=12)) == 12
+    )
+    assert sweep_size(config({"method.duration_ms": "interval(20, 2000)"}, [])) is None
