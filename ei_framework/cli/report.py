@@ -59,7 +59,11 @@ def main(argv: list[str] | None = None) -> int:
         print(f"ei-report: no results.jsonl under {args.dir}", file=sys.stderr)
         return 1
     if args.auc:
-        print(format_areas(rows))
+        try:
+            print(format_areas(rows))
+        except ValueError as error:  # MixedSettingsError
+            print(f"ei-report: {error}", file=sys.stderr)
+            return USAGE_ERROR
     if args.learned:
         print(format_learned(rows))
     if args.curves:

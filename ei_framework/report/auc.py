@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import json
 import statistics
 from collections import defaultdict
 from typing import Any
+
+from ei_framework.report.series import SETTINGS, MixedSettingsError, differing_keys
 
 
 def trapezoid(xs: list[float], ys: list[float]) -> float:
@@ -13,15 +16,29 @@ def trapezoid(xs: list[float], ys: list[float]) -> float:
 
 
 def areas(rows: list[dict[str, Any]]) -> dict[str, dict[Any, tuple[float, list[int]]]]:
-    """``{method: {parameter: (area, robot counts)}}`` over the fixed-method runs (mean letters per count)."""
+    """``{method: {parameter: (area, robot counts)}}`` over the fixed-method runs (mean letters per count).
+
+    Raises:
+        MixedSettingsError: One method and parameter holds runs of several settings (other than robots).
+    """
     points: dict[str, dict[Any, dict[int, list[float]]]] = defaultdict(
         lambda: defaultdict(lambda: defaultdict(list))
     )
+    settings: dict[tuple[str, Any], dict[str, dict[str, Any]]] = defaultdict(dict)
     for row in rows:
         parameter = row.get("method.duration_ms")
         if row.get("learner.name") != "fixed" or parameter in (None, ""):
             continue  # learners, and methods without a timing parameter such as original
+        shared = {k: v for k, v in row.get(SETTINGS, {}).items() if k != "robots"}
+        settings[(row["method.name"], parameter)][json.dumps(shared, sort_keys=True)] = shared
         points[row["method.name"]][parameter][int(row["robots"])].append(float(row["letters_placed_window"]))
+    for (method, parameter), found in settings.items():
+        if len(found) > 1:
+            keys = ", ".join(differing_keys(list(found.values())))
+            raise MixedSettingsError(
+                f"{method} at {parameter} ms holds runs of {len(found)} different settings (differing in "
+                f"{keys}); an area would average them: report them from separate folders"
+            )
     result: dict[str, dict[Any, tuple[float, list[int]]]] = {}
     for method, by_parameter in points.items():
         result[method] = {}

@@ -131,3 +131,20 @@ def test_robot_ticks_are_the_integer_counts():
     assert integer_ticks([10.0, 20.0]) == [10, 20]
     assert integer_ticks([0.5, 1.0]) is None
     assert integer_ticks(list(range(30))) is None  # too many to list: an integer locator instead
+
+
+def test_auc_refuses_to_average_runs_of_different_settings(tmp_path, capsys):
+    def fixed(robots, seed, letters, duration):
+        record = _record(robots, seed, letters, duration=duration, method="repel", duration_ms=200)
+        record["config"]["learner"] = {"name": "fixed"}
+        return record
+
+    _job(tmp_path, "a", [fixed(10, 0, 4, 120.0), fixed(20, 0, 8, 120.0)])
+    assert report([str(tmp_path), "--auc"]) == 0
+    assert "repel: best parameter 200 ms" in capsys.readouterr().out
+    _job(tmp_path, "b", [fixed(10, 1, 1, 60.0)])
+    assert report([str(tmp_path), "--auc"]) == 2
+    assert (
+        "repel at 200 ms holds runs of 2 different settings (differing in duration)"
+        in capsys.readouterr().err
+    )
