@@ -29,7 +29,7 @@ GROUPS: dict[str, Registry] = {
 MISSING = "???"
 """OmegaConf's mark of a value that must be given: a parameter without a default."""
 
-_registered = False
+_stored: set[tuple[str, str]] = set()
 
 
 def _plain(value: Any) -> Any:
@@ -60,12 +60,10 @@ def plugin_node(name: str, cls: type) -> dict[str, Any]:
 
 
 def register_plugin_configs() -> None:
-    """Store every registered plugin's node in the ConfigStore (once per process)."""
-    global _registered
-    if _registered:
-        return
-    _registered = True
+    """Store the node of every registered plugin not stored yet (a plugin registered later gets its own)."""
     store = ConfigStore.instance()
     for group, registry in GROUPS.items():
         for name, cls in registry.items():
-            store.store(group=group, name=name, node=plugin_node(name, cls), provider="ei_framework")
+            if (group, name) not in _stored:
+                _stored.add((group, name))  # first, so that a plugin importing conf_dir does not recurse
+                store.store(group=group, name=name, node=plugin_node(name, cls), provider="ei_framework")
