@@ -1,9 +1,10 @@
 """Top-down pictures of the warehouse in the style of the paper's Figure 1, as PNG stills and GIF clips.
 
 What a picture shows: stations, storage spots and buckets (shaded by fill, a red rim when carried), robots
-coloured by the action they chose at their latest conflict (their learner's current choice, or the one
-fixed method), a ring around each robot resolving a conflict, a cross on each robot frozen after a
-collision (the world's ``collision_penalty_time``, 0.5 s by default), a clock, and a legend of all of it.
+coloured by the action they chose at their latest conflict (or the one fixed method; for the kernel
+learner, its greedy choice now), a ring around each robot resolving a conflict, a cross on each robot
+frozen after a collision (the world's ``collision_penalty_time``, 0.5 s by default), a clock, and a legend
+of all of it.
 
 Everything is drawn on a bare Agg canvas (no pyplot, no display, no global backend switch), so rendering
 works on headless machines and inside test runs. A GIF draws the fixed scene once, keeps the pixels, and
@@ -121,12 +122,10 @@ class _Picture:
             disc("none", "robot resolving a conflict", edge=RESOLVING_COLOUR, size=10),
             Line2D([], [], ls="", marker="x", color=COLLIDED_COLOUR, mew=2, label="robot just collided"),
         ]
-        if scene.choices_known:
-            labels = scene.action_labels or ("robot",)
-            handles += [disc(action_colour(k), f"robot using {label}") for k, label in enumerate(labels)]
-            handles.append(disc(action_colour(-1), "robot: no conflict yet"))
-        else:
-            handles.append(disc(action_colour(-1), "robot (kernel learner: choices not shown)"))
+        verb = "preferring" if scene.choice_rule == "greedy" else "using"
+        labels = scene.action_labels or ("robot",)
+        handles += [disc(action_colour(k), f"robot {verb} {label}") for k, label in enumerate(labels)]
+        handles.append(disc(action_colour(-1), "robot: no conflict yet"))
         self.figure.legend(
             handles=handles,
             loc="lower center",

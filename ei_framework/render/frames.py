@@ -38,8 +38,10 @@ class Scene:
         bucket_capacity: Letters a bucket holds at most (the fill fraction's denominator).
         duration_s: Simulated seconds of the whole run (the clock's end).
         action_labels: The action set's labels (``repel(20ms)``), indexed by ``Frame.robot_action``.
-        choices_known: Whether frames carry each robot's current action. The kernel-resident learner
-            decides inside the kernel and logs its choices in bulk, so its current choices are not known.
+        choice_rule: What ``Frame.robot_action`` is: ``latest``, the action chosen at the robot's latest
+            conflict; or ``greedy``, its learner's greedy choice now. The kernel-resident learner decides
+            inside the kernel and hands its choices over in bulk, so for it the frames show the greedy
+            choice read from its tables (what it picks unless it explores).
     """
 
     width: float
@@ -53,7 +55,7 @@ class Scene:
     bucket_capacity: int
     duration_s: float = math.nan
     action_labels: tuple[str, ...] = ()
-    choices_known: bool = False
+    choice_rule: str = "latest"
 
     @classmethod
     def of(cls, sim: Simulation) -> Scene:
@@ -72,7 +74,7 @@ class Scene:
             bucket_capacity=config.bucket_capacity,
             duration_s=sim.spec.duration_s,
             action_labels=tuple(action.describe() for action in sim.coordinator.actions),
-            choices_known=not sim.coordinator.kernel_learner,
+            choice_rule="greedy" if sim.coordinator.kernel_learner else "latest",
         )
 
 
@@ -90,8 +92,8 @@ class Frame:
         bucket_carried: Whether a robot carries the bucket, shape (M,).
         letters_placed: Letters moved into words so far (the paper's measure).
         words_completed: Words finished so far.
-        robot_action: Per robot, the index of the action it chose at its latest conflict (-1: none yet,
-            or not known), shape (N,).
+        robot_action: Per robot, the index of its action (see ``Scene.choice_rule``; -1 before the robot's
+            first conflict), shape (N,).
         robot_resolving: Whether the robot is in a coordination manoeuvre now, shape (N,).
         robot_frozen: Whether the robot is frozen after a collision now, shape (N,).
         robot_collisions: Collisions of each robot so far (with robots, buckets and walls), shape (N,).
@@ -113,14 +115,27 @@ class Frame:
 
 
 def _current_actions(sim: Simulation) -> npt.NDArray[np.int16]:
-    """Each robot's latest choice: the constant action, the Python learner's, or -1 where unknown."""
+    """Each robot's action: the constant one, the Python learner's latest, or the kernel learner's greedy.
+
+    Reading the kernel learner's tables changes nothing in the run; -1 marks robots without a conflict yet.
+    """
     coordinator = sim.coordinator
     n = sim.fleet.robot_count
     if coordinator.reflex_action is not None:
         return np.full(n, coordinator.reflex_action, dtype=np.int16)
-    if coordinator.kernel_learner:
-        return np.full(n, -1, dtype=np.int16)
-    return np.array(coordinator.previous_action, dtype=np.int16)
+    if not coordinator.kernel_learner:
+        return np.array(coordinator.previous_action, dtype=np.int16)
+    uses_state = coordinator.learner.uses_state
+    conflicted = np.isfinite(np.asarray(sim.fleet.last_conflict_time))
+    return np.array(
+        [
+            coordinator.greedy_action(r, coordinator.state_of(r) if uses_state else 0)
+            if conflicted[r]
+            else -1
+            for r in range(n)
+        ],
+        dtype=np.int16,
+    )
 
 
 def snapshot(sim: Simulation, scene: Scene | None = None) -> Frame:

@@ -79,7 +79,7 @@ def test_frames_carry_the_python_learners_choices_and_the_conflicts(learned):
     _, recorder = learned
     assert recorder.checked == len(recorder.frames) > 100  # 30 s at 0.25 s, less the jumps between events
     frames = recorder.frames
-    assert frames[0].scene.choices_known
+    assert frames[0].scene.choice_rule == "latest"
     assert frames[0].scene.action_labels[2] == "repel(20ms)"
     assert any(f.robot_resolving.any() for f in frames)
     assert len({int(a) for f in frames for a in f.robot_action} - {-1}) >= 3  # several actions in use
@@ -109,13 +109,33 @@ def test_a_fixed_method_colours_every_robot_with_its_action():
     assert recorder.frames[0].scene.action_labels == ("original",)
 
 
-def test_the_kernel_learner_says_its_choices_are_not_shown():
-    sim = _simulation("stateless_q", kernel_learner=True, duration_s=10.0)
-    recorder = FrameRecorder(interval_s=5.0, max_frames=2)
-    sim.run(observer=recorder)
+class KernelChoices(FrameRecorder):
+    """Keeps, beside each frame, the kernel learner's greedy action of every robot read at that moment."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.greedy = []
+
+    def __call__(self, sim):
+        before = len(self.frames)
+        super().__call__(sim)
+        if len(self.frames) > before:
+            conflicted = np.isfinite(np.asarray(sim.fleet.last_conflict_time))
+            n = sim.fleet.robot_count
+            self.greedy.append([sim.fleet.learner_greedy(r, 0) if conflicted[r] else -1 for r in range(n)])
+
+
+def test_the_kernel_learners_robots_show_its_greedy_choice_and_reading_it_changes_nothing():
+    plain = _simulation("stateless_q", kernel_learner=True, duration_s=20.0).run()
+    sim = _simulation("stateless_q", kernel_learner=True, duration_s=20.0)
+    recorder = KernelChoices(interval_s=1.0, max_frames=30)
+    watched = sim.run(observer=recorder)
     assert sim.coordinator.kernel_learner
-    assert not recorder.frames[0].scene.choices_known
-    assert np.all(recorder.frames[-1].robot_action == -1)
+    assert recorder.frames[0].scene.choice_rule == "greedy"
+    assert [f.robot_action.tolist() for f in recorder.frames] == recorder.greedy
+    assert any(a >= 0 for row in recorder.greedy for a in row)
+    same = lambda r: {k: v for k, v in r.items() if k != "wall_seconds"}  # noqa: E731
+    assert same(watched) == same(plain)  # drawing reads the tables, it does not touch the run
 
 
 def _share_near(pixels: np.ndarray, colour, tolerance: float = 0.08) -> float:
