@@ -3,11 +3,17 @@
 For every registered coordination method, learner, allocator and reward, a node ``{name: <plugin>,
 <field>: <default>, ...}`` is stored in Hydra's ConfigStore under the plugin's group (``method/repel``,
 ``learner/stateless_q``), so ``method=repel`` selects it and ``method.duration_ms=50`` overrides it, and
-no YAML file restates the defaults that ``ei-plugins`` shows and the run uses. The nodes are plain
-mappings, not typed structured configs: ``ei-run`` checks the values itself (``build_params``) and names
-the plugin's allowed parameters, and a ``++`` override of a parameter another sweep choice lacks
-(``cli.overrides``) must still compose. A YAML file of the same name earlier in the search path (ei-run's
-own ``conf/`` or a package's) replaces the generated node; the built-in groups have none.
+no YAML file restates the defaults that ``ei-plugins`` shows and the run uses.
+
+The nodes are plain mappings, not typed structured configs, and they accept keys they do not have (not
+in struct mode): ``ei-run`` checks every value itself (``build_params``) and names the plugin's allowed
+parameters. That is what lets ``ei-run -m +experiment=fig2 line=repel_20,noise_20 method.duration_ms=50``
+work: before launching, Hydra composes one config with the sweep's choices at their defaults
+(``line=original``, whose method has no ``duration_ms``), and a struct node refused the override there
+with advice (``+method...``) that then failed in the jobs. In every job the command line is applied after
+the line, so it wins; a job whose method lacks the key is refused by name. A YAML file of the same name
+earlier in the search path (ei-run's own ``conf/`` or a package's) replaces the generated node, and with
+it all of this; the built-in groups have none.
 """
 
 from __future__ import annotations
@@ -17,6 +23,7 @@ import enum
 from typing import Any
 
 from hydra.core.config_store import ConfigStore
+from omegaconf import DictConfig, OmegaConf
 
 from ei_framework.api import ALLOCATORS, LEARNERS, METHODS, REWARDS, Registry
 
@@ -52,10 +59,17 @@ def _default(field: dataclasses.Field[Any]) -> Any:
 
 
 def plugin_node(name: str, cls: type) -> dict[str, Any]:
-    """The config node of plugin ``name``: its name and every ``Params`` field with its default."""
+    """The config values of plugin ``name``: its name and every ``Params`` field with its default."""
     node: dict[str, Any] = {"name": name}
     for field in dataclasses.fields(cls.Params):  # type: ignore[attr-defined]
         node[field.name] = _default(field)
+    return node
+
+
+def open_node(values: dict[str, Any]) -> DictConfig:
+    """``values`` as a config node that takes keys it lacks (struct off), whatever its parent's mode."""
+    node = OmegaConf.create(values)
+    OmegaConf.set_struct(node, False)
     return node
 
 
@@ -66,4 +80,5 @@ def register_plugin_configs() -> None:
         for name, cls in registry.items():
             if (group, name) not in _stored:
                 _stored.add((group, name))  # first, so that a plugin importing conf_dir does not recurse
-                store.store(group=group, name=name, node=plugin_node(name, cls), provider="ei_framework")
+                node = open_node(plugin_node(name, cls))
+                store.store(group=group, name=name, node=node, provider="ei_framework")

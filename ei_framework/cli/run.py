@@ -26,7 +26,6 @@ from omegaconf import DictConfig, OmegaConf
 from ei_framework.api import ConfigError, PluginError
 from ei_framework.cli.conf_dir import conf_dir
 from ei_framework.cli.job_progress import replication_progress
-from ei_framework.cli.overrides import force_plugin_overrides
 from ei_framework.cli.resume import finished_records, write_error
 from ei_framework.cli.run_config import specs_from_config
 from ei_framework.cli.summary import format_summary
@@ -139,7 +138,6 @@ def _hydra_main(cfg: DictConfig) -> float:
 def main() -> None:
     """Console-script entry point: a sweep with failed jobs exits non-zero after all of them have run."""
     progress.FAILED_JOBS.clear()
-    sys.argv[1:] = force_plugin_overrides(sys.argv[1:])
     _hydra_main()
     if progress.FAILED_JOBS:
         sys.exit(SWEEP_FAILED_STATUS)

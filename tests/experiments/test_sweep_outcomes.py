@@ -80,9 +80,32 @@ def test_a_line_sweep_takes_a_method_parameter_from_the_command_line(tmp_path):
     records = [r for path in sorted(sweep.rglob("results.jsonl")) for r in read_jsonl(path)]
     assert sorted(r["method"] for r in records) == ["noise(50ms)", "repel(50ms)"]
     assert {r["config"]["method"]["duration_ms"] for r in records} == {50}
+    folders = sorted(p.parent.name for p in sweep.rglob("results.jsonl"))
+    assert folders == [
+        f"duration=5,line={line},method.duration_ms=50,robots=4,window=5" for line in ("noise_20", "repel_20")
+    ]
     # The line's other settings stay: noise keeps its spread.
     noise = next(r for r in records if r["method"].startswith("noise"))
     assert noise["config"]["method"]["spread_deg"] == 45
+
+
+def test_a_command_line_parameter_replaces_the_experiments_sweep_of_it(tmp_path):
+    # auc sweeps method.duration_ms over six values; given on the command line, only that value runs.
+    sweep = tmp_path / "sweep"
+    done = _ei_run(
+        tmp_path,
+        "+experiment=auc",
+        "method=repel",
+        "method.duration_ms=200",
+        "robots=4",
+        "replications=1",
+        *SHORT,
+        f"hydra.sweep.dir={sweep}",
+    )
+    assert done.returncode == 0, done.stderr
+    assert "sweep: 1 jobs into" in done.stdout
+    (folder,) = [p.parent.name for p in sweep.rglob("results.jsonl")]
+    assert folder == "duration=5,method.duration_ms=200,method=repel,robots=4,window=5"
 
 
 def test_a_parameter_the_chosen_method_lacks_is_refused_by_name(tmp_path):
