@@ -7,9 +7,8 @@ import re
 import subprocess
 from pathlib import Path
 
-from expkit import console
-
 from ei_framework.results_file import read_jsonl
+from tests.experiments.expkit import console
 
 SHORT = ["duration=5", "window=5"]
 
