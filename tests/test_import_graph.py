@@ -11,6 +11,7 @@ even for types only: a cycle means neither can be read, or changed, without the 
 from __future__ import annotations
 
 import ast
+import importlib.machinery
 import importlib.util
 from pathlib import Path
 
@@ -63,12 +64,24 @@ def module_graph(package: str) -> dict[str, set[str]]:
         graph[name] = set()
         for _, imported in imported_modules(path.read_text(), parent):
             parts = imported.split(".")
+            if _is_extension(imported):
+                continue  # a compiled module imports nothing of the package: no edge can close a cycle
             known = next(
                 (".".join(parts[:k]) for k in range(len(parts), 0, -1) if ".".join(parts[:k]) in files), None
             )
             if known is not None and known != name:
                 graph[name].add(known)
     return graph
+
+
+def _is_extension(name: str) -> bool:
+    """Whether ``name`` is a compiled extension module (``ei_framework._kernel``), which has no .py file."""
+    try:
+        spec = importlib.util.find_spec(name)
+    except (ImportError, ValueError):
+        return False
+    origin = spec.origin if spec is not None else None
+    return origin is not None and origin.endswith(tuple(importlib.machinery.EXTENSION_SUFFIXES))
 
 
 def cycles(graph: dict[str, set[str]]) -> list[list[str]]:

@@ -4,10 +4,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from omegaconf import OmegaConf
-
-from ei_framework.api import ConfigError
-from ei_framework.cli.conf_dir import conf_dir
+from ei_framework.api import LEARNERS, ConfigError
+from ei_framework.cli.plugin_configs import plugin_node
 from ei_framework.cli.run_config import specs_from_config
 from ei_framework.run_api import Overrides, compose_config
 from ei_framework.sim.run_spec import RunSpec
@@ -22,7 +20,7 @@ def env_spec(overrides: Overrides) -> RunSpec:
     writes no file (``summary()`` returns the record).
     """
     cfg = compose_config(overrides)
-    default_learner = OmegaConf.to_container(OmegaConf.load(conf_dir() / "learner" / "fixed.yaml"))
+    default_learner = plugin_node("fixed", LEARNERS.get("fixed"))
     if cfg["learner"] != default_learner:
         raise ConfigError(
             f"learner={cfg['learner'].get('name')!r}: in ei_framework.env the caller chooses every action; "

@@ -17,8 +17,11 @@ column. The Python classes remain the reference; everything else takes the Pytho
 
 from __future__ import annotations
 
+from numbers import Integral
+
 from ei_framework import _kernel
 from ei_framework.api.coordination import Conflict, CoordinationMethod, Reflex
+from ei_framework.api.errors import PluginFailure
 from ei_framework.api.learning import (
     KernelFeature,
     KernelHeading,
@@ -168,8 +171,15 @@ class Coordinator:
         state = self.state_of(robot) if learner.uses_state else 0
         cost = self.previous_cost(robot, conflict.time_s)
         if cost is not None:
-            learner.update(robot, self.previous_action[robot], cost, self.previous_state[robot], state)
-        self.answer(conflict, learner.choose(robot, state), state)
+            try:
+                learner.update(robot, self.previous_action[robot], cost, self.previous_state[robot], state)
+            except Exception as error:
+                raise _failure("learner", learner, f"update(robot={robot})", error) from error
+        try:
+            action = learner.choose(robot, state)
+        except Exception as error:
+            raise _failure("learner", learner, f"choose(robot={robot}, state={state})", error) from error
+        self.answer(conflict, action, state)
 
     def previous_cost(self, robot: int, now: float) -> float | None:
         """The cost of the robot's previous choice, ended by its conflict at ``now``; None at its first.
@@ -188,7 +198,20 @@ class Coordinator:
     def answer(self, conflict: Conflict, action: int, state: int) -> None:
         """Let action ``action`` answer the conflict and remember the choice (observed in ``state``)."""
         robot = conflict.robot
-        self.actions[action].respond(conflict)
+        # A negative index would silently pick an action from the end of the list.
+        if not ((type(action) is int or isinstance(action, Integral)) and 0 <= action < len(self.actions)):
+            labels = ", ".join(f"{k} {a.describe()}" for k, a in enumerate(self.actions))
+            name = self.learner.plugin_name
+            raise PluginFailure(
+                f"learner {name!r}: choose(robot={robot}, state={state}) returned {action!r}, "
+                f"not an action index; allowed: 0..{len(self.actions) - 1} ({labels})"
+            )
+        method = self.actions[action]
+        try:
+            method.respond(conflict)
+        except Exception as error:
+            call = f"respond(robot={robot}, t={conflict.time_s:g} s)"
+            raise _failure("method", method, call, error) from error
         if self._manoeuvre[robot] == _kernel.MANOEUVRE_NONE:
             # A method may decide to carry on; a zero-length manoeuvre records that as an instant answer,
             # which keeps conflicts and manoeuvre ends paired for the interval books.
@@ -199,6 +222,14 @@ class Coordinator:
         self.decision_times.append(conflict.time_s)
         self.decision_robots.append(robot)
         self.decision_actions.append(action)
+
+
+def _failure(kind: str, plugin: object, call: str, error: Exception) -> PluginFailure:
+    """The error of a plugin call, naming the plugin, its class and the call."""
+    name = getattr(plugin, "plugin_name", type(plugin).__name__)
+    where = f"{type(plugin).__module__}.{type(plugin).__qualname__}"
+    return PluginFailure(f"{kind} {name!r} ({where}): {call} raised {type(error).__name__}: {error}")
+
 
 def _kernel_feature(spec: KernelFeature) -> _kernel.StateFeature:
     """The kernel object of a feature description."""

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import logging
 import shutil
 import subprocess
 import sys
@@ -88,13 +89,14 @@ def test_errors_are_ei_runs(tmp_path, overrides, error):
     assert not (tmp_path / "job" / "results.jsonl").exists()
 
 
-def test_output_dir_is_ei_runs_job_directory(tmp_path, capsys):
+def test_output_dir_is_ei_runs_job_directory(tmp_path, caplog):
     first = ei_framework.run([*TINY, "replications=2"], output_dir=tmp_path / "out")
     stored = [json.loads(line) for line in (tmp_path / "out" / "results.jsonl").read_text().splitlines()]
     assert without_wall_time(stored) == without_wall_time(first)
-    again = ei_framework.run([*TINY, "replications=2"], output_dir=tmp_path / "out")
+    with caplog.at_level(logging.INFO, logger="ei_framework.run"):
+        again = ei_framework.run([*TINY, "replications=2"], output_dir=tmp_path / "out")
     assert again == stored  # resumed: nothing re-run, the stored records returned
-    assert "ei-run: already done: 2 replications" in capsys.readouterr().out
+    assert "ei-run: already done: 2 replications" in caplog.text
     assert Path.cwd() != tmp_path / "out"
 
 
