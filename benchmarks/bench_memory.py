@@ -43,7 +43,7 @@ from ei_framework.cli.conf_dir import conf_dir
 from ei_framework.cli.run_config import specs_from_config
 from ei_framework.sim.simulation import Simulation
 
-TESTS_SIM = Path(__file__).resolve().parents[1] / "tests" / "sim"
+REPO = Path(__file__).resolve().parents[1]
 SETTLED_S = 600.0
 LIMIT = 1.2
 CASES: dict[str, tuple[list[str], float]] = {
@@ -111,8 +111,8 @@ def run_soak(overrides: list[str], duration: float) -> dict[str, Any]:
 
 def check_against_reference(overrides: list[str], duration: float) -> bool:
     """The streaming learning tables equal the whole-run computation on a run of ``duration`` s."""
-    sys.path.insert(0, str(TESTS_SIM))
-    from simkit import whole_run_tables
+    sys.path.insert(0, str(REPO))
+    from tests.sim.simkit import whole_run_tables
 
     sim = Simulation(specs_from_config(composed(overrides, duration))[0], trace_decisions=True)
     chunks: list[np.ndarray] = []

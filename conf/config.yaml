@@ -7,6 +7,8 @@ defaults:
   - learner: fixed
   - actions: none
   - reward: ei
+  - override hydra/job_logging: ei   # plain console messages; the same, time-stamped, in run.log
+  - override hydra/help: ei          # ei-run --help describes this app's keys and groups
   - _self_
 
 state: []            # state features of multistate_q: any of position, heading, task (or {name: ..., params})
@@ -18,7 +20,7 @@ duration: 600.0       # simulated seconds per replication
 window: 300.0         # the last `window` seconds are the measurement window
 dt: reference         # reference: to the earliest robot or station event, in [1/60, 0.144] s; or a fixed step in seconds
 use_reflexes: true    # let the kernel apply fixed methods' answers itself (identical results, faster)
-use_kernel_learner: true  # let the kernel run stateless_q/multistate_q itself (same rules, own random stream)
+use_kernel_learner: true  # let the kernel run stateless_q/multistate_q/random itself (identical results, faster)
 render: none          # none | png | gif: a picture of the first replication
 results_file: results.jsonl
 
@@ -30,3 +32,6 @@ hydra:
   sweep:
     dir: multirun/${now:%Y-%m-%d}/${now:%H-%M-%S}
     subdir: ${hydra.job.num}
+  callbacks:
+    progress:   # every multirun: a line after each job, the failed jobs at the end, exit status 1 if any
+      _target_: ei_framework.report.progress.SweepProgress

@@ -1,3 +1,4 @@
+// Fleet, part 1: construction, the commands Python gives per event, and the step loop (advance).
 #include "fleet.hpp"
 
 #include "angles.hpp"
@@ -22,20 +23,6 @@ void require(bool ok, const std::string& message) {
 }
 
 bool finite(double x) { return std::isfinite(x); }
-
-// Unordered pairs of n robots.
-std::size_t pair_count(std::size_t n) { return n * (n - std::min<std::size_t>(n, 1)) / 2; }
-
-// Rebuilding the grids costs about as much as all queries of a step for small fleets; every few steps is
-// enough, paid for by a slightly wider query reach. A fleet small enough that a rebuild tests every pair of
-// robots pays n^2 / 2 tests per rebuild however short its lists are, so it rebuilds half as often (2-3 %
-// faster at 20 robots); a grid sweep's cost follows the lists, and 4 steps cost the fewest instructions at
-// 100 robots.
-constexpr int kGridRebuildSteps = 4;
-constexpr int kAllPairsRebuildSteps = 8;
-
-// A carrier's list of stored buckets is remade once it has moved this many grid pads (bucket_list_of).
-constexpr double kBucketListSlack = 2.0;
 
 // The reference keeps headings in [0, 2 pi) and velocities in single precision, and rescales a velocity
 // whose rounded components exceed the speed limit. Whether full speed along `heading` does so, rounded as
@@ -91,7 +78,27 @@ void validate_reflex(const Reflex& reflex) {
   require(finite(reflex.spread) && reflex.spread >= 0.0, "reflex spread must be finite and >= 0");
 }
 
+double nominal_step_of(const FleetParams& p) { return p.reference_steps ? p.min_step : p.dt; }
+
 }  // namespace
+
+// Checks the discs' radii, which the neighbour lists' reach is made of, before the lists are built.
+QueryReach Fleet::query_reach(const FleetParams& p, const RadiiRef& robot_radii, Eigen::Index robot_count,
+                              const RadiiRef& bucket_radii, Eigen::Index bucket_count) {
+  require(robot_radii.size() == robot_count, "robot_radii must have one entry per robot centre");
+  require(bucket_radii.size() == bucket_count, "bucket_radii must have one entry per bucket centre");
+  for (Eigen::Index i = 0; i < robot_radii.size(); ++i)
+    require(finite(robot_radii[i]) && robot_radii[i] > 0.0, "robot_radii must be finite and > 0");
+  for (Eigen::Index b = 0; b < bucket_radii.size(); ++b)
+    require(finite(bucket_radii[b]) && bucket_radii[b] > 0.0, "bucket_radii must be finite and > 0");
+  QueryReach reach;
+  reach.lookahead = p.cone.lookahead;
+  reach.evade_radius = p.best_evade.radius;
+  reach.max_speed = p.max_speed;
+  reach.max_robot_radius = robot_radii.size() > 0 ? robot_radii.maxCoeff() : 0.0;
+  reach.max_bucket_radius = bucket_radii.size() > 0 ? bucket_radii.maxCoeff() : 0.0;
+  return reach;
+}
 
 Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const RadiiRef& robot_radii,
              const CentresRef& bucket_centres, const RadiiRef& bucket_radii)
@@ -99,24 +106,20 @@ Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const R
       random_(params.seed),
       robot_tree_(params_.map, robot_centres.rows()),
       bucket_tree_(params_.map, bucket_centres.rows()),
-      robot_grid_(params_.map, 1.0),
-      bucket_grid_(params_.map, 1.0) {
+      lists_(params_.map, query_reach(params_, robot_radii, robot_centres.rows(), bucket_radii, bucket_centres.rows()),
+             static_cast<int>(robot_centres.rows()), nominal_step_of(params_)) {
   const auto n = robot_centres.rows();
   const auto m = bucket_centres.rows();
-  require(robot_radii.size() == n, "robot_radii must have one entry per robot centre");
-  require(bucket_radii.size() == m, "bucket_radii must have one entry per bucket centre");
   robot_radii_ = robot_radii;
   bucket_radii_ = bucket_radii;
   positions_ = robot_centres;
   bucket_positions_ = bucket_centres;
   for (Eigen::Index i = 0; i < n; ++i) {
-    require(finite(robot_radii_[i]) && robot_radii_[i] > 0.0, "robot_radii must be finite and > 0");
     require(positions_.row(i).allFinite(), "robot_centres must be finite");
     require(disc_inside_map(row_of(positions_, i), robot_radii_[i], params_.map),
             "robot_centres: robot " + std::to_string(i) + " lies (partly) outside the map");
   }
   for (Eigen::Index b = 0; b < m; ++b) {
-    require(finite(bucket_radii_[b]) && bucket_radii_[b] > 0.0, "bucket_radii must be finite and > 0");
     require(bucket_positions_.row(b).allFinite(), "bucket_centres must be finite");
     require(disc_inside_map(row_of(bucket_positions_, b), bucket_radii_[b], params_.map),
             "bucket_centres: bucket " + std::to_string(b) + " lies (partly) outside the map");
@@ -126,7 +129,6 @@ Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const R
 
   velocities_ = Centres::Zero(n, 2);
   goal_ = positions_;
-  carry_offset_ = Centres::Zero(n, 2);
   headings_ = Eigen::VectorXd::Zero(n);
   heading_dir_ = Centres::Zero(n, 2);
   heading_dir_.col(0).setOnes();
@@ -155,7 +157,6 @@ Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const R
   man_end_ = Eigen::VectorXd::Zero(n);
   aggression_ = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::quiet_NaN());
   reflexes_.assign(static_cast<std::size_t>(n), {});
-  bucket_lists_.resize(static_cast<std::size_t>(n));
   task_state_.assign(static_cast<std::size_t>(n), 0);
 
   if (params_.reference_steps) {
@@ -165,61 +166,9 @@ Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const R
     wait_probability_ = rescale_probability(params_.evade_wait_probability, params_.dt, params_.reference_dt);
     exit_probability_ = rescale_probability(params_.evade_exit_probability, params_.dt, params_.reference_dt);
   }
-  nominal_step_ = params_.reference_steps ? params_.min_step : params_.dt;
+  nominal_step_ = nominal_step_of(params_);
   step_ = nominal_step_;
-
   cos_half_angle_ = std::cos(params_.cone.half_angle);
-  auto rebuild_every = [&](int steps) {
-    rebuild_steps_ = steps;
-    set_list_budget(nominal_step_);
-    // Cells as wide as a list's reach keep each list build to a 3 x 3 block.
-    robot_grid_ = NeighbourGrid(params_.map, core_reach(0.0) + skin_);
-  };
-  rebuild_every(kGridRebuildSteps);
-  // A small fleet on a big map: testing every pair is cheaper than sweeping mostly empty cells.
-  all_pairs_ = pair_count(static_cast<std::size_t>(n)) <=
-               4 * static_cast<std::size_t>(robot_grid_.columns()) * static_cast<std::size_t>(robot_grid_.rows());
-  if (all_pairs_) rebuild_every(kAllPairsRebuildSteps);
-  // Stored buckets do not move, so their cells need only cover the widest bucket query, without padding.
-  bucket_grid_ = NeighbourGrid(params_.map, std::max({params_.cone.lookahead,
-                                                      params_.best_evade.radius + max_bucket_radius_,
-                                                      2.0 * max_bucket_radius_, 1e-6}));
-}
-
-// The centre distance within which a robot's own per-step queries look for other robots, directly or for
-// the buckets they carry (which lie up to carry_offset from their centres): the cone's look-ahead, the
-// gap-seeking circle plus a radius, and the touching distance from where the robot moves to this step.
-double Fleet::core_reach(double carry_offset) const {
-  const double lookahead = params_.cone.lookahead, circle = params_.best_evade.radius;
-  return std::max({lookahead, circle + max_robot_radius_, lookahead + carry_offset,
-                   circle + max_bucket_radius_ + carry_offset, touch_reach(carry_offset)});
-}
-
-// The centre distance within which another robot, or the bucket it carries, can touch a robot or its bucket
-// after this step's move.
-double Fleet::touch_reach(double carry_offset) const {
-  const double step = step_travel();
-  return std::max(2.0 * max_robot_radius_ + step, 2.0 * max_bucket_radius_ + step + 2.0 * carry_offset);
-}
-
-// The centre distance within which a carrier's own queries look for stored buckets: the same three
-// queries, measured from the carrier to bucket centres, its own bucket lying up to carry_offset off.
-double Fleet::bucket_core_reach(double carry_offset) const {
-  return std::max({params_.cone.lookahead, params_.best_evade.radius + max_bucket_radius_,
-                   2.0 * max_bucket_radius_ + step_travel() + carry_offset});
-}
-
-// How far a robot can move in one step the lists cover, with a margin over rounding.
-double Fleet::step_travel() const { return params_.max_speed * list_step_ * (1.0 + 1e-9) + 1e-9; }
-
-// The lists are rebuilt every rebuild_steps_ nominal steps (or after a pickup); in between a robot moves at
-// most that long at full speed (pad_), and two robots close in by twice that (skin_). A reference step
-// longer than that budget gets lists of its own, covering its whole travel.
-void Fleet::set_list_budget(double step) const {
-  list_step_ = std::max(nominal_step_, step);
-  list_time_ = std::max(rebuild_steps_ * nominal_step_, step);
-  pad_ = list_time_ * params_.max_speed * 1.001 + 1e-9;
-  skin_ = 2.0 * pad_;
 }
 
 // ---------------------------------------------------------------- commands
@@ -419,10 +368,9 @@ bool Fleet::pickup(int robot, int bucket, double reach) {
   if (!is_position_free(robot, b)) return false;
   positions_.row(robot) = b.transpose();
   if (params_.quadtree_wait_quirk) robot_tree_.moved(robot, b);
-  carry_offset_.row(robot).setZero();
   carrying_[robot] = bucket;
   bucket_carrier_[bucket] = robot;
-  robots_valid_ = false;  // the robot may have snapped onto the bucket, and its offset widens the lists
+  lists_.robot_jumped();  // it may have snapped onto the bucket
   return true;            // the stored-bucket grid skips carried buckets, so it stays valid
 }
 
@@ -432,7 +380,7 @@ bool Fleet::setdown(int robot) {
   if (bucket < 0 || !velocities_.row(robot).isZero(0.0)) return false;
   carrying_[robot] = -1;
   bucket_carrier_[bucket] = -1;
-  loose_buckets_.push_back(bucket);  // stored again, outside the grid until its next rebuild
+  lists_.bucket_set_down(bucket);
   return true;
 }
 
@@ -443,75 +391,79 @@ void Fleet::place_bucket(int bucket, const Vec2& centre) {
   require(disc_inside_map(centre, bucket_radii_[bucket], params_.map), "bucket centre lies outside the map");
   bucket_positions_.row(bucket) = centre.transpose();
   if (params_.quadtree_wait_quirk) bucket_tree_.moved(bucket, centre);
-  buckets_valid_ = false;
+  lists_.bucket_placed();
 }
 
 // ---------------------------------------------------------------- stepping
 
+// The step of the header's comment, top to bottom; a stopping event suspends it inside step 3.
 std::optional<Event> Fleet::advance(double until, double wake, double checkpoint) {
   require(!std::isnan(until) && !std::isnan(wake) && !std::isnan(checkpoint),
           "until, wake and checkpoint must not be NaN");
-  const int n = robot_count();
   for (;;) {
     if (!step_open_) {
       if (time_ >= std::min({until, wake, checkpoint}) - kTimeSlack) return std::nullopt;
-      step_open_ = true;
-      cursor_ = 0;
-      const double end = params_.reference_steps ? std::min(time_ + step_length(until, wake), until)
-                                                 : static_cast<double>(steps_ + 1) * params_.dt;
-      step_ = end - time_;
-      // Robots act at the end of the step they move in, as the reference's do: the clock is there already,
-      // and the next step's length follows from what they decide then.
-      time_ = end;
-      // The margins absorb rounding: a step's length comes out of clock subtractions.
-      const bool stale = ++steps_since_rebuild_ >= rebuild_steps_ || step_ > list_step_ * (1.0 + 1e-9) ||
-                         since_rebuild_ + step_ > list_time_ * (1.0 + 1e-9);
-      if (stale) {
-        robots_valid_ = false;
-      } else {
-        since_rebuild_ += step_;
-      }
+      open_step(until, wake);
     }
     ensure_neighbours();
-    while (cursor_ < n) {
-      const int i = cursor_;
-      if (suspended_ == i) {
-        // The caller has answered the robot's event: a decision ends its turn, an arrival lets the next
-        // command act at once, as the reference's state queue does.
-        suspended_ = -1;
-        if (!suspended_skip_controller_) {
-          begin_turn(i);
-          if (run_controller(i) == Outcome::kStop) return end_turn();
-        }
-        ++cursor_;
-        continue;
-      }
-      if (frozen_until_[i] > time_ + kTimeSlack) {
-        ++cursor_;
-        continue;
-      }
-      // Each robot first moves with the target its last act set, then acts where it now is; a rejected move
-      // ends its turn (reference section 3).
+    if (run_turns() == Outcome::kStop) return end_turn();
+    close_step();
+  }
+}
+
+// Robots act at the end of the step they move in, as the reference's do: the clock moves there at once, and
+// the next step's length follows from what they decide then.
+void Fleet::open_step(double until, double wake) {
+  step_open_ = true;
+  cursor_ = 0;
+  const double end = params_.reference_steps ? std::min(time_ + step_length(until, wake), until)
+                                             : static_cast<double>(steps_ + 1) * params_.dt;
+  step_ = end - time_;
+  time_ = end;
+  lists_.open_step(step_);
+}
+
+// Each robot in index order, from the cursor: it first moves with the target its last act set, then acts
+// where it now is; a rejected move ends its turn (reference section 3). A stop leaves the cursor on the
+// robot whose event the caller must answer; between calls no turn is running, so the caller may pick up or
+// set down buckets and query any robot.
+Fleet::Outcome Fleet::run_turns() {
+  const int n = robot_count();
+  for (; cursor_ < n; ++cursor_) {
+    const int i = cursor_;
+    if (suspended_ == i) {
+      // The caller has answered the robot's event: a decision ends its turn, an arrival lets the next
+      // command act at once, as the reference's state queue does.
+      suspended_ = -1;
+      if (suspended_skip_controller_) continue;
       begin_turn(i);
-      bool rejected = false;
-      const Outcome moved = integrate(i, rejected);
-      if (rejected) {
-        ++cursor_;
-        if (moved == Outcome::kStop) return end_turn();
-        continue;
+      if (run_controller(i) == Outcome::kStop) return Outcome::kStop;
+      continue;
+    }
+    if (frozen_until_[i] > time_ + kTimeSlack) continue;
+    begin_turn(i);
+    bool rejected = false;
+    const Outcome moved = integrate(i, rejected);
+    if (rejected) {
+      if (moved == Outcome::kStop) {
+        ++cursor_;  // motion was the robot's last act of the step: resume with the next robot
+        return Outcome::kStop;
       }
-      begin_turn(i);
-      // Between calls the caller may pick up or set down buckets and query any robot: no turn is running.
-      if (run_controller(i) == Outcome::kStop) return end_turn();
-      ++cursor_;
+      continue;
     }
-    turn_carrier_ = -1;
-    step_open_ = false;
-    ++steps_;
-    if (params_.quadtree_wait_quirk) {
-      robot_tree_.rebalance(positions_);
-      bucket_tree_.rebalance(bucket_positions_);
-    }
+    begin_turn(i);
+    if (run_controller(i) == Outcome::kStop) return Outcome::kStop;
+  }
+  return Outcome::kContinue;
+}
+
+void Fleet::close_step() {
+  turn_carrier_ = -1;
+  step_open_ = false;
+  ++steps_;
+  if (params_.quadtree_wait_quirk) {
+    robot_tree_.rebalance(positions_);
+    bucket_tree_.rebalance(bucket_positions_);
   }
 }
 
@@ -520,7 +472,7 @@ std::optional<Event> Fleet::advance(double until, double wake, double checkpoint
 void Fleet::begin_turn(int robot) {
   turn_carrier_ = -1;
   if (carrying_[robot] >= 0 && params_.bucket_interaction) {
-    bucket_list_of(robot);
+    lists_.bucket_list_of(robot, discs());
     turn_carrier_ = robot;
   }
 }
@@ -606,701 +558,6 @@ std::vector<Event> Fleet::drain_log() {
   std::vector<Event> out;
   out.swap(log_);
   return out;
-}
-
-void Fleet::rebuild_neighbours() const {
-  // Buckets set down since the last build are filed with the robots' periodic rebuild.
-  if (!robots_valid_ && !loose_buckets_.empty()) buckets_valid_ = false;
-  if (!buckets_valid_) {
-    loose_buckets_.clear();
-    stored_buckets_.clear();
-    for (std::int32_t b = 0; b < bucket_count(); ++b)
-      if (bucket_carrier_[b] < 0) stored_buckets_.push_back(b);
-    bucket_grid_.rebuild(bucket_positions_, stored_buckets_);
-    buckets_valid_ = true;
-    ++bucket_generation_;  // every carrier's bucket list was built from the old grid and loose list
-  }
-  if (robots_valid_) return;
-  steps_since_rebuild_ = 0;
-  // The open step counts whole: robots after the cursor have all of it still to travel.
-  since_rebuild_ = step_;
-  const double old_pad = pad_;
-  set_list_budget(step_);
-  if (pad_ != old_pad) ++bucket_generation_;  // carriers' bucket lists were made with the old slack
-  max_carry_offset_ = 0.0;
-  for (int i = 0; i < robot_count(); ++i)
-    if (carrying_[i] >= 0) max_carry_offset_ = std::max(max_carry_offset_, carry_offset_.row(i).norm());
-  core_reach_ = core_reach(max_carry_offset_);
-  const double reach = core_reach_ + skin_, reach_squared = reach * reach;
-  // The bands' outer reaches: touching after this step's move, and the cone's look-ahead (to a robot, or to
-  // the bucket it carries up to the largest offset away).
-  const double touch_core = touch_reach(max_carry_offset_);
-  const double touch = touch_core + skin_;
-  const double cone = std::max(touch_core, params_.cone.lookahead + max_carry_offset_) + skin_;
-  const double touch_squared = touch * touch, cone_squared = cone * cone;
-  auto band = [&](double squared) {
-    return static_cast<std::int32_t>(squared > touch_squared) + static_cast<std::int32_t>(squared > cone_squared);
-  };
-  // The pair sweep needs cells at least as wide as the reach; a bucket carried off-centre can widen it.
-  if (robot_grid_.cell_size() < reach) robot_grid_ = NeighbourGrid(params_.map, reach);
-  robot_grid_.rebuild(positions_);
-  // Every pair within the reach lies in adjacent cells: count each robot's partners, then fill the lists
-  // (a counting sort, no per-robot allocation).
-  const auto n = static_cast<std::size_t>(robot_count());
-  // The test's outcome is unpredictable, so a candidate is always written and only counted if it passes;
-  // pairs_ keeps its size between builds and holds `count` pairs.
-  std::size_t count = 0;
-  if (all_pairs_) {
-    if (pair_count(n) > pairs_.size()) pairs_.resize(pair_count(n));
-    for (std::size_t i = 0; i < n; ++i) {
-      const double xi = positions_(static_cast<Eigen::Index>(i), 0), yi = positions_(static_cast<Eigen::Index>(i), 1);
-      for (std::size_t j = i + 1; j < n; ++j) {
-        const double dx = xi - positions_(static_cast<Eigen::Index>(j), 0);
-        const double dy = yi - positions_(static_cast<Eigen::Index>(j), 1);
-        const double squared = dx * dx + dy * dy;
-        pairs_[count] = {static_cast<std::int32_t>(i), static_cast<std::int32_t>(j), band(squared)};
-        count += static_cast<std::size_t>(squared <= reach_squared);
-      }
-    }
-  } else {
-  robot_grid_.for_each_adjacent_block([&](const std::int32_t* first, std::int32_t a0, std::int32_t a1, std::int32_t b0,
-                                          std::int32_t b1, bool same_cell) {
-    const auto most = static_cast<std::size_t>(a1 - a0) * static_cast<std::size_t>(b1 - b0);
-    if (count + most > pairs_.size()) pairs_.resize(2 * (count + most));
-    for (std::int32_t a = a0; a < a1; ++a) {
-      const std::int32_t i = first[a];
-      const double xi = positions_(i, 0), yi = positions_(i, 1);
-      for (std::int32_t b = same_cell ? a + 1 : b0; b < b1; ++b) {
-        const std::int32_t j = first[b];
-        const double dx = xi - positions_(j, 0), dy = yi - positions_(j, 1);
-        const double squared = dx * dx + dy * dy;
-        pairs_[count] = {i, j, band(squared)};
-        count += static_cast<std::size_t>(squared <= reach_squared);
-      }
-    }
-  });
-  }
-  // Segment (robot, band) is slot kNearBands * robot + band.
-  const std::size_t slots = static_cast<std::size_t>(kNearBands) * n;
-  auto slot = [](std::int32_t robot, std::int32_t b) {
-    return static_cast<std::size_t>(kNearBands) * static_cast<std::size_t>(robot) + static_cast<std::size_t>(b);
-  };
-  near_start_.assign(slots + 1, 0);
-  for (std::size_t k = 0; k < count; ++k) {
-    const NearPair& pair = pairs_[k];
-    ++near_start_[slot(pair.i, pair.band) + 1];
-    ++near_start_[slot(pair.j, pair.band) + 1];
-  }
-  for (std::size_t c = 0; c < slots; ++c) near_start_[c + 1] += near_start_[c];
-  near_.resize(static_cast<std::size_t>(near_start_[slots]));
-  cursor_near_.assign(near_start_.begin(), near_start_.end() - 1);
-  for (std::size_t k = 0; k < count; ++k) {
-    const NearPair& pair = pairs_[k];
-    near_[static_cast<std::size_t>(cursor_near_[slot(pair.i, pair.band)]++)] = pair.j;
-    near_[static_cast<std::size_t>(cursor_near_[slot(pair.j, pair.band)]++)] = pair.i;
-  }
-  // Carriers list the stored buckets around them (bucket_list_of); a wider carry offset widens that reach.
-  const double bucket_core = bucket_core_reach(max_carry_offset_);
-  if (bucket_core != bucket_core_reach_) {
-    bucket_core_reach_ = bucket_core;
-    ++bucket_generation_;
-  }
-  robots_valid_ = true;
-}
-
-// Stored buckets near `p` for which pred is true: the grid's (skipping those picked up since it was built),
-// then those set down since: for queries at any place (is_position_free).
-template <class Predicate>
-bool Fleet::any_stored_bucket(const Vec2& p, double reach, Predicate&& pred) const {
-  auto stored = [&](std::int32_t k) { return bucket_carrier_[k] < 0 && pred(k); };
-  return std::any_of(loose_buckets_.begin(), loose_buckets_.end(), stored) ||
-         bucket_grid_.any_candidate(p, reach, stored);
-}
-
-// The stored buckets within bucket_core_reach_ + kBucketListSlack of where the carrier stood when its list
-// was made. Stored buckets stay put, so the list serves until the carrier has moved the slack away (robots
-// waiting in a queue keep theirs for long), or until the grid is refiled or the reach grows (a new
-// generation). The slack trades a remake every few steps for longer lists; buckets are sparse (a few per
-// list), and twice the grids' pad measured 2-3 % faster runs than one pad at 20 and 100 robots.
-const std::vector<std::int32_t>& Fleet::bucket_list_of(int robot) const {
-  BucketList& list = bucket_lists_[static_cast<std::size_t>(robot)];
-  const Vec2 p = row_of(positions_, robot);
-  const double slack = kBucketListSlack * pad_;
-  if (list.generation == bucket_generation_ && (p - list.origin).squaredNorm() <= slack * slack) return list.buckets;
-  const double reach = bucket_core_reach_ + slack, reach_squared = reach * reach;
-  list.buckets.clear();
-  bucket_grid_.for_each_candidate(p, reach, [&](std::int32_t k) {
-    if ((row_of(bucket_positions_, k) - p).squaredNorm() <= reach_squared) list.buckets.push_back(k);
-  });
-  list.origin = p;
-  list.generation = bucket_generation_;
-  return list.buckets;
-}
-
-// The carrier's own queries: the stored buckets on its list (skipping those picked up since) and those set
-// down since the grid was filed. Covers every stored bucket within bucket_core_reach_ of the carrier.
-template <class Predicate>
-bool Fleet::any_listed_bucket(int robot, Predicate&& pred) const {
-  const std::vector<std::int32_t>& listed =
-      robot == turn_carrier_ ? bucket_lists_[static_cast<std::size_t>(robot)].buckets : bucket_list_of(robot);
-  for (const std::int32_t k : listed)
-    if (bucket_carrier_[k] < 0 && pred(k)) return true;
-  for (const std::int32_t b : loose_buckets_)
-    if (bucket_carrier_[b] < 0 && pred(b)) return true;
-  return false;
-}
-
-Fleet::Outcome Fleet::raise(int robot, EventKind kind, ObjectKind other_kind, std::int32_t other) {
-  const Event event{time_, robot, kind, other_kind, other};
-  log_.push_back(event);
-  if ((params_.stop_mask >> static_cast<unsigned>(kind)) & 1u) {
-    pending_ = event;
-    suspended_ = robot;
-    // A coordination decision has replaced this step's controller output; a finished task command lets the
-    // next command act at once, as the reference's state queue does.
-    suspended_skip_controller_ = kind == EventKind::kConflict || kind == EventKind::kBlocked;
-    return Outcome::kStop;
-  }
-  return Outcome::kContinue;
-}
-
-Fleet::Outcome Fleet::run_controller(int robot) {
-  switch (static_cast<ManoeuvreKind>(manoeuvre_kind_[robot])) {
-    case ManoeuvreKind::kEvade:
-      return controller_evade(robot);
-    case ManoeuvreKind::kDrive:
-      if (time_ >= man_end_[robot] - kTimeSlack) return finish_manoeuvre(robot);
-      point(robot, man_heading_[robot]);
-      target_speed_[robot] = man_speed_[robot];
-      return Outcome::kContinue;
-    case ManoeuvreKind::kHold:
-      if (time_ >= man_end_[robot] - kTimeSlack) return finish_manoeuvre(robot);
-      target_speed_[robot] = 0.0;
-      return Outcome::kContinue;
-    case ManoeuvreKind::kProceed:
-      if (time_ >= man_end_[robot] - kTimeSlack) return finish_manoeuvre(robot);
-      return run_task(robot, /*suppress_conflicts=*/true);
-    case ManoeuvreKind::kNone:
-      break;
-  }
-  return run_task(robot, false);
-}
-
-Fleet::Outcome Fleet::finish_manoeuvre(int robot) {
-  manoeuvre_kind_[robot] = static_cast<std::int8_t>(ManoeuvreKind::kNone);
-  clear_manoeuvre_state(robot);
-  last_resume_[robot] = time_;
-  if (raise(robot, EventKind::kManoeuvreDone, ObjectKind::kNone, -1) == Outcome::kStop) return Outcome::kStop;
-  // The reference pops the evade state and lets the interrupted move act in the same step.
-  return run_task(robot, false);
-}
-
-Fleet::Outcome Fleet::run_task(int robot, bool suppress_conflicts) {
-  switch (static_cast<TaskKind>(task_kind_[robot])) {
-    case TaskKind::kMoveTo:
-      return controller_move_to(robot, suppress_conflicts);
-    case TaskKind::kDrive:
-      if (time_ >= task_end_[robot] - kTimeSlack) {
-        task_kind_[robot] = static_cast<std::int8_t>(TaskKind::kIdle);
-        target_speed_[robot] = 0.0;
-        return raise(robot, EventKind::kCommandDone, ObjectKind::kNone, -1);
-      }
-      point(robot, task_heading_[robot]);
-      target_speed_[robot] = task_speed_[robot];
-      return Outcome::kContinue;
-    case TaskKind::kHold:
-      target_speed_[robot] = 0.0;
-      if (time_ >= task_end_[robot] - kTimeSlack) {
-        task_kind_[robot] = static_cast<std::int8_t>(TaskKind::kIdle);
-        return raise(robot, EventKind::kCommandDone, ObjectKind::kNone, -1);
-      }
-      return Outcome::kContinue;
-    case TaskKind::kIdle:
-      target_speed_[robot] = 0.0;
-      return Outcome::kContinue;
-  }
-  return Outcome::kContinue;
-}
-
-// Reference section 7, evaluated every unblocked step.
-Fleet::Outcome Fleet::controller_move_to(int robot, bool suppress_conflicts) {
-  const double t = time_;
-  const Vec2 p = row_of(positions_, robot);
-  const Vec2 velocity = row_of(velocities_, robot);
-  const double speed = velocity.norm();
-  const double radius = robot_radii_[robot];
-  const double a = params_.max_accel;
-
-  // 1-2: a moving robot keeps its commitment while nothing is in sight of where it can be by its next event.
-  if (speed > 0.0 && cruise_until_[robot] > t + kTimeSlack) {
-    const double accelerating_until = acceleration_end(robot);
-    double next = cruise_until_[robot];
-    if (accelerating_until > t + kTimeSlack) next = std::min(next, accelerating_until);
-    const double horizon = std::max(next - t, 0.001);
-    const double look = std::max(3.0 * radius, std::max(speed, target_speed_[robot]) * horizon + 2.0 * radius);
-    if (!anything_visible(robot, look)) return Outcome::kContinue;
-  }
-
-  // 3: conflict test.
-  if (detect_conflicts_[static_cast<std::size_t>(robot)] && !suppress_conflicts) {
-    const Obstacle obstacle = cone_obstacle_of(robot);
-    if (obstacle.kind != ObjectKind::kNone) {
-      frustration_[robot] = 0.0;
-      return decide(robot, EventKind::kConflict, obstacle);
-    }
-  }
-
-  // 4: stuck rule. The count is the robot's: it outlives moves and evades, and firing does not reset it, so
-  // a robot that still cannot move is stuck again at its next evaluation.
-  int& stuck = stuck_count_[static_cast<std::size_t>(robot)];
-  if (speed > 0.0) {
-    stuck = 0;
-  } else if (++stuck > params_.stuck_evaluations) {
-    frustration_[robot] = 0.0;
-    return decide(robot, EventKind::kBlocked, Obstacle{});
-  }
-
-  // 5: arrival.
-  const Vec2 goal = row_of(goal_, robot);
-  const Vec2 to_goal = goal - p;
-  const double distance = to_goal.norm();
-  if (distance < params_.arrival_tolerance && speed == 0.0) {
-    task_kind_[robot] = static_cast<std::int8_t>(TaskKind::kIdle);
-    target_speed_[robot] = 0.0;
-    frustration_[robot] = 0.0;
-    return raise(robot, EventKind::kArrived, ObjectKind::kNone, -1);
-  }
-
-  // 6: aiming. A robot off its line, or whose disc would leave the map at the aimed-at point, turns to the
-  // goal; if moving it brakes, committed until at rest, and a robot at rest sets off along the new heading
-  // at the speed it already wanted (stop, turn, go).
-  const Vec2 heading_vec = row_of(heading_dir_, robot);
-  const Vec2 aim = p + distance * heading_vec;
-  const bool aim_on_map = aim.x() - radius >= 0.0 && aim.x() + radius <= params_.map.width &&
-                          aim.y() - radius >= 0.0 && aim.y() + radius <= params_.map.height;
-  // Squared distances decide unless within rounding of the tolerance, where the exact test decides.
-  const double miss_squared = (aim - goal).squaredNorm(), tolerance = params_.arrival_tolerance;
-  const bool off_aim = miss_squared > tolerance * tolerance * (1.0 + 1e-12) ||
-                       (miss_squared >= tolerance * tolerance * (1.0 - 1e-12) && std::sqrt(miss_squared) >= tolerance);
-  if (off_aim || !aim_on_map) {
-    if (distance > 0.0) point(robot, std::atan2(to_goal.y(), to_goal.x()));
-    if (speed > 0.0) target_speed_[robot] = 0.0;
-    target_set_time_[robot] = t;
-    cruise_until_[robot] = acceleration_end(robot);
-    return Outcome::kContinue;
-  }
-
-  // 7: braking, committed until at rest. Every evaluation that brakes again (one with something in sight
-  // during the commitment) halves frustration's distance to 1, so a robot in a crowd creeps in slowly.
-  if (speed > 0.0 && speed * speed / (2.0 * a) > distance) {
-    target_speed_[robot] = 0.0;
-    cruise_until_[robot] = acceleration_end(robot);
-    frustration_[robot] = (frustration_[robot] + 1.0) / 2.0;
-    return Outcome::kContinue;
-  }
-
-  // 8: cruise towards the goal. The robot commits to the end of its acceleration if accelerating and then
-  // braking fit into the distance left (at full speed both are 0: no commitment, braking is checked every
-  // evaluation); otherwise to the switching time of a triangular speed profile along the heading's dominant
-  // axis, which the reference's formula puts in the past (no commitment) when that component is negative.
-  const double cruise = params_.max_speed * std::max(1.0 - frustration_[robot], 1.0 / 128.0);
-  target_speed_[robot] = cruise;
-  target_set_time_[robot] = t;
-  const double accel_time = acceleration_end(robot) - t;
-  const double accel_distance = speed * accel_time + 0.5 * a * accel_time * accel_time;
-  // The reference estimates the braking distance with the acceleration time (quirk); the clean estimate
-  // uses the braking time cruise / a. Both agree when starting from rest.
-  const double decel_time = params_.cruise_estimate_quirk ? accel_time : cruise / a;
-  const double brake_distance = 0.5 * a * decel_time * decel_time;
-  if (accel_distance + brake_distance <= distance) {
-    cruise_until_[robot] = t + accel_time;
-  } else {
-    const bool along_x = std::abs(heading_vec.x()) > std::abs(heading_vec.y());
-    const double component = along_x ? heading_vec.x() : heading_vec.y();
-    const double axis_speed = along_x ? velocity.x() : velocity.y();
-    const double axis_accel = a * component;
-    const double root = std::sqrt(2.0 * axis_accel * distance * component + axis_speed * axis_speed);
-    cruise_until_[robot] = t + M_SQRT2 * (root - M_SQRT2 * axis_speed) / (2.0 * axis_accel);
-  }
-  return Outcome::kContinue;
-}
-
-Fleet::Outcome Fleet::decide(int robot, EventKind trigger, const Obstacle& obstacle) {
-  // Only a proceed manoeuvre runs the task controller, so only it can get here while active: its stuck rule
-  // still fires. That proceed is over; ending it first (kManoeuvreDone) keeps every decision the start of a
-  // fresh active interval, as the interval books require.
-  if (manoeuvre_kind_[robot] != static_cast<std::int8_t>(ManoeuvreKind::kNone)) end_manoeuvre(robot);
-  if (learner_) {
-    decide_by_learner(robot, trigger, obstacle);
-    return Outcome::kContinue;
-  }
-  last_conflict_[robot] = time_;
-  const Reflex& reflex = reflexes_[static_cast<std::size_t>(robot)][trigger == EventKind::kConflict ? 0 : 1];
-  if (reflex.kind == ReflexKind::kAsk) return raise(robot, trigger, obstacle.kind, obstacle.index);
-  log_.push_back(Event{time_, robot, trigger, obstacle.kind, obstacle.index});
-  apply_reflex(robot, reflex, obstacle);
-  return Outcome::kContinue;
-}
-
-// Exactly the Coordinator's decision in Python, in its order: the EI of the previous choice from this robot's
-// intervals (from its previous conflict to its latest resume, and from then to now), the update, the choice
-// (the learner's own random stream), then the chosen method's answer (the fleet's stream, as respond() uses).
-void Fleet::decide_by_learner(int robot, EventKind trigger, const Obstacle& obstacle) {
-  KernelLearner& k = *learner_;
-  const double previous = last_conflict_[robot];
-  const double resumed = last_resume_[robot];
-  last_conflict_[robot] = time_;
-  const int state = combined_state(k.features, row_of(positions_, robot), headings_[robot],
-                                   task_state_[static_cast<std::size_t>(robot)]);
-  const int action = k.table.decide(robot, state, resumed - previous, time_ - resumed);
-  log_.push_back(Event{time_, robot, trigger, obstacle.kind, obstacle.index, static_cast<std::int16_t>(action)});
-  apply_reflex(robot, k.reflexes[static_cast<std::size_t>(action)][trigger == EventKind::kConflict ? 0 : 1], obstacle);
-}
-
-// The draw order is part of the method: this robot first, then the other robot if it never drew.
-bool Fleet::proceeds_by_aggression(int robot, int other) {
-  const double mine = random_.uniform();
-  aggression_[robot] = mine;
-  double theirs = aggression_[other];
-  if (std::isnan(theirs)) {
-    theirs = random_.uniform();
-    aggression_[other] = theirs;
-  }
-  return mine > theirs || (mine == theirs && robot < other);
-}
-
-void Fleet::apply_reflex(int robot, const Reflex& reflex, const Obstacle& obstacle) {
-  switch (reflex.kind) {
-    case ReflexKind::kAggression:
-      if (obstacle.kind == ObjectKind::kRobot && proceeds_by_aggression(robot, obstacle.index)) {
-        begin_proceed(robot, reflex.duration);
-      } else {
-        begin_drive(robot, wrap_angle(headings_[robot] + M_PI), reflex.speed, reflex.duration);
-      }
-      break;
-    case ReflexKind::kEvade:
-      begin_evade(robot, reflex.duration);
-      break;
-    case ReflexKind::kDriveRelative: {
-      double angle = headings_[robot] + reflex.angle;
-      if (reflex.spread > 0.0) angle += random_.uniform(-reflex.spread, reflex.spread);
-      begin_drive(robot, wrap_angle(angle), reflex.speed, reflex.duration);
-      break;
-    }
-    case ReflexKind::kDriveAbsolute:
-      begin_drive(robot, reflex.angle, reflex.speed, reflex.duration);
-      break;
-    case ReflexKind::kDriveBestEvade:
-      begin_drive(robot, best_evade_heading_of(robot), reflex.speed, reflex.duration);
-      break;
-    case ReflexKind::kHold:
-      begin_hold(robot, reflex.duration);
-      break;
-    case ReflexKind::kProceed:
-      begin_proceed(robot, reflex.duration);
-      break;
-    case ReflexKind::kAsk:
-      break;
-  }
-}
-
-// Reference section 9, evaluated every unblocked step.
-Fleet::Outcome Fleet::controller_evade(int robot) {
-  if (time_ < cruise_until_[robot] - kTimeSlack) return Outcome::kContinue;
-  const bool moving_to = task_kind_[robot] == static_cast<std::int8_t>(TaskKind::kMoveTo);
-  const bool target_free = !moving_to || evade_goal_free(robot);
-  if (!target_free && random_.bernoulli(wait_probability_)) return Outcome::kContinue;
-  target_speed_[robot] = params_.max_speed;
-  target_set_time_[robot] = time_;
-  point(robot, best_evade_heading_of(robot));
-  if (random_.bernoulli(exit_probability_)) return finish_manoeuvre(robot);
-  return Outcome::kContinue;
-}
-
-ObjectKind Fleet::move_blocker(int robot, const Vec2& centre, std::int32_t* other) const {
-  const double radius = robot_radii_[robot];
-  const int bucket = carrying_[robot];
-  const Vec2 bucket_centre = centre + row_of(carry_offset_, robot);
-  auto wall_hit = [&](const Vec2& c, double r) -> std::int32_t {
-    if (c.x() - r < 0.0) return static_cast<std::int32_t>(Wall::kWest);
-    if (c.x() + r > params_.map.width) return static_cast<std::int32_t>(Wall::kEast);
-    if (c.y() - r < 0.0) return static_cast<std::int32_t>(Wall::kSouth);
-    if (c.y() + r > params_.map.height) return static_cast<std::int32_t>(Wall::kNorth);
-    return -1;
-  };
-  std::int32_t wall = wall_hit(centre, radius);
-  if (wall < 0 && bucket >= 0) wall = wall_hit(bucket_centre, bucket_radii_[bucket]);
-  if (wall >= 0) {
-    *other = wall;
-    return ObjectKind::kWall;
-  }
-  // The first overlap found ends the test; lists and cells are visited in a fixed order, so which disc is
-  // reported is deterministic. Robots count before buckets, as in the reference.
-  std::int32_t hit = -1;
-  if (params_.robot_interaction && any_near(
-                                       robot,
-                                       [&](std::int32_t j) {
-                                         if (!discs_overlap(centre, radius, row_of(positions_, j), robot_radii_[j]))
-                                           return false;
-                                         hit = j;
-                                         return true;
-                                       },
-                                       kTouchBand)) {
-    *other = hit;
-    return ObjectKind::kRobot;
-  }
-  if (bucket >= 0 && params_.bucket_interaction) {
-    const double br = bucket_radii_[bucket];
-    auto touches = [&](std::int32_t k) {
-      if (!discs_overlap(bucket_centre, br, row_of(bucket_positions_, k), bucket_radii_[k])) return false;
-      hit = k;
-      return true;
-    };
-    // Under GoThru a carried bucket rides with its robot through the others, and through their buckets.
-    if ((params_.robot_interaction &&
-         any_near(robot, [&](std::int32_t j) { return carrying_[j] >= 0 && touches(carrying_[j]); }, kTouchBand)) ||
-        any_listed_bucket(robot, touches)) {
-      *other = hit;
-      return ObjectKind::kBucket;
-    }
-  }
-  *other = -1;
-  return ObjectKind::kNone;
-}
-
-// Reference section 4: the velocity follows the target within the limits; an illegal move is rejected.
-Fleet::Outcome Fleet::integrate(int robot, bool& rejected) {
-  // A robot at rest that is told to stay at rest: the common case of waiting robots, and a no-op below.
-  if (target_speed_[robot] == 0.0 && velocities_(robot, 0) == 0.0 && velocities_(robot, 1) == 0.0) {
-    set_row(velocities_, robot, Vec2::Zero());  // -0.0 becomes +0.0, as the full path does
-    return Outcome::kContinue;
-  }
-  const double dt = step_;
-  // Both limits below are tested on squared norms first, with a margin far above rounding: a square root
-  // is taken only near or over a limit, where the exact test decides as before.
-  constexpr double kSafelyBelow = 1.0 - 1e-12;
-  Vec2 target = target_speed_[robot] * row_of(heading_dir_, robot);
-  const double speed_floor = params_.max_speed * kSafelyBelow;
-  if (target.squaredNorm() >= speed_floor * speed_floor) {
-    const double target_norm = target.norm();
-    if (target_norm > params_.max_speed) target *= params_.max_speed / target_norm;
-  }
-  Vec2 velocity = row_of(velocities_, robot);
-  const Vec2 change = target - velocity;
-  const double change_limit = params_.max_accel * dt;
-  // A change over the limit by rounding alone reaches the target exactly: braking must end at speed 0
-  // exactly, because arrival and pickup test for it.
-  const double change_cap = change_limit * (1.0 + 1e-9);
-  const double change_floor = change_cap * kSafelyBelow;
-  const double change_squared = change.squaredNorm();
-  const double change_norm = change_squared >= change_floor * change_floor ? std::sqrt(change_squared) : 0.0;
-  if (change_norm > change_cap) {
-    velocity += change * (change_limit / change_norm);
-  } else {
-    velocity = target;
-  }
-  if (velocity.isZero(0.0)) {
-    set_row(velocities_, robot, Vec2::Zero());
-    return Outcome::kContinue;
-  }
-  const Vec2 from = row_of(positions_, robot);
-  const Vec2 to = from + velocity * dt;
-  std::int32_t other = -1;
-  const ObjectKind blocker = move_blocker(robot, to, &other);
-  if (blocker != ObjectKind::kNone) {
-    rejected = true;
-    // The reference set that moment at the robot's last act, at the start of this step.
-    interrupted_acceleration_end_[robot] =
-        time_ - step_ + std::sqrt(acceleration_gap_squared(robot)) / params_.max_accel;
-    set_row(velocities_, robot, Vec2::Zero());
-    target_speed_[robot] = 0.0;
-    frozen_until_[robot] = time_ + params_.collision_penalty;
-    const int cause = blocker == ObjectKind::kRobot ? 0 : blocker == ObjectKind::kBucket ? 1 : 2;
-    ++collisions_(robot, cause);
-    const Outcome outcome = raise(robot, EventKind::kCollided, blocker, other);
-    // Motion is this robot's last act of the step, so a stop here resumes with the next robot.
-    if (outcome == Outcome::kStop) suspended_ = -1;
-    return outcome;
-  }
-  set_row(velocities_, robot, velocity);
-  set_row(positions_, robot, to);
-  if (params_.quadtree_wait_quirk) robot_tree_.moved(robot, to);
-  distance_[robot] += (to - from).norm();
-  const int bucket = carrying_[robot];
-  if (bucket >= 0) {
-    set_row(bucket_positions_, bucket, to + row_of(carry_offset_, robot));
-    if (params_.quadtree_wait_quirk) bucket_tree_.moved(bucket, row_of(bucket_positions_, bucket));
-  }
-  return Outcome::kContinue;
-}
-
-// ---------------------------------------------------------------- queries
-
-
-bool Fleet::is_position_free(int robot, const Vec2& p) const {
-  auto every = [](const Vec2&) { return true; };
-  return position_free_among(robot, p, every, every);
-}
-
-// Reference section 9's wait test. The reference asks its quadtree, which from where the robot stands sees
-// only the discs filed near it (quadtree_wait_quirk); without the quirk every disc counts.
-bool Fleet::evade_goal_free(int robot) const {
-  const Vec2 goal = row_of(goal_, robot);
-  if (!params_.quadtree_wait_quirk) return is_position_free(robot, goal);
-  const Vec2 at = row_of(positions_, robot);
-  const double robot_lenience = 4.0 * robot_radii_[robot];
-  const int bucket = carrying_[robot];
-  const Vec2 bucket_at = bucket >= 0 ? row_of(bucket_positions_, bucket) : at;
-  const double bucket_lenience = bucket >= 0 ? 4.0 * bucket_radii_[bucket] : 0.0;
-  return position_free_among(
-      robot, goal, [&](const Vec2& c) { return robot_tree_.reaches(at, robot_lenience, c); },
-      [&](const Vec2& c) { return bucket_tree_.reaches(bucket_at, bucket_lenience, c); });
-}
-
-template <class RobotCounts, class BucketCounts>
-bool Fleet::position_free_among(int robot, const Vec2& p, RobotCounts&& robot_counts,
-                                BucketCounts&& bucket_counts) const {
-  check_robot(robot);
-  ensure_neighbours();
-  const double radius = robot_radii_[robot];
-  if (!disc_inside_map(p, radius, params_.map)) return false;
-  // `p` may be anywhere, so this asks the grids rather than the robot's list.
-  if (params_.robot_interaction && robot_grid_.any_candidate(p, radius + max_robot_radius_ + pad_, [&](std::int32_t j) {
-        return j != robot && discs_overlap(p, radius, row_of(positions_, j), robot_radii_[j]) &&
-               robot_counts(row_of(positions_, j));
-      })) {
-    return false;
-  }
-  const int bucket = carrying_[robot];
-  if (bucket < 0 || !params_.bucket_interaction) return true;
-  const Vec2 c = p + row_of(carry_offset_, robot);
-  const double br = bucket_radii_[bucket];
-  if (!disc_inside_map(c, br, params_.map)) return false;
-  auto touches = [&](std::int32_t k) {
-    return discs_overlap(c, br, row_of(bucket_positions_, k), bucket_radii_[k]) &&
-           bucket_counts(row_of(bucket_positions_, k));
-  };
-  if (any_stored_bucket(c, br + max_bucket_radius_, touches)) return false;
-  return !params_.robot_interaction || !robot_grid_.any_candidate(c, br + max_bucket_radius_ + max_carry_offset_ + pad_, [&](std::int32_t j) {
-    return j != robot && carrying_[j] >= 0 && touches(carrying_[j]);
-  });
-}
-
-bool Fleet::anything_visible(int robot, double radius) const {
-  const Vec2 p = row_of(positions_, robot);
-  const int own = carrying_[robot];
-  const bool buckets = own >= 0 && params_.bucket_interaction;
-  auto within = [&](const Vec2& c, double r) { return (c - p).squaredNorm() <= (radius + r) * (radius + r); };
-  auto robot_seen = [&](std::int32_t j) {
-    return params_.robot_interaction && within(row_of(positions_, j), robot_radii_[j]);
-  };
-  auto carried_seen = [&](std::int32_t j) {
-    const int b = buckets && params_.robot_interaction ? carrying_[j] : -1;
-    return b >= 0 && within(row_of(bucket_positions_, b), bucket_radii_[b]);
-  };
-  auto stored_seen = [&](std::int32_t k) { return within(row_of(bucket_positions_, k), bucket_radii_[k]); };
-  // The list holds every robot within core_reach_, and in a crowd something is nearly always there: look
-  // at it first, and beyond it only when the look reaches further.
-  if (any_near(robot, [&](std::int32_t j) { return robot_seen(j) || carried_seen(j); })) return true;
-  const double widest =
-      radius + std::max(max_robot_radius_, buckets ? max_bucket_radius_ + max_carry_offset_ : 0.0);
-  if (widest > core_reach_) {
-    // A committed cruise can look beyond the lists; then the grid, or a scan of every robot when the
-    // look covers more cells than there are robots.
-    const double reach = widest + pad_;
-    const double cells_per_side = 2.0 * reach / robot_grid_.cell_size() + 1.0;
-    auto seen = [&](std::int32_t j) { return j != robot && (robot_seen(j) || carried_seen(j)); };
-    if (cells_per_side * cells_per_side > static_cast<double>(robot_count())) {
-      for (std::int32_t j = 0; j < robot_count(); ++j)
-        if (seen(j)) return true;
-    } else if (robot_grid_.any_candidate(p, reach, seen)) {
-      return true;
-    }
-  }
-  if (!buckets) return false;
-  if (radius + max_bucket_radius_ <= bucket_core_reach_) return any_listed_bucket(robot, stored_seen);
-  return any_stored_bucket(p, radius + max_bucket_radius_, stored_seen);
-}
-
-double Fleet::best_evade_heading_of(int robot) const {
-  check_robot(robot);
-  ensure_neighbours();
-  const Vec2 p = row_of(positions_, robot);
-  const double radius = params_.best_evade.radius;
-  std::vector<RankedGap>& ranked = scratch_ranked_;
-  ranked.clear();
-  auto consider = [&](std::int32_t group, std::int32_t index, const Vec2& centre, double r) {
-    const double dx = centre.x() - p.x(), dy = centre.y() - p.y();
-    const double reach = radius + r, squared = dx * dx + dy * dy;
-    if (squared >= reach * reach) return;
-    // atan2(0, 0) is 0, so a coincident centre gets bearing 0 and distance 0; the gap cost keeps that finite.
-    // Map-scale distances cannot overflow, so the square root of the sum already at hand serves for hypot.
-    ranked.push_back({{2.0 * r, std::sqrt(squared), std::atan2(dy, dx)}, group, index});
-  };
-  const int own = carrying_[robot];
-  const bool buckets = own >= 0 && params_.bucket_interaction;
-  any_near(robot, [&](std::int32_t j) {
-    if (!params_.robot_interaction) return false;
-    consider(0, j, row_of(positions_, j), robot_radii_[j]);
-    const int b = buckets ? carrying_[j] : -1;
-    if (b >= 0) consider(1, b, row_of(bucket_positions_, b), bucket_radii_[b]);
-    return false;
-  });
-  if (buckets) {
-    any_listed_bucket(robot, [&](std::int32_t k) {
-      consider(1, k, row_of(bucket_positions_, k), bucket_radii_[k]);
-      return false;
-    });
-  }
-  // Reference: with no neighbours the heading is kept, walls notwithstanding.
-  if (ranked.empty()) return headings_[robot];
-  GapObstacle walls[4];
-  const std::size_t wall_count = wall_pseudo_obstacles(p, params_.map, params_.best_evade, walls);
-  for (std::size_t w = 0; w < wall_count; ++w) ranked.push_back({walls[w], 2, static_cast<std::int32_t>(w)});
-  // By bearing, ties by rank: the order a stable sort of robots, buckets and walls (each in index order)
-  // gives. A handful of obstacles: insertion sort beats std::sort's set-up and allocates nothing.
-  auto before = [](const RankedGap& a, const RankedGap& b) {
-    if (a.obstacle.bearing != b.obstacle.bearing) return a.obstacle.bearing < b.obstacle.bearing;
-    if (a.group != b.group) return a.group < b.group;
-    return a.index < b.index;
-  };
-  for (std::size_t k = 1; k < ranked.size(); ++k) {
-    const RankedGap value = ranked[k];
-    std::size_t m = k;
-    for (; m > 0 && before(value, ranked[m - 1]); --m) ranked[m] = ranked[m - 1];
-    ranked[m] = value;
-  }
-  std::vector<GapObstacle>& sorted = scratch_gaps_;
-  sorted.clear();
-  for (const RankedGap& g : ranked) sorted.push_back(g.obstacle);
-  return lowest_cost_gap_bisector_sorted(sorted.data(), sorted.size(), headings_[robot]);
-}
-
-Obstacle Fleet::cone_obstacle_of(int robot) const {
-  check_robot(robot);
-  ensure_neighbours();
-  ConeSearch search(row_of(positions_, robot), headings_[robot], row_of(heading_dir_, robot),
-                    cos_half_angle_, params_.cone);
-  const int own = carrying_[robot];
-  const bool buckets = own >= 0 && params_.bucket_interaction;
-  any_near(
-      robot,
-      [&](std::int32_t j) {
-        if (!params_.robot_interaction) return false;
-        search.offer_disc(ObjectKind::kRobot, j, row_of(positions_, j));
-        const int b = buckets ? carrying_[j] : -1;
-        if (b >= 0) search.offer_disc(ObjectKind::kBucket, b, row_of(bucket_positions_, b));
-        return false;
-      },
-      kConeBand);
-  if (buckets) {
-    any_listed_bucket(robot, [&](std::int32_t k) {
-      search.offer_disc(ObjectKind::kBucket, k, row_of(bucket_positions_, k));
-      return false;
-    });
-  }
-  if (params_.cone.walls) search.offer_walls(params_.map);
-  return search.best();
 }
 
 }  // namespace ei

@@ -9,12 +9,15 @@ processes run them, rendering, the results file name) and its seed is one the jo
 from __future__ import annotations
 
 import json
+import logging
 import traceback
 from pathlib import Path
 from typing import Any
 
 from ei_framework.api import ConfigError
 from ei_framework.results_file import RESULTS_SUFFIX, load_keeping_good, locked, write_jsonl_atomically
+
+log = logging.getLogger("ei_framework.run")  # ei-run's messages go to its log (and run.log)
 
 # Keys of the job config that do not change any single replication's record.
 VOLATILE_KEYS = frozenset({"replications", "jobs", "render", "results_file", "seed"})
@@ -63,7 +66,7 @@ def finished_records(path: Path, config: dict[str, Any], seeds: list[int]) -> li
     good records kept (``results_file.load_keeping_good``), so no finished simulation is ever thrown away.
     """
     with locked(path):
-        records = load_keeping_good(path)
+        records = load_keeping_good(path, log.warning)
     wanted = set(seeds)
     mine = comparable(config)
     kept: dict[int, dict[str, Any]] = {}
@@ -81,7 +84,7 @@ def add_record(path: Path, record: dict[str, Any]) -> None:
     identical jobs racing compute the same, deterministic record), rewrite atomically.
     """
     with locked(path):
-        records = load_keeping_good(path)
+        records = load_keeping_good(path, log.warning)
         mine = comparable(record["config"])
         if not any(_same_run(r, mine, record["seed"]) for r in records):
             records.append(record)

@@ -11,9 +11,9 @@ import importlib.util
 from pathlib import Path
 
 import pytest
-from expkit import console, run
 
 from ei_framework.results_file import read_jsonl
+from tests.experiments.expkit import console, run
 
 pytestmark = pytest.mark.launcher
 
@@ -57,7 +57,7 @@ def test_ray_local_runs_a_sweep_and_resumes_it(tmp_path):
         f"hydra.sweep.dir={tmp_path / 'sweep'}",
     ]
     first = run(command, cwd=tmp_path, timeout=300)
-    assert "sweep: all jobs finished without error" in first.stdout
+    assert "sweep: all 2 jobs finished without error" in first.stdout
     stamps = _check_both_jobs(tmp_path / "sweep")
     again = run(command, cwd=tmp_path, timeout=300)
     # The jobs' prints come back through Ray's log streaming (log_to_driver).

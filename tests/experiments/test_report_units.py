@@ -9,7 +9,7 @@ import pytest
 from ei_framework.cli.resume import finished_records
 from ei_framework.report.auc import areas, format_areas, trapezoid
 from ei_framework.report.learned import format_learned, learned_parameters
-from ei_framework.report.progress import format_duration
+from ei_framework.report.progress import progress_line
 from ei_framework.report.table import flatten, line_label, row_of
 from ei_framework.results_file import read_jsonl, write_jsonl_atomically
 
@@ -78,8 +78,12 @@ def test_finished_records_are_the_matching_seeds_and_the_others_stay_in_the_file
     assert read_jsonl(path) == [mine, other]  # another job's records are its own, not set aside
 
 
-def test_format_duration():
-    assert [format_duration(s) for s in (5, 200, 3725)] == ["5s", "3m20s", "1h02m"]
+def test_progress_line_counts_and_extrapolates_the_time_left():
+    # 3 of 12 jobs in 60 s: the 9 left take 180 s at the same pace.
+    assert progress_line(3, 12, 60.0) == "sweep: 3/12 jobs done [01:00 elapsed, about 03:00 left]"
+    failed = progress_line(3, 12, 60.0, failed=1)
+    assert failed == "sweep: 3/12 jobs done, 1 FAILED [01:00 elapsed, about 03:00 left]"
+    assert progress_line(12, 12, 3725.0) == "sweep: 12/12 jobs done [1:02:05 elapsed, about 00:00 left]"
 
 
 def test_window_choices_sum_choices_and_weight_costs_over_runs():
@@ -110,6 +114,28 @@ def test_parquet_holds_one_row_per_run(tmp_path):
     assert table.num_rows == 6
     assert table.column("letters_placed_window").to_pylist() == [r["letters_placed_window"] for r in rows]
     assert table.column("mixed").to_pylist()[:3] == ["1", "x", None]
+
+
+def test_sweep_size_counts_choices_trials_and_admits_intervals():
+    from omegaconf import OmegaConf
+
+    from ei_framework.report.progress import sweep_size
+
+    def config(params, task, **sweeper):
+        return OmegaConf.create(
+            {"hydra": {"sweeper": {"params": params, **sweeper}, "overrides": {"task": task}}}
+        )
+
+    # 3 lines x 2 robot counts; the command line's robots replace the config's 10 robot counts.
+    assert (
+        sweep_size(config({"robots": "10,20,30,40,50,60,70,80,90,100", "line": "a,b,c"}, ["robots=10,20"]))
+        == 6
+    )
+    assert sweep_size(config({}, ["seed=range(0,4)", "duration=20"])) == 4
+    assert (
+        sweep_size(config({"method.duration_ms": "tag(log, int(interval(20, 2000)))"}, [], n_trials=12)) == 12
+    )
+    assert sweep_size(config({"method.duration_ms": "interval(20, 2000)"}, [])) is None
 
 
 def test_csv_text_a_spreadsheet_would_run_is_escaped_and_numbers_are_not(tmp_path):
@@ -146,7 +172,7 @@ def test_progress_counts_each_job_once_when_two_sweeps_share_a_folder(tmp_path, 
         for job in range(3):
             config = SimpleNamespace(
                 hydra=SimpleNamespace(
-                    runtime=SimpleNamespace(cwd=str(tmp_path)),
+                    runtime=SimpleNamespace(cwd=str(tmp_path), output_dir=str(sweep / str(job))),
                     sweep=SimpleNamespace(dir="sweep"),
                     mode=RunMode.MULTIRUN,
                     job=SimpleNamespace(num=job),

@@ -7,6 +7,7 @@ that nothing was simulated. The concurrency cases use real processes.
 from __future__ import annotations
 
 import json
+import logging
 import multiprocessing
 import os
 import stat
@@ -15,7 +16,6 @@ import sys
 from pathlib import Path
 
 import pytest
-from expkit import console
 from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
@@ -24,8 +24,14 @@ from ei_framework.cli import run as run_module
 from ei_framework.cli.conf_dir import conf_dir
 from ei_framework.cli.resume import add_record, finished_records
 from ei_framework.results_file import read_jsonl
+from tests.experiments.expkit import console
 
 TINY = ["robots=4", "duration=2", "window=1"]
+
+
+@pytest.fixture(autouse=True)
+def _info_logged(caplog):
+    caplog.set_level(logging.INFO, logger="ei_framework.run")
 
 
 def job_config(*overrides: str) -> dict:
@@ -54,7 +60,7 @@ def forbid_simulation(monkeypatch):
     monkeypatch.setattr(run_module, "run_one", refuse)
 
 
-def test_a_torn_file_keeps_its_good_record_and_is_set_aside(tmp_path, monkeypatch, capsys):
+def test_a_torn_file_keeps_its_good_record_and_is_set_aside(tmp_path, monkeypatch, caplog):
     cfg = job_config("replications=1")
     (record,) = run_in(tmp_path, cfg)
     path = tmp_path / "results.jsonl"
@@ -65,11 +71,11 @@ def test_a_torn_file_keeps_its_good_record_and_is_set_aside(tmp_path, monkeypatc
     assert read_jsonl(path) == [record]
     aside = tmp_path / "results.jsonl.corrupt"
     assert aside.read_text() == torn  # the whole file, byte for byte
-    assert str(aside) in capsys.readouterr().out
+    assert str(aside) in caplog.text
 
 
 @pytest.mark.parametrize("content", ["[1, 2, 3]\n", "garbage, not JSON\n", '{"seed": "zero"}\n'])
-def test_a_file_of_no_records_is_set_aside_not_overwritten(tmp_path, content, capsys):
+def test_a_file_of_no_records_is_set_aside_not_overwritten(tmp_path, content, caplog):
     path = tmp_path / "results.jsonl"
     path.write_text(content)
     (tmp_path / "results.jsonl.corrupt").write_text("an earlier one")  # never replaced either
@@ -77,7 +83,7 @@ def test_a_file_of_no_records_is_set_aside_not_overwritten(tmp_path, content, ca
     assert read_jsonl(path) == records and len(records) == 1
     assert (tmp_path / "results.jsonl.corrupt").read_text() == "an earlier one"
     assert (tmp_path / "results.jsonl.corrupt.1").read_text() == content
-    assert "results.jsonl.corrupt.1" in capsys.readouterr().out
+    assert "results.jsonl.corrupt.1" in caplog.text
 
 
 @pytest.mark.parametrize(
@@ -199,11 +205,11 @@ def test_the_report_names_a_file_with_bad_lines_and_reports_the_rest(tmp_path, c
     assert json.loads((good / "results.jsonl").read_text())["robots"] == 4
 
 
-def test_run_job_reads_as_before_when_nothing_is_wrong(tmp_path, capsys):
+def test_run_job_reads_as_before_when_nothing_is_wrong(tmp_path, caplog):
     cfg = job_config("replications=2")
     first = run_in(tmp_path, cfg)
     assert [r["seed"] for r in first] == [0, 1]
     again = run_in(tmp_path, cfg)
     assert again == first
-    assert "already done: 2 replications" in capsys.readouterr().out
+    assert "already done: 2 replications" in caplog.text
     assert sys.modules["ei_framework.cli.run"] is run_module

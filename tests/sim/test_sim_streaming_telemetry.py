@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from simkit import make_spec, whole_run_tables
 
 from ei_framework import _kernel
 from ei_framework.api import LEARNERS, METHODS, STATE_FEATURES, build_params
@@ -19,6 +18,7 @@ from ei_framework.sim import simulation as simulation_module
 from ei_framework.sim.intervals import IntervalBook
 from ei_framework.sim.run_spec import PluginChoice
 from ei_framework.sim.simulation import Simulation
+from tests.sim.simkit import make_spec, whole_run_tables
 
 LOG_DTYPE = np.dtype(
     {
