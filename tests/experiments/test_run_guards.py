@@ -17,12 +17,15 @@ from ei_framework.cli import run as run_module
 from ei_framework.cli.sweep_dirs import safe_dirname
 from ei_framework.cli.target_guard import refuse_project_targets
 
-GADGET = [
-    "+hydra.callbacks.pwn._target_=ei_framework.results_file.write_jsonl_atomically",
-    "+hydra.callbacks.pwn._convert_=all",
-    "+hydra.callbacks.pwn.path=/tmp/x/pwned",
-    "+hydra.callbacks.pwn.records=[{owned: 1}]",
-]
+
+def gadget(target: Path) -> list[str]:
+    """Finding 14's overrides, aimed at ``target``."""
+    return [
+        "+hydra.callbacks.pwn._target_=ei_framework.results_file.write_jsonl_atomically",
+        "+hydra.callbacks.pwn._convert_=all",
+        f"+hydra.callbacks.pwn.path={target}",
+        "+hydra.callbacks.pwn.records=[{owned: 1}]",
+    ]
 
 
 def test_override_values_cannot_climb_out_of_the_sweep_folder(tmp_path):
@@ -81,12 +84,14 @@ def test_different_names_stay_different():
 
 
 def test_a_project_function_cannot_be_a_command_line_target(tmp_path, monkeypatch, capsys):
-    monkeypatch.setattr(sys, "argv", ["ei-run", *GADGET])
+    target = tmp_path / "x" / "pwned"
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(sys, "argv", ["ei-run", *gadget(target)])
     with pytest.raises(SystemExit) as stop:
         run_module.main()
     assert stop.value.code == 2
     assert "ei_framework.results_file.write_jsonl_atomically is refused" in capsys.readouterr().err
-    assert not Path("/tmp/x/pwned").exists()
+    assert not target.exists()
 
 
 @pytest.mark.parametrize(
