@@ -2,6 +2,7 @@
 #include "fleet.hpp"
 
 #include "angles.hpp"
+#include "require.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,16 +12,6 @@
 
 namespace ei {
 namespace {
-
-// A literal message: nothing is built unless the check fails (these checks sit on per-conflict paths,
-// where constructing a std::string per call meant a heap allocation).
-void require(bool ok, const char* message) {
-  if (!ok) throw std::invalid_argument(message);
-}
-
-void require(bool ok, const std::string& message) {
-  if (!ok) throw std::invalid_argument(message);
-}
 
 bool finite(double x) { return std::isfinite(x); }
 
@@ -68,14 +59,6 @@ const FleetParams& validated(const FleetParams& p) {
   require(p.stuck_evaluations >= 0, "stuck_evaluations must be >= 0");
   require(p.stop_mask < (1u << kEventKinds), "stop_mask has bits beyond the event kinds");
   return p;
-}
-
-// One check for every way a reflex reaches the kernel (installed for later, or applied now).
-void validate_reflex(const Reflex& reflex) {
-  require(finite(reflex.duration) && reflex.duration >= 0.0, "reflex duration must be finite and >= 0");
-  require(finite(reflex.speed) && reflex.speed >= 0.0, "reflex speed must be finite and >= 0");
-  require(finite(reflex.angle), "reflex angle must be finite");
-  require(finite(reflex.spread) && reflex.spread >= 0.0, "reflex spread must be finite and >= 0");
 }
 
 double nominal_step_of(const FleetParams& p) { return p.reference_steps ? p.min_step : p.dt; }

@@ -29,6 +29,7 @@
 #include "neighbour_lists.hpp"
 #include "reference_quadtree.hpp"
 #include "random.hpp"
+#include "reflex.hpp"
 #include "state_features.hpp"
 #include "tabular_learner.hpp"
 
@@ -68,30 +69,6 @@ struct Event {
 enum class TaskKind : std::int8_t { kIdle = 0, kMoveTo = 1, kDrive = 2, kHold = 3 };
 /// Manoeuvres: temporary overrides of the task command for coordination; when one ends the task resumes.
 enum class ManoeuvreKind : std::int8_t { kNone = 0, kEvade = 1, kDrive = 2, kHold = 3, kProceed = 4 };
-
-/// A manoeuvre the kernel installs by itself when a conflict or blocked event happens, without asking Python.
-/// Fixed coordination methods use reflexes so that a run without learning never leaves the kernel on conflicts.
-enum class ReflexKind : std::int8_t {
-  kAsk = 0,           ///< no reflex: the event stops the stepper and the caller decides
-  kEvade = 1,         ///< reference evade with commitment `duration`
-  kDriveRelative = 2, ///< drive at `speed` along heading + `angle` (+ uniform noise in +-`spread`) for `duration`
-  kDriveAbsolute = 3, ///< drive at `speed` along absolute heading `angle` for `duration`
-  kDriveBestEvade = 4,///< drive at `speed` along the best-evade heading for `duration`
-  kHold = 5,          ///< stand still for `duration`
-  kProceed = 6,       ///< keep doing the task, conflict test suppressed (stuck rule kept), for `duration`
-  /// Random aggression (Vaughan et al.): against a robot, draw this robot's aggression afresh (the other's
-  /// is its latest draw, drawn now if it has none); the more aggressive proceeds for `duration`, ties to
-  /// the lower index; the other, and any robot facing a bucket, a wall or the stuck rule, backs away along
-  /// heading + pi at `speed` for `duration`.
-  kAggression = 7,
-};
-struct Reflex {
-  ReflexKind kind = ReflexKind::kAsk;
-  double duration = 0.0;  ///< seconds
-  double speed = 0.0;     ///< map units per second
-  double angle = 0.0;     ///< radians
-  double spread = 0.0;    ///< radians
-};
 
 struct FleetParams {
   MapRect map;

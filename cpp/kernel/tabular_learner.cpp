@@ -1,5 +1,7 @@
 #include "tabular_learner.hpp"
 
+#include "require.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -7,13 +9,6 @@
 
 namespace ei {
 namespace {
-
-// A literal message: nothing is built unless the check fails (these checks sit on per-conflict paths,
-// where constructing a std::string per call meant a heap allocation).
-void require(bool ok, const char* message) {
-  if (!ok) throw std::invalid_argument(message);
-}
-
 
 bool is_rate(double v) { return v >= 0.0 && v <= 1.0; }
 
