@@ -1,5 +1,7 @@
 #include "state_features.hpp"
 
+#include "require.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -8,10 +10,6 @@
 
 namespace ei {
 namespace {
-
-void require(bool ok, const char* message) {
-  if (!ok) throw std::invalid_argument(message);
-}
 
 // Python's float %: the result takes the divisor's sign (std::fmod keeps the dividend's); heading.py uses it.
 double python_mod(double x, double m) {
@@ -68,16 +66,19 @@ int StateFeature::size() const { return kind == FeatureKind::kPosition ? x_cells
 int StateFeature::value(const Vec2& centre, double heading_rad, int task) const {
   switch (kind) {
     case FeatureKind::kPosition: {
+      require(std::isfinite(centre.x()) && std::isfinite(centre.y()), "position feature needs a finite centre");
       // position.py: int(x / width * nx), in this order of operations.
       const int column = clamp_cell(centre.x() / width * x_cells, x_cells);
       const int row = clamp_cell(centre.y() / height * y_cells, y_cells);
       return row * x_cells + column;
     }
     case FeatureKind::kHeading: {
+      require(std::isfinite(heading_rad), "heading feature needs a finite heading");
       const double fraction = python_mod(heading_rad + M_PI, 2.0 * M_PI) / (2.0 * M_PI);
       return std::min(static_cast<int>(fraction * bins), bins - 1);
     }
     case FeatureKind::kTask:
+      require(task >= 0 && task < bins, "task feature needs a task state in [0, values)");
       return task;
   }
   return 0;

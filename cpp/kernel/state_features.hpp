@@ -29,7 +29,10 @@ struct StateFeature {
 
   /// Number of values (0 .. size-1).
   int size() const;
-  /// The value for a robot at `centre` with `heading` (radians) and task state `task`.
+  /// The value for a robot at `centre` with `heading` (radians) and task state `task`. A finite centre
+  /// outside the map is clamped to the nearest cell, any finite heading is wrapped, as the Python features
+  /// do; a non-finite centre or heading, or a task state outside [0, size), throws std::invalid_argument
+  /// (the Python features raise too: they have no cell for NaN).
   int value(const Vec2& centre, double heading, int task) const;
 };
 
