@@ -2,10 +2,12 @@
 
 #include "angles.hpp"
 #include "conflicts.hpp"
+#include "require.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace ei {
 namespace {
@@ -29,10 +31,32 @@ double min_wall_gap(const Vec2& p, const Vec2& v, double r, const MapRect& map, 
 
 }  // namespace
 
+void validate_dynamic_window(const DynamicWindowParams& p) {
+  auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  auto non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
+  require(positive(p.max_speed), "max_speed must be finite and > 0");
+  // No acceleration (or no window) leaves standing still as the one reachable velocity: legal, if dull.
+  require(non_negative(p.max_accel), "max_accel must be finite and >= 0");
+  require(non_negative(p.window), "window must be finite and >= 0");
+  require(positive(p.horizon), "horizon must be finite and > 0");
+  require(positive(p.clearance_cap), "clearance_cap must be finite and > 0");
+  require(std::isfinite(p.weight_goal), "weight_goal must be finite");
+  require(std::isfinite(p.weight_clearance), "weight_clearance must be finite");
+  require(std::isfinite(p.weight_speed), "weight_speed must be finite");
+  require(p.headings >= 1, "headings must be >= 1");
+  require(p.speeds >= 1, "speeds must be >= 1");
+  const long long candidates = static_cast<long long>(p.headings) * p.speeds;
+  require(candidates <= kMaxDynamicWindowCandidates,
+          "headings x speeds must be at most " + std::to_string(kMaxDynamicWindowCandidates) + " candidates, got " +
+              std::to_string(p.headings) + " x " + std::to_string(p.speeds) + " = " + std::to_string(candidates));
+}
+
 DynamicWindowResult evaluate_dynamic_window(const Vec2& position, const Vec2& velocity, double radius, const Vec2& goal,
                                             const CentresRef& obstacle_centres, const CentresRef& obstacle_velocities,
                                             const RadiiRef& obstacle_radii, const MapRect& map,
-                                            const DynamicWindowParams& params) {
+                                            const DynamicWindowParams& params,
+                                            const std::function<void()>& poll) {
+  validate_dynamic_window(params);
   const Eigen::Index obstacles = obstacle_centres.rows();
   if (obstacle_velocities.rows() != obstacles || obstacle_radii.size() != obstacles)
     throw std::invalid_argument("evaluate_dynamic_window: obstacle arrays differ in length");
@@ -46,7 +70,12 @@ DynamicWindowResult evaluate_dynamic_window(const Vec2& position, const Vec2& ve
   const double goal_bearing = std::atan2(to_goal.y(), to_goal.x());
 
   DynamicWindowResult result;
+  int until_poll = kDynamicWindowPollCandidates;
   auto consider = [&](double heading, double speed) {
+    if (poll && --until_poll == 0) {
+      until_poll = kDynamicWindowPollCandidates;
+      poll();
+    }
     const Vec2 v = speed * Vec2(std::cos(heading), std::sin(heading));
     if ((v - velocity).norm() > reach + reach_tolerance || speed > params.max_speed) return;
     if (std::isfinite(time_to_wall(position, v, radius, map, params.horizon))) return;
