@@ -4,9 +4,10 @@ The kernel advances the whole fleet -- kinematics, collisions, conflict detectio
 controllers of the reference simulator -- and hands Python *events*. Python reacts per event (arrived,
 conflict, blocked, manoeuvre done, ...), never per robot per step.
 
-Arrays cross the boundary without per-element copies: inputs must be C-contiguous float64 arrays of the
-documented shape (anything else raises ``ValueError`` naming the argument), and the state properties of
-:class:`Fleet` are read-only numpy views into the kernel's own memory, valid while the fleet lives.
+Arrays cross the boundary without per-element copies: inputs must be float64 arrays of the documented
+shape (anything else raises ``ValueError`` naming the argument; a non-contiguous or misaligned array is
+copied once), and the state properties of :class:`Fleet` are read-only numpy views into the kernel's own
+memory, valid while the fleet lives.
 """
 
 from typing import Final
@@ -45,7 +46,7 @@ MANOEUVRE_DRIVE: Final[int]
 MANOEUVRE_HOLD: Final[int]
 MANOEUVRE_PROCEED: Final[int]
 
-# Reflex kinds: manoeuvres the kernel installs on a conflict/blocked event without asking Python.
+# Reflex kinds (``Reflex.kind``): manoeuvres the kernel installs on a conflict/blocked event by itself.
 REFLEX_ASK: Final[int]  # no reflex: the event stops advance() and Python decides
 REFLEX_EVADE: Final[int]  # reference evade; duration = commitment (s)
 REFLEX_DRIVE_RELATIVE: Final[int]  # heading + angle (+ uniform noise within +-spread), speed, duration
@@ -97,10 +98,51 @@ class StateFeature:
     @property
     def size(self) -> int: ...
     def value(self, x: float, y: float, heading: float, task: int) -> int:
-        """The feature's value for a robot at (x, y) with this heading (rad) and task state."""
+        """The feature's value for a robot at (x, y) with this heading (rad) and task state.
 
-ReflexSpec = tuple[int, float, float, float, float]
-"""(kind, duration, speed, angle, spread), as the arguments of :meth:`Fleet.set_reflex`."""
+        As the Python features: a finite position off the map is clamped into the nearest cell and any
+        finite heading wrapped; a non-finite position or heading, or a task state outside [0, size), raises
+        ``ValueError``.
+        """
+
+class Reflex:
+    """A manoeuvre the kernel applies by itself (``set_reflex``) or now (``apply_reflex``).
+
+    The one reflex type of the project; ``ei_framework.api.Reflex`` is this class. Immutable; compared,
+    hashed and pickled by its fields. Made with a kind that is not a ``REFLEX_*``
+    constant, a negative or non-finite duration, speed or spread, or a non-finite angle, it raises
+    ``ValueError`` naming the field (for the kind: every allowed name).
+    """
+
+    def __init__(
+        self,
+        kind: int,
+        duration_s: float = 0.0,
+        speed: float = 0.0,
+        angle_rad: float = 0.0,
+        spread_rad: float = 0.0,
+    ) -> None: ...
+    @property
+    def kind(self) -> int: ...  # REFLEX_*
+    @property
+    def duration_s(self) -> float: ...  # seconds (REFLEX_EVADE: the commitment)
+    @property
+    def speed(self) -> float: ...  # map units / s
+    @property
+    def angle_rad(self) -> float: ...  # relative turn (DRIVE_RELATIVE) or bearing (DRIVE_ABSOLUTE)
+    @property
+    def spread_rad(self) -> float: ...  # DRIVE_RELATIVE: uniform noise within +-spread, drawn by the kernel
+
+class LearnerParams:
+    """The rules of a kernel Q learner (``Fleet.install_learner``); rates in [0, 1], checked at install."""
+
+    rho: float  # learning rate
+    epsilon: float  # exploration probability
+    gamma: float  # discount; multistate only
+    multistate: bool  # False: one row per robot (stateless); True: a row per state, bootstrapped
+    def __init__(
+        self, rho: float = 0.5, epsilon: float = 0.1, gamma: float = 0.0, multistate: bool = False
+    ) -> None: ...
 
 class FleetParams:
     """Every constant of the stepper; defaults are the reference simulator's (alphabet-soup reference)."""
@@ -162,41 +204,22 @@ class Fleet:
     def begin_proceed(self, robot: int, duration: float) -> None:
         """Task continues, conflict test off; a BLOCKED meanwhile ends the proceed (MANOEUVRE_DONE) first."""
     def end_manoeuvre(self, robot: int) -> None: ...
-    def set_reflex(
-        self,
-        robot: int,
-        trigger: int,
-        kind: int,
-        duration: float = 0.0,
-        speed: float = 0.0,
-        angle: float = 0.0,
-        spread: float = 0.0,
-    ) -> None:
-        """Install the manoeuvre to apply by itself on trigger (CONFLICT or BLOCKED); robot -1 = all."""
-    def apply_reflex(
-        self,
-        robot: int,
-        kind: int,
-        duration: float = 0.0,
-        speed: float = 0.0,
-        angle: float = 0.0,
-        spread: float = 0.0,
-        other_kind: int = ...,
-        other: int = -1,
-    ) -> None:
-        """Install a reflex's manoeuvre now, with the kernel's own random draws (respond == reflex).
+    def set_reflex(self, robot: int, trigger: int, reflex: Reflex) -> None:
+        """The manoeuvre to apply by itself on trigger (CONFLICT or BLOCKED); robot -1 = all robots.
 
+        ``Reflex(REFLEX_ASK)`` makes the trigger stop advance() and leaves the decision to Python.
+        """
+    def apply_reflex(self, robot: int, reflex: Reflex, other_kind: int = ..., other: int = -1) -> None:
+        """Install a reflex's manoeuvre now, exactly as the kernel would on a conflict.
+
+        Same heading arithmetic, same random draws: ``CoordinationMethod.respond``'s default.
         ``other_kind``/``other`` name what the robot met (REFLEX_AGGRESSION compares with a ROBOT).
         """
     def install_learner(
         self,
-        rho: float,
-        epsilon: float,
-        gamma: float,
-        multistate: bool,
+        params: LearnerParams,
         features: list[StateFeature],
-        conflict_reflexes: list[ReflexSpec],
-        blocked_reflexes: list[ReflexSpec],
+        action_reflexes: list[tuple[Reflex, Reflex]],
         seed: int,
     ) -> None:
         """From now on a kernel Q learner decides every CONFLICT and BLOCKED without stopping advance().
@@ -205,7 +228,7 @@ class Fleet:
         its previous conflict to its latest resume, and from then to now; none at its first conflict), the
         update (stateless: Q(a) += rho (R - Q(a)); multistate: Q(s,a) += rho (R + gamma min Q(s') - Q(s,a))),
         epsilon-greedy on the smallest Q with this seed's own stream, then action a's reflex for the
-        trigger (``conflict_reflexes[a]`` / ``blocked_reflexes[a]``, none REFLEX_ASK). The state is the
+        trigger (``action_reflexes[a]`` = (on CONFLICT, on BLOCKED), none REFLEX_ASK). The state is the
         features' mixed-radix combination in list order. Reflexes from set_reflex are then unused.
         """
     def set_task_state(self, robot: int, value: int) -> None:
@@ -244,6 +267,8 @@ class Fleet:
     @property
     def time(self) -> float: ...
     @property
+    def steps_taken(self) -> int: ...  # completed steps
+    @property
     def robot_count(self) -> int: ...
     @property
     def bucket_count(self) -> int: ...
@@ -255,6 +280,8 @@ class Fleet:
     def velocities(self) -> npt.NDArray[np.float64]: ...  # (N, 2)
     @property
     def headings(self) -> npt.NDArray[np.float64]: ...  # (N,)
+    @property
+    def target_speeds(self) -> npt.NDArray[np.float64]: ...  # (N,), the speed the last act set, map units / s
     @property
     def goals(self) -> npt.NDArray[np.float64]: ...  # (N, 2), last move_to goal
     @property
@@ -344,25 +371,97 @@ def best_evade_heading(
 ) -> float:
     """The reference's gap-seeking direction (radians)."""
 
+def wrap_angle(angle: float) -> float:
+    """``angle`` wrapped to (-pi, pi], radians, as the kernel wraps the headings it forms."""
+
+DYNAMIC_WINDOW_MAX_CANDIDATES: Final[int]  # the most headings x speeds one evaluation may have (2**20)
+
+class MapRect:
+    """The map: [0, width] x [0, height], map units; both finite and > 0 (ValueError otherwise)."""
+
+    def __init__(self, width: float, height: float) -> None: ...
+    @property
+    def width(self) -> float: ...
+    @property
+    def height(self) -> float: ...
+
+class DynamicWindowRobot:
+    """The robot a dynamic window is evaluated for: its centre, velocity, footprint radius and goal."""
+
+    def __init__(
+        self,
+        position: tuple[float, float],
+        velocity: tuple[float, float],
+        radius: float,
+        goal: tuple[float, float],
+    ) -> None: ...
+    @property
+    def position(self) -> tuple[float, float]: ...
+    @property
+    def velocity(self) -> tuple[float, float]: ...  # map units / s
+    @property
+    def radius(self) -> float: ...  # map units
+    @property
+    def goal(self) -> tuple[float, float]: ...
+
+class MovingDiscs:
+    """Obstacle discs with constant velocities, checked and copied when made (later edits do not reach it)."""
+
+    def __init__(
+        self,
+        centres: npt.NDArray[np.float64],  # (K, 2)
+        velocities: npt.NDArray[np.float64],  # (K, 2), map units / s
+        radii: npt.NDArray[np.float64],  # (K,)
+    ) -> None: ...
+    def __len__(self) -> int: ...
+
+class DynamicWindowParams:
+    """Options of the dynamic-window evaluation (keywords only), checked when made and again per call."""
+
+    max_speed: float  # map units / s, > 0
+    max_accel: float  # map units / s^2, >= 0; reachable: |v - v_now| <= max_accel * window
+    window: float  # seconds, >= 0
+    horizon: float  # seconds, > 0; a candidate touching anything within it is discarded
+    headings: int  # candidate headings over the full circle, >= 1
+    speeds: int  # candidate speeds in (0, max_speed], >= 1; at most DYNAMIC_WINDOW_MAX_CANDIDATES in all
+    weight_goal: float  # weight of (1 + cos(angle to goal)) / 2
+    weight_clearance: float  # weight of min(clearance, clearance_cap) / clearance_cap
+    weight_speed: float  # weight of speed / max_speed
+    clearance_cap: float  # map units, > 0
+    def __init__(
+        self,
+        *,
+        max_speed: float = 50.0,
+        max_accel: float = 100.0,
+        window: float = 0.25,
+        horizon: float = 1.0,
+        headings: int = 32,
+        speeds: int = 5,
+        weight_goal: float = 1.0,
+        weight_clearance: float = 1.0,
+        weight_speed: float = 0.5,
+        clearance_cap: float = 24.0,
+    ) -> None: ...
+
+class DynamicWindowResult:
+    """The best collision-free reachable candidate; ``found`` False when every candidate collides."""
+
+    @property
+    def found(self) -> bool: ...
+    @property
+    def heading(self) -> float: ...  # radians, in (-pi, pi]
+    @property
+    def speed(self) -> float: ...  # map units / s
+    @property
+    def score(self) -> float: ...
+    @property
+    def candidates_kept(self) -> int: ...
+
 def evaluate_dynamic_window(
-    position: tuple[float, float],
-    velocity: tuple[float, float],
-    radius: float,
-    goal: tuple[float, float],
-    obstacle_centres: npt.NDArray[np.float64],
-    obstacle_velocities: npt.NDArray[np.float64],
-    obstacle_radii: npt.NDArray[np.float64],
-    width: float,
-    height: float,
-    max_speed: float = 50.0,
-    max_accel: float = 100.0,
-    window: float = 0.25,
-    horizon: float = 1.0,
-    headings: int = 32,
-    speeds: int = 5,
-    weight_goal: float = 1.0,
-    weight_clearance: float = 1.0,
-    weight_speed: float = 0.5,
-    clearance_cap: float = 24.0,
-) -> tuple[bool, float, float, float]:
-    """(found, heading, speed, score) of the best collision-free reachable candidate."""
+    robot: DynamicWindowRobot, obstacles: MovingDiscs, map: MapRect, params: DynamicWindowParams
+) -> DynamicWindowResult:
+    """The dynamic window (Fox, Burgard and Thrun) of a holonomic robot.
+
+    Candidates: rest first, then each heading from 0 with its speeds ascending; the first best score wins.
+    Walls always count. Checks for signals every 1024 candidates, so Ctrl-C interrupts a long evaluation.
+    """

@@ -1,0 +1,93 @@
+// What every binding source shares: checking and converting Python arguments, and the functions that add each
+// concept's classes to the module. The Python-facing documentation lives in ei_framework/_kernel.pyi.
+#pragma once
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include "geometry.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace ei_bind {
+
+namespace py = pybind11;
+
+void bind_geometry(py::module_& m);
+void bind_learning(py::module_& m);
+void bind_fleet(py::module_& m);
+
+[[noreturn]] inline void bad(const std::string& message) { throw py::value_error(message); }
+
+inline std::string describe(const py::array& a) {
+  std::string shape = "(";
+  for (py::ssize_t k = 0; k < a.ndim(); ++k) shape += (k ? ", " : "") + std::to_string(a.shape(k));
+  if (a.ndim() == 1) shape += ",";
+  return std::string(py::str(a.dtype())) + " array of shape " + shape + ")";
+}
+
+using FloatArray = py::array_t<double, py::array::c_style>;
+
+/// Checks a float64 array argument (columns 0: shape (N,), else (N, columns)) and returns a C-contiguous,
+/// aligned version of it: the input itself when it is both, else one copy.
+inline FloatArray float_array(const py::handle& obj, const char* name, int columns) {
+  if (!py::isinstance<py::array>(obj)) bad(std::string(name) + " must be a numpy float64 array");
+  auto a = py::reinterpret_borrow<py::array>(obj);
+  const bool want_2d = columns > 0;
+  if (!a.dtype().is(py::dtype::of<double>()) || a.ndim() != (want_2d ? 2 : 1) ||
+      (want_2d && a.shape(1) != columns)) {
+    bad(std::string(name) + " must be a float64 array of shape " + (want_2d ? "(N, 2)" : "(N,)") + ", got " +
+        describe(a));
+  }
+  auto c = FloatArray::ensure(a);
+  // numpy makes contiguous views at any byte offset (a float64 view of a byte buffer sliced at 1); reading
+  // one through a double* is undefined, so such input is copied into aligned storage first.
+  const void* bytes = static_cast<const py::array&>(c).data();  // as bytes: a misaligned double* is no pointer
+  if (reinterpret_cast<std::uintptr_t>(bytes) % alignof(double) != 0) {
+    FloatArray aligned(std::vector<py::ssize_t>(c.shape(), c.shape() + c.ndim()));
+    std::memcpy(aligned.mutable_data(), bytes, static_cast<std::size_t>(c.nbytes()));
+    c = std::move(aligned);
+  }
+  const double* data = c.data();
+  for (py::ssize_t k = 0; k < c.size(); ++k) {
+    if (!std::isfinite(data[k])) bad(std::string(name) + " must not contain NaN or infinite values");
+  }
+  return c;
+}
+
+inline Eigen::Map<const ei::Centres> as_centres(const FloatArray& a) { return {a.data(), a.shape(0), 2}; }
+
+inline Eigen::Map<const Eigen::VectorXd> as_vector(const FloatArray& a) { return {a.data(), a.shape(0)}; }
+
+inline void check_radii(const FloatArray& radii, py::ssize_t rows, const char* name, const char* centres_name) {
+  if (radii.shape(0) != rows) {
+    bad(std::string(name) + " must have one entry per row of " + centres_name + " (" + std::to_string(rows) +
+        "), got " + std::to_string(radii.shape(0)));
+  }
+  for (py::ssize_t k = 0; k < radii.size(); ++k) {
+    if (radii.data()[k] < 0.0) bad(std::string(name) + " must be >= 0, got " + std::to_string(radii.data()[k]));
+  }
+}
+
+inline ei::MapRect map_rect(double width, double height) {
+  if (!std::isfinite(width) || width <= 0.0) bad("width must be a finite number > 0 (an empty map has none)");
+  if (!std::isfinite(height) || height <= 0.0) bad("height must be a finite number > 0 (an empty map has none)");
+  return ei::MapRect{width, height};
+}
+
+inline double finite_arg(double value, const char* name) {
+  if (!std::isfinite(value)) bad(std::string(name) + " must be finite");
+  return value;
+}
+
+inline ei::Vec2 point_arg(const std::pair<double, double>& p, const char* name) {
+  if (!std::isfinite(p.first) || !std::isfinite(p.second)) bad(std::string(name) + " must be finite");
+  return {p.first, p.second};
+}
+
+}  // namespace ei_bind

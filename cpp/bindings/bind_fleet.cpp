@@ -1,0 +1,316 @@
+// Bindings of the fleet stepper: event, task, manoeuvre and reflex kinds, the Reflex type, FleetParams and the
+// Fleet with its commands, stepping, queries and read-only numpy views of its state.
+#include "arguments.hpp"
+
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include "fleet.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <optional>
+
+namespace ei_bind {
+namespace {
+
+/// Binary layout of one event in the arrays drain_log() returns.
+struct EventRecord {
+  double time;
+  std::int32_t robot;
+  std::int8_t kind;
+  std::int8_t other_kind;
+  std::int32_t other;
+  std::int16_t action;
+};
+
+py::array events_to_array(const std::vector<ei::Event>& events) {
+  py::array_t<EventRecord> out(static_cast<py::ssize_t>(events.size()));
+  auto* rows = out.mutable_data();
+  for (std::size_t k = 0; k < events.size(); ++k) {
+    const auto& e = events[k];
+    rows[k] = EventRecord{e.time, e.robot, static_cast<std::int8_t>(e.kind), static_cast<std::int8_t>(e.other_kind),
+                          e.other, e.action};
+  }
+  return out;
+}
+
+/// An event kind from Python; its meaning (which kinds a call accepts) is the fleet's to check.
+ei::EventKind event_kind(int value, const char* name) {
+  if (value < 0 || value >= ei::kEventKinds) {
+    bad(std::string(name) + " must be one of the event kinds ARRIVED .. COLLIDED (0.." +
+        std::to_string(ei::kEventKinds - 1) + "), got " + std::to_string(value));
+  }
+  return static_cast<ei::EventKind>(value);
+}
+
+ei::Obstacle met_obstacle(int other_kind, int other) {
+  if (other_kind < 0 || other_kind > static_cast<int>(ei::ObjectKind::kWall)) {
+    bad("other_kind must be one of NONE, ROBOT, BUCKET, WALL, got " + std::to_string(other_kind));
+  }
+  return ei::Obstacle{static_cast<ei::ObjectKind>(other_kind), other, 0.0};
+}
+
+std::string float_repr(double x) { return py::repr(py::float_(x)); }
+
+py::tuple reflex_fields(const ei::Reflex& r) {
+  return py::make_tuple(static_cast<int>(r.kind), r.duration, r.speed, r.angle, r.spread);
+}
+
+ei::Reflex make_reflex(int kind, double duration_s, double speed, double angle_rad, double spread_rad) {
+  const ei::Reflex reflex{ei::reflex_kind(kind), duration_s, speed, angle_rad, spread_rad};
+  ei::validate_reflex(reflex);
+  return reflex;
+}
+
+void bind_reflex(py::module_& m) {
+  for (int k = 0; k < ei::kReflexKinds; ++k) m.attr(ei::reflex_kind_name(static_cast<ei::ReflexKind>(k))) = k;
+  // Immutable, like the frozen dataclass it replaced: a reflex is checked once, when it is made.
+  py::class_<ei::Reflex>(m, "Reflex")
+      .def(py::init(&make_reflex), py::arg("kind"), py::arg("duration_s") = 0.0, py::arg("speed") = 0.0,
+           py::arg("angle_rad") = 0.0, py::arg("spread_rad") = 0.0)
+      .def_property_readonly("kind", [](const ei::Reflex& r) { return static_cast<int>(r.kind); })
+      .def_readonly("duration_s", &ei::Reflex::duration)
+      .def_readonly("speed", &ei::Reflex::speed)
+      .def_readonly("angle_rad", &ei::Reflex::angle)
+      .def_readonly("spread_rad", &ei::Reflex::spread)
+      .def(
+          "__eq__",
+          [](const ei::Reflex& a, const ei::Reflex& b) { return reflex_fields(a).equal(reflex_fields(b)); },
+          py::is_operator())
+      .def("__hash__", [](const ei::Reflex& r) { return py::hash(reflex_fields(r)); })
+      .def("__repr__",
+           [](const ei::Reflex& r) {
+             return std::string("Reflex(") + ei::reflex_kind_name(r.kind) + ", duration_s=" + float_repr(r.duration) +
+                    ", speed=" + float_repr(r.speed) + ", angle_rad=" + float_repr(r.angle) +
+                    ", spread_rad=" + float_repr(r.spread) + ")";
+           })
+      .def(py::pickle([](const ei::Reflex& r) { return reflex_fields(r); },
+                      [](const py::tuple& t) {
+                        if (t.size() != 5) bad("a pickled Reflex has 5 fields");
+                        return make_reflex(t[0].cast<int>(), t[1].cast<double>(), t[2].cast<double>(),
+                                           t[3].cast<double>(), t[4].cast<double>());
+                      }));
+}
+
+const ei::TabularLearner& learner_of(const ei::Fleet& f) {
+  if (f.learner() == nullptr) throw py::value_error("no kernel learner is installed (install_learner)");
+  return *f.learner();
+}
+
+// Read-only numpy views into the fleet's own arrays, kept alive by the fleet object.
+template <class Getter>
+auto view(Getter getter) {
+  return py::cpp_function(
+      [getter](py::object self) {
+        const ei::Fleet& fleet = self.cast<const ei::Fleet&>();
+        const auto& matrix = getter(fleet);
+        return py::cast(matrix, py::return_value_policy::reference_internal, self);
+      });
+}
+
+}  // namespace
+
+void bind_fleet(py::module_& m) {
+  PYBIND11_NUMPY_DTYPE(EventRecord, time, robot, kind, other_kind, other, action);
+  m.attr("EVENT_DTYPE") = py::dtype::of<EventRecord>();
+  m.attr("TIME_SLACK") = ei::kTimeSlack;
+  m.attr("ARRIVED") = static_cast<int>(ei::EventKind::kArrived);
+  m.attr("COMMAND_DONE") = static_cast<int>(ei::EventKind::kCommandDone);
+  m.attr("CONFLICT") = static_cast<int>(ei::EventKind::kConflict);
+  m.attr("BLOCKED") = static_cast<int>(ei::EventKind::kBlocked);
+  m.attr("MANOEUVRE_DONE") = static_cast<int>(ei::EventKind::kManoeuvreDone);
+  m.attr("COLLIDED") = static_cast<int>(ei::EventKind::kCollided);
+  m.attr("TASK_IDLE") = static_cast<int>(ei::TaskKind::kIdle);
+  m.attr("TASK_MOVE_TO") = static_cast<int>(ei::TaskKind::kMoveTo);
+  m.attr("TASK_DRIVE") = static_cast<int>(ei::TaskKind::kDrive);
+  m.attr("TASK_HOLD") = static_cast<int>(ei::TaskKind::kHold);
+  m.attr("MANOEUVRE_NONE") = static_cast<int>(ei::ManoeuvreKind::kNone);
+  m.attr("MANOEUVRE_EVADE") = static_cast<int>(ei::ManoeuvreKind::kEvade);
+  m.attr("MANOEUVRE_DRIVE") = static_cast<int>(ei::ManoeuvreKind::kDrive);
+  m.attr("MANOEUVRE_HOLD") = static_cast<int>(ei::ManoeuvreKind::kHold);
+  m.attr("MANOEUVRE_PROCEED") = static_cast<int>(ei::ManoeuvreKind::kProceed);
+  bind_reflex(m);
+
+  py::class_<ei::FleetParams>(m, "FleetParams")
+      .def(py::init<>())
+      .def_property(
+          "width", [](const ei::FleetParams& p) { return p.map.width; },
+          [](ei::FleetParams& p, double v) { p.map.width = v; })
+      .def_property(
+          "height", [](const ei::FleetParams& p) { return p.map.height; },
+          [](ei::FleetParams& p, double v) { p.map.height = v; })
+      .def_readwrite("dt", &ei::FleetParams::dt)
+      .def_readwrite("reference_steps", &ei::FleetParams::reference_steps)
+      .def_readwrite("min_step", &ei::FleetParams::min_step)
+      .def_readwrite("max_step", &ei::FleetParams::max_step)
+      .def_readwrite("max_speed", &ei::FleetParams::max_speed)
+      .def_readwrite("max_accel", &ei::FleetParams::max_accel)
+      .def_readwrite("collision_penalty", &ei::FleetParams::collision_penalty)
+      .def_readwrite("arrival_tolerance", &ei::FleetParams::arrival_tolerance)
+      .def_property(
+          "cone_half_angle", [](const ei::FleetParams& p) { return p.cone.half_angle; },
+          [](ei::FleetParams& p, double v) { p.cone.half_angle = v; })
+      .def_property(
+          "cone_lookahead", [](const ei::FleetParams& p) { return p.cone.lookahead; },
+          [](ei::FleetParams& p, double v) { p.cone.lookahead = v; })
+      .def_property(
+          "cone_walls", [](const ei::FleetParams& p) { return p.cone.walls; },
+          [](ei::FleetParams& p, bool v) { p.cone.walls = v; })
+      .def_property(
+          "evade_radius", [](const ei::FleetParams& p) { return p.best_evade.radius; },
+          [](ei::FleetParams& p, double v) { p.best_evade.radius = v; })
+      .def_property(
+          "south_wall_quirk", [](const ei::FleetParams& p) { return p.best_evade.south_wall_quirk; },
+          [](ei::FleetParams& p, bool v) { p.best_evade.south_wall_quirk = v; })
+      .def_readwrite("evade_wait_probability", &ei::FleetParams::evade_wait_probability)
+      .def_readwrite("evade_exit_probability", &ei::FleetParams::evade_exit_probability)
+      .def_readwrite("reference_dt", &ei::FleetParams::reference_dt)
+      .def_readwrite("stuck_evaluations", &ei::FleetParams::stuck_evaluations)
+      .def_readwrite("cruise_estimate_quirk", &ei::FleetParams::cruise_estimate_quirk)
+      .def_readwrite("float_velocity_quirk", &ei::FleetParams::float_velocity_quirk)
+      .def_readwrite("quadtree_wait_quirk", &ei::FleetParams::quadtree_wait_quirk)
+      .def_readwrite("robot_interaction", &ei::FleetParams::robot_interaction)
+      .def_readwrite("bucket_interaction", &ei::FleetParams::bucket_interaction)
+      .def_readwrite("seed", &ei::FleetParams::seed)
+      .def_readwrite("stop_mask", &ei::FleetParams::stop_mask);
+
+  py::class_<ei::Fleet> fleet(m, "Fleet");
+  fleet
+      .def(py::init([](const ei::FleetParams& params, const py::object& robot_centres, const py::object& robot_radii,
+                       const py::object& bucket_centres, const py::object& bucket_radii) {
+             map_rect(params.map.width, params.map.height);
+             auto rc = float_array(robot_centres, "robot_centres", 2);
+             auto rr = float_array(robot_radii, "robot_radii", 0);
+             auto bc = float_array(bucket_centres, "bucket_centres", 2);
+             auto br = float_array(bucket_radii, "bucket_radii", 0);
+             check_radii(rr, rc.shape(0), "robot_radii", "robot_centres");
+             check_radii(br, bc.shape(0), "bucket_radii", "bucket_centres");
+             return ei::Fleet(params, as_centres(rc), as_vector(rr), as_centres(bc), as_vector(br));
+           }),
+           py::arg("params"), py::arg("robot_centres"), py::arg("robot_radii"), py::arg("bucket_centres"),
+           py::arg("bucket_radii"))
+      .def(
+          "move_to", [](ei::Fleet& f, int robot, double x, double y, bool detect) { f.move_to(robot, {x, y}, detect); },
+          py::arg("robot"), py::arg("x"), py::arg("y"), py::arg("detect_conflicts") = true)
+      .def("drive", &ei::Fleet::drive, py::arg("robot"), py::arg("heading"), py::arg("speed"), py::arg("duration"))
+      .def("hold", &ei::Fleet::hold, py::arg("robot"), py::arg("duration"))
+      .def("idle", &ei::Fleet::idle, py::arg("robot"))
+      .def("begin_evade", &ei::Fleet::begin_evade, py::arg("robot"), py::arg("commit"))
+      .def("begin_drive", &ei::Fleet::begin_drive, py::arg("robot"), py::arg("heading"), py::arg("speed"),
+           py::arg("duration"))
+      .def("begin_hold", &ei::Fleet::begin_hold, py::arg("robot"), py::arg("duration"))
+      .def("begin_proceed", &ei::Fleet::begin_proceed, py::arg("robot"), py::arg("duration"))
+      .def("end_manoeuvre", &ei::Fleet::end_manoeuvre, py::arg("robot"))
+      .def(
+          "set_reflex",
+          [](ei::Fleet& f, int robot, int trigger, const ei::Reflex& reflex) {
+            f.set_reflex(robot, event_kind(trigger, "trigger"), reflex);
+          },
+          py::arg("robot"), py::arg("trigger"), py::arg("reflex"))
+      .def(
+          "apply_reflex",
+          [](ei::Fleet& f, int robot, const ei::Reflex& reflex, int other_kind, int other) {
+            f.apply_reflex_now(robot, reflex, met_obstacle(other_kind, other));
+          },
+          py::arg("robot"), py::arg("reflex"), py::arg("other_kind") = static_cast<int>(ei::ObjectKind::kNone),
+          py::arg("other") = -1)
+      .def(
+          "install_learner",
+          [](ei::Fleet& f, const ei::LearnerParams& params, const std::vector<ei::StateFeature>& features,
+             std::vector<std::array<ei::Reflex, 2>> action_reflexes, std::uint64_t seed) {
+            f.install_learner(params, features, std::move(action_reflexes), seed);
+          },
+          py::arg("params"), py::arg("features"), py::arg("action_reflexes"), py::arg("seed"))
+      .def("set_task_state", &ei::Fleet::set_task_state, py::arg("robot"), py::arg("value"))
+      .def_property_readonly("has_learner", [](const ei::Fleet& f) { return f.learner() != nullptr; })
+      .def(
+          "learner_q",
+          [](const ei::Fleet& f, int robot, int state) {
+            const auto row = learner_of(f).q_row(robot, state);
+            py::array_t<double> out(static_cast<py::ssize_t>(row.size()));
+            std::copy(row.begin(), row.end(), out.mutable_data());
+            return out;
+          },
+          py::arg("robot"), py::arg("state"))
+      .def(
+          "learner_states", [](const ei::Fleet& f, int robot) { return learner_of(f).visited_states(robot); },
+          py::arg("robot"))
+      .def(
+          "learner_greedy", [](const ei::Fleet& f, int robot, int state) { return learner_of(f).greedy(robot, state); },
+          py::arg("robot"), py::arg("state"))
+      .def("set_aggression", &ei::Fleet::set_aggression, py::arg("robot"), py::arg("value"))
+      .def("set_heading", &ei::Fleet::set_heading, py::arg("robot"), py::arg("heading"))
+      .def("pickup", &ei::Fleet::pickup, py::arg("robot"), py::arg("bucket"), py::arg("reach"))
+      .def("setdown", &ei::Fleet::setdown, py::arg("robot"))
+      .def(
+          "place_bucket", [](ei::Fleet& f, int bucket, double x, double y) { f.place_bucket(bucket, {x, y}); },
+          py::arg("bucket"), py::arg("x"), py::arg("y"))
+      .def(
+          "advance",
+          [](ei::Fleet& f, double until, double wake, double checkpoint) -> py::object {
+            // Advance in slices of simulated time so that Ctrl-C interrupts even advance(inf); a slice ends at
+            // a checkpoint, which shapes no step.
+            constexpr double kSlice = 60.0;
+            const double stop = std::min({until, wake, checkpoint});
+            std::optional<ei::Event> event;
+            for (;;) {
+              event = f.advance(until, wake, std::min(checkpoint, f.time() + kSlice));
+              if (event || f.time() >= stop - ei::kTimeSlack) break;
+              if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+            }
+            if (!event) return py::none();
+            return py::make_tuple(event->time, event->robot, static_cast<int>(event->kind),
+                                  static_cast<int>(event->other_kind), event->other);
+          },
+          py::arg("until"), py::arg("wake") = std::numeric_limits<double>::infinity(),
+          py::arg("checkpoint") = std::numeric_limits<double>::infinity())
+      .def("drain_log",
+           [](ei::Fleet& f) {
+             py::array events = events_to_array(f.log());
+             f.clear_log();
+             return events;
+           })
+      .def(
+          "is_position_free",
+          [](const ei::Fleet& f, int robot, double x, double y) { return f.is_position_free(robot, {x, y}); },
+          py::arg("robot"), py::arg("x"), py::arg("y"))
+      .def("best_evade_heading", &ei::Fleet::best_evade_heading_of, py::arg("robot"))
+      .def(
+          "cone_obstacle", [](const ei::Fleet& f, int robot) { const ei::Obstacle o = f.cone_obstacle_of(robot);
+            return py::make_tuple(static_cast<int>(o.kind), o.index, o.distance); },
+          py::arg("robot"))
+      .def_property_readonly("time", &ei::Fleet::time)
+      .def_property_readonly("steps_taken", &ei::Fleet::steps_taken)
+      .def_property_readonly("robot_count", &ei::Fleet::robot_count)
+      .def_property_readonly("bucket_count", &ei::Fleet::bucket_count)
+      .def_property_readonly("params", &ei::Fleet::params);
+  fleet.def_property_readonly("positions", view([](const ei::Fleet& f) -> const auto& { return f.positions(); }))
+      .def_property_readonly("velocities", view([](const ei::Fleet& f) -> const auto& { return f.velocities(); }))
+      .def_property_readonly("headings", view([](const ei::Fleet& f) -> const auto& { return f.headings(); }))
+      .def_property_readonly("target_speeds",
+                             view([](const ei::Fleet& f) -> const auto& { return f.target_speeds(); }))
+      .def_property_readonly("goals", view([](const ei::Fleet& f) -> const auto& { return f.goals(); }))
+      .def_property_readonly("frozen_until", view([](const ei::Fleet& f) -> const auto& { return f.frozen_until(); }))
+      .def_property_readonly("distance_travelled",
+                             view([](const ei::Fleet& f) -> const auto& { return f.distance_travelled(); }))
+      .def_property_readonly("last_conflict_time",
+                             view([](const ei::Fleet& f) -> const auto& { return f.last_conflict_time(); }))
+      .def_property_readonly("last_resume_time",
+                             view([](const ei::Fleet& f) -> const auto& { return f.last_resume_time(); }))
+      .def_property_readonly("collisions", view([](const ei::Fleet& f) -> const auto& { return f.collisions(); }))
+      .def_property_readonly("carrying", view([](const ei::Fleet& f) -> const auto& { return f.carrying(); }))
+      .def_property_readonly("task_kinds", view([](const ei::Fleet& f) -> const auto& { return f.task_kinds(); }))
+      .def_property_readonly("manoeuvre_kinds",
+                             view([](const ei::Fleet& f) -> const auto& { return f.manoeuvre_kinds(); }))
+      .def_property_readonly("bucket_positions",
+                             view([](const ei::Fleet& f) -> const auto& { return f.bucket_positions(); }))
+      .def_property_readonly("aggression", view([](const ei::Fleet& f) -> const auto& { return f.aggression(); }))
+      .def_property_readonly("bucket_carriers",
+                             view([](const ei::Fleet& f) -> const auto& { return f.bucket_carriers(); }))
+      .def_property_readonly("robot_radii", view([](const ei::Fleet& f) -> const auto& { return f.robot_radii(); }))
+      .def_property_readonly("bucket_radii",
+                             view([](const ei::Fleet& f) -> const auto& { return f.bucket_radii(); }));
+}
+
+}  // namespace ei_bind

@@ -1,0 +1,58 @@
+// Bindings of the kernel learner's parts: its random generator, its state features and its parameters.
+#include "arguments.hpp"
+
+#include "random.hpp"
+#include "state_features.hpp"
+#include "tabular_learner.hpp"
+
+namespace ei_bind {
+
+void bind_learning(py::module_& m) {
+  m.attr("FEATURE_POSITION") = static_cast<int>(ei::FeatureKind::kPosition);
+  m.attr("FEATURE_HEADING") = static_cast<int>(ei::FeatureKind::kHeading);
+  m.attr("FEATURE_TASK") = static_cast<int>(ei::FeatureKind::kTask);
+
+  py::class_<ei::Random>(m, "Random")
+      .def(py::init<std::uint64_t>(), py::arg("seed"))
+      .def("random", [](ei::Random& r) { return r.uniform(); })
+      .def(
+          "randrange",
+          [](ei::Random& r, std::int64_t n) {
+            if (n <= 0) bad("empty range for randrange(" + std::to_string(n) + ")");
+            return static_cast<std::int64_t>(r.index(static_cast<std::uint64_t>(n)));
+          },
+          py::arg("n"));
+
+  py::class_<ei::StateFeature>(m, "StateFeature")
+      .def_static("position", &ei::StateFeature::position, py::arg("x_cells"), py::arg("y_cells"), py::arg("width"),
+                  py::arg("height"))
+      .def_static("heading", &ei::StateFeature::heading, py::arg("bins"))
+      .def_static("task", &ei::StateFeature::task, py::arg("values"))
+      .def_property_readonly("kind", [](const ei::StateFeature& f) { return static_cast<int>(f.kind); })
+      .def_property_readonly("size", &ei::StateFeature::size)
+      .def(
+          "value",
+          [](const ei::StateFeature& f, double x, double y, double heading, int task) {
+            return f.value({x, y}, heading, task);
+          },
+          py::arg("x"), py::arg("y"), py::arg("heading"), py::arg("task"));
+
+  py::class_<ei::LearnerParams>(m, "LearnerParams")
+      .def(py::init([](double rho, double epsilon, double gamma, bool multistate) {
+             return ei::LearnerParams{rho, epsilon, gamma, multistate};
+           }),
+           py::arg("rho") = ei::LearnerParams{}.rho, py::arg("epsilon") = ei::LearnerParams{}.epsilon,
+           py::arg("gamma") = ei::LearnerParams{}.gamma, py::arg("multistate") = ei::LearnerParams{}.multistate)
+      .def_readwrite("rho", &ei::LearnerParams::rho)
+      .def_readwrite("epsilon", &ei::LearnerParams::epsilon)
+      .def_readwrite("gamma", &ei::LearnerParams::gamma)
+      .def_readwrite("multistate", &ei::LearnerParams::multistate)
+      .def("__repr__", [](const ei::LearnerParams& p) {
+        return "LearnerParams(rho=" + std::string(py::repr(py::float_(p.rho))) +
+               ", epsilon=" + std::string(py::repr(py::float_(p.epsilon))) +
+               ", gamma=" + std::string(py::repr(py::float_(p.gamma))) +
+               ", multistate=" + (p.multistate ? "True" : "False") + ")";
+      });
+}
+
+}  // namespace ei_bind
