@@ -497,8 +497,8 @@ def lone_robot_leg(
     )
     fleet.set_heading(0, 0.0 if heading_case == "toward" else math.pi / 2)
     commit = METHODS.get("original").Params().commit_s
-    fleet.set_reflex(-1, _kernel.CONFLICT, _kernel.REFLEX_EVADE, commit)
-    fleet.set_reflex(-1, _kernel.BLOCKED, _kernel.REFLEX_EVADE, 0.0)
+    fleet.set_reflex(-1, _kernel.CONFLICT, _kernel.Reflex(_kernel.REFLEX_EVADE, commit))
+    fleet.set_reflex(-1, _kernel.BLOCKED, _kernel.Reflex(_kernel.REFLEX_EVADE, 0.0))
     fleet.move_to(0, *LEG_START)
     started = fleet.advance(LEG_TIMEOUT_S)
     if started is None or started[2] != _kernel.ARRIVED:

@@ -171,8 +171,8 @@ def busy_fleet(n, rng):
     params.seed = int(rng.integers(1 << 31))
     params.stop_mask = (1 << k.ARRIVED) | (1 << k.COMMAND_DONE)
     fleet = k.Fleet(params, robots, np.full(n, RADIUS), buckets, np.full(m, RADIUS))
-    fleet.set_reflex(-1, k.CONFLICT, k.REFLEX_EVADE, 0.25)
-    fleet.set_reflex(-1, k.BLOCKED, k.REFLEX_EVADE, 0.0)
+    fleet.set_reflex(-1, k.CONFLICT, k.Reflex(k.REFLEX_EVADE, 0.25))
+    fleet.set_reflex(-1, k.BLOCKED, k.Reflex(k.REFLEX_EVADE, 0.0))
 
     # Goals within about a reference map's reach, so a trip lasts seconds at any fleet size.
     def new_goal(robot):

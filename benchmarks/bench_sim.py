@@ -130,8 +130,8 @@ def kernel_alone_wall(sim: Simulation, duration_s: float, seed: int) -> float:
         np.full(world.n_buckets, world.bucket_radius),
     )
     commit = METHODS.get("original").Params().commit_s
-    fleet.set_reflex(-1, _kernel.CONFLICT, _kernel.REFLEX_EVADE, commit)
-    fleet.set_reflex(-1, _kernel.BLOCKED, _kernel.REFLEX_EVADE, 0.0)
+    fleet.set_reflex(-1, _kernel.CONFLICT, _kernel.Reflex(_kernel.REFLEX_EVADE, commit))
+    fleet.set_reflex(-1, _kernel.BLOCKED, _kernel.Reflex(_kernel.REFLEX_EVADE, 0.0))
     rng = np.random.default_rng(seed)
     r = world.robot_radius
     low, high = (r, r), (world.map_width - r, world.map_height - r)

@@ -35,6 +35,8 @@ from ei_framework.api.learning import (
 from ei_framework.api.view import StateView
 
 TRIGGERS = (_kernel.CONFLICT, _kernel.BLOCKED)
+ASK = Reflex(_kernel.REFLEX_ASK)
+"""No reflex: the kernel stops and Python decides."""
 
 
 class Coordinator:
@@ -79,18 +81,7 @@ class Coordinator:
         self.reflex_action = constant if reflexes and all(r is not None for r in reflexes) else None
         for k, trigger in enumerate(TRIGGERS):
             reflex = reflexes[k] if self.reflex_action is not None else None
-            if reflex is None:
-                fleet.set_reflex(-1, trigger, _kernel.REFLEX_ASK)
-            else:
-                fleet.set_reflex(
-                    -1,
-                    trigger,
-                    reflex.kind,
-                    reflex.duration_s,
-                    reflex.speed,
-                    reflex.angle_rad,
-                    reflex.spread_rad,
-                )
+            fleet.set_reflex(-1, trigger, reflex if reflex is not None else ASK)
         # The task feature's kernel value is pushed at each task change (see task_changed), if one is used.
         self.task_feature: StateFeature | None = None
         self.kernel_learner = (
@@ -125,13 +116,11 @@ class Coordinator:
         if sum(isinstance(spec, KernelTask) for spec in specs) > 1:
             return False
         self.fleet.install_learner(
-            program.rho,
-            program.epsilon,
-            program.gamma,
-            program.multistate,
+            _kernel.LearnerParams(
+                rho=program.rho, epsilon=program.epsilon, gamma=program.gamma, multistate=program.multistate
+            ),
             [_kernel_feature(spec) for spec in specs],
-            [_reflex_spec(pair[0]) for pair in answers],
-            [_reflex_spec(pair[1]) for pair in answers],
+            answers,
             program.seed,
         )
         for feature, spec in zip(features, specs, strict=True):
@@ -239,7 +228,3 @@ def _kernel_feature(spec: KernelFeature) -> _kernel.StateFeature:
         return _kernel.StateFeature.heading(spec.bins)
     return _kernel.StateFeature.task(spec.values)
 
-
-def _reflex_spec(reflex: Reflex) -> tuple[int, float, float, float, float]:
-    """A reflex as the kernel's (kind, duration, speed, angle, spread)."""
-    return (reflex.kind, reflex.duration_s, reflex.speed, reflex.angle_rad, reflex.spread_rad)

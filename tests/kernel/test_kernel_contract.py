@@ -166,11 +166,11 @@ def test_commands_reject_bad_arguments():
     with pytest.raises(ValueError, match="reach"):
         fleet.pickup(0, 0, -1.0)
     with pytest.raises(ValueError, match="trigger"):
-        fleet.set_reflex(0, k.ARRIVED, k.REFLEX_EVADE, 0.25)
-    with pytest.raises(ValueError, match="kind"):
-        fleet.set_reflex(0, k.CONFLICT, 99)
-    with pytest.raises(ValueError, match="duration"):
-        fleet.set_reflex(-1, k.CONFLICT, k.REFLEX_HOLD, -1.0)
+        fleet.set_reflex(0, k.ARRIVED, k.Reflex(k.REFLEX_EVADE, 0.25))
+    with pytest.raises(ValueError, match="trigger"):
+        fleet.set_reflex(0, 1000, k.Reflex(k.REFLEX_EVADE, 0.25))  # not even an event kind
+    with pytest.raises(TypeError):
+        fleet.set_reflex(0, k.CONFLICT, k.REFLEX_HOLD, 0.5)  # loose numbers are no reflex
     with pytest.raises(ValueError, match="until"):
         fleet.advance(math.nan)
     with pytest.raises(ValueError, match="commit"):
@@ -204,8 +204,16 @@ def test_functions_reject_bad_scalars():
         k.nearest_in_cone(CENTRES, RADII, CENTRES, -RADII, W, H, 0, 0.0)
     with pytest.raises(ValueError, match="radius"):
         k.neighbours_of(CENTRES, RADII, W, H, 1.0, 1.0, -2.0, 1.0)
-    with pytest.raises(ValueError, match="obstacle_velocities"):
-        k.evaluate_dynamic_window((50, 50), (0, 0), 4.0, (100, 100), CENTRES, np.zeros((2, 2)), RADII, W, H)
+    with pytest.raises(ValueError, match="velocities"):
+        k.MovingDiscs(CENTRES, np.zeros((2, 2)), RADII)
+    with pytest.raises(ValueError, match="radius"):
+        k.DynamicWindowRobot((50, 50), (0, 0), -4.0, (100, 100))
+    with pytest.raises(ValueError, match="goal"):
+        k.DynamicWindowRobot((50, 50), (0, 0), 4.0, (math.inf, 100))
+    with pytest.raises(ValueError, match="width"):
+        k.MapRect(-1.0, H)
+    with pytest.raises(ValueError, match="horizon"):
+        k.DynamicWindowParams(horizon=0.0)
 
 
 # ------------------------------------------------------------------ accepted edge cases
@@ -332,8 +340,9 @@ def test_constants_are_distinct():
         k.REFLEX_DRIVE_BEST_EVADE,
         k.REFLEX_HOLD,
         k.REFLEX_PROCEED,
+        k.REFLEX_AGGRESSION,
     ]
-    assert len(set(reflexes)) == 7
+    assert reflexes == list(range(8))
 
 
 # ------------------------------------------------------------------ event log

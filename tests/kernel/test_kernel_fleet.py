@@ -105,8 +105,8 @@ def test_short_run_invariants(rng, place, gothru):
     fleet = fleet_of(robots, buckets, seed=4, stop_mask=stop, robot_interaction=not gothru)
     for i in range(carriers):
         assert fleet.pickup(i, i, 2.5)
-    fleet.set_reflex(-1, k.CONFLICT, k.REFLEX_EVADE, 0.25)
-    fleet.set_reflex(-1, k.BLOCKED, k.REFLEX_EVADE, 0.0)
+    fleet.set_reflex(-1, k.CONFLICT, k.Reflex(k.REFLEX_EVADE, 0.25))
+    fleet.set_reflex(-1, k.BLOCKED, k.Reflex(k.REFLEX_EVADE, 0.0))
     for i in range(n):
         reissue(fleet, i, rng, width, height)
 

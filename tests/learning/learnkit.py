@@ -48,11 +48,11 @@ class FakeFleet:
         self.robot_count = robots
         self.last_resume_time = np.full(robots, -np.inf)
         self.manoeuvre_kinds = np.full(robots, _kernel.MANOEUVRE_NONE, dtype=np.int8)
-        self.reflexes: list[tuple[Any, ...]] = []
+        self.reflexes: list[tuple[int, int, _kernel.Reflex]] = []
         self.proceeds: list[tuple[int, float]] = []
 
-    def set_reflex(self, robot: int, trigger: int, kind: int, *rest: float) -> None:
-        self.reflexes.append((robot, trigger, kind, *rest))
+    def set_reflex(self, robot: int, trigger: int, reflex: _kernel.Reflex) -> None:
+        self.reflexes.append((robot, trigger, reflex))
 
     def begin_proceed(self, robot: int, duration: float) -> None:
         self.proceeds.append((robot, duration))

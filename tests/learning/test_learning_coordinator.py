@@ -159,10 +159,10 @@ def test_constant_learner_with_a_reflex_method_hands_conflicts_to_the_kernel():
     c = Coordinator(methods, StubLearner([], 2, constant=1), ei, [], None, fleet)
     assert c.reflex_action == 1
     assert sorted(r[1] for r in fleet.reflexes) == sorted([_kernel.CONFLICT, _kernel.BLOCKED])
-    assert all(r[0] == -1 and r[2] == _kernel.REFLEX_HOLD and r[3] == 0.2 for r in fleet.reflexes)
+    assert all(r[0] == -1 and r[2] == reflex for r in fleet.reflexes)
 
     fleet = FakeFleet(2)
     methods = [RecordingMethod(fleet, True), RecordingMethod(fleet, True, reflex=reflex)]
     c = Coordinator(methods, StubLearner([], 2, constant=None), ei, [], None, fleet)
     assert c.reflex_action is None, "a varying choice must pass every conflict through Python"
-    assert all(r[2] == _kernel.REFLEX_ASK for r in fleet.reflexes)
+    assert all(r[2] == Reflex(_kernel.REFLEX_ASK) for r in fleet.reflexes)

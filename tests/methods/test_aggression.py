@@ -87,8 +87,8 @@ def test_proceed_keeps_the_task_going_for_the_duration_with_the_conflict_test_of
     fleet, method = head_on()
     fleet.set_aggression(1, 0.0)
     meets(method, 0)
-    fleet.set_reflex(1, k.CONFLICT, k.REFLEX_HOLD, 10.0)  # robot 1 stands aside, still in the way
-    fleet.set_reflex(1, k.BLOCKED, k.REFLEX_HOLD, 10.0)
+    fleet.set_reflex(1, k.CONFLICT, k.Reflex(k.REFLEX_HOLD, 10.0))  # robot 1 stands aside, still in the way
+    fleet.set_reflex(1, k.BLOCKED, k.Reflex(k.REFLEX_HOLD, 10.0))
     event = fleet.advance(0.3 - DT / 2)
     # Robot 0 drives on into robot 1 (no conflict raised) until the proceed ends at 0.3 s.
     assert event is None or event[1] != 0

@@ -42,11 +42,9 @@ def run(name: str, params: dict, use_reflex: bool):
         reflex = method.reflex(trigger) if use_reflex else None
         if reflex is None:
             assert not use_reflex
-            fleet.set_reflex(-1, trigger, k.REFLEX_ASK)
+            fleet.set_reflex(-1, trigger, k.Reflex(k.REFLEX_ASK))
         else:
-            fleet.set_reflex(
-                -1, trigger, reflex.kind, reflex.duration_s, reflex.speed, reflex.angle_rad, reflex.spread_rad
-            )
+            fleet.set_reflex(-1, trigger, reflex)
     asked = 0
     while (event := fleet.advance(SECONDS)) is not None:
         time, robot, kind, other_kind, other = event
@@ -94,7 +92,7 @@ def test_reflex_capable_set_is_as_documented():
 
 def test_apply_reflex_refuses_a_non_manoeuvre():
     fleet = busy_fleet()
-    with pytest.raises(ValueError, match="REFLEX_"):
-        fleet.apply_reflex(0, k.REFLEX_ASK)
-    with pytest.raises(ValueError, match="spread"):
-        fleet.apply_reflex(0, k.REFLEX_DRIVE_RELATIVE, 0.2, 50.0, 3.14, -1.0)
+    with pytest.raises(ValueError, match="REFLEX_ASK"):
+        fleet.apply_reflex(0, k.Reflex(k.REFLEX_ASK))
+    with pytest.raises(ValueError, match="other_kind"):
+        fleet.apply_reflex(0, k.Reflex(k.REFLEX_AGGRESSION, 0.2, 50.0), other_kind=7, other=1)
