@@ -6,7 +6,7 @@ Built-in plugins (the ``ei_plugins`` package) and outside packages use exactly t
 """
 
 from ei_framework.api.allocation import TaskAllocator
-from ei_framework.api.coordination import Conflict, CoordinationMethod, Reflex
+from ei_framework.api.coordination import Conflict, CoordinationMethod, Reflex, wrap_angle
 from ei_framework.api.errors import ConfigError, PluginError, PluginFailure
 from ei_framework.api.learning import (
     ActionSet,
@@ -95,4 +95,5 @@ __all__ = [
     "register_method",
     "register_reward",
     "register_state_feature",
+    "wrap_angle",
 ]

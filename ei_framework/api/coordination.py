@@ -4,31 +4,29 @@ A method answers a conflict by installing a *manoeuvre* in the kernel (``fleet.b
 ``begin_evade``, ``begin_hold``, ``begin_proceed``). When the manoeuvre ends the kernel resumes the robot's
 task by itself, so a method never has to remember what the robot was doing.
 
-A method whose answer never depends on Python-side state may also offer a :class:`Reflex`: the kernel then
-applies the manoeuvre on its own and Python is not called for that conflict at all. That is only a speed-up;
-``respond`` must do the same thing, because learners call ``respond``.
+A method whose answer never depends on Python-side state offers a :class:`Reflex` instead: the kernel then
+applies the manoeuvre on its own and Python is not called for that conflict at all, and the default
+``respond`` (which learners call) applies the same reflex now, with the kernel's own random draws. Such a
+method writes ``reflex`` only; a method whose answer needs Python (state it keeps, a computation the kernel
+has no reflex for) overrides ``respond`` and returns no reflex.
 """
 
 from __future__ import annotations
 
 import abc
-from dataclasses import dataclass
 from typing import Any, ClassVar, NamedTuple
 
 import numpy as np
 
 from ei_framework import _kernel
 
+Reflex = _kernel.Reflex
+"""A manoeuvre the kernel can install without asking Python: ``Reflex(kind, duration_s, speed, angle_rad,
+spread_rad)`` with ``kind`` one of the ``_kernel.REFLEX_*`` constants; immutable, checked when made."""
 
-@dataclass(frozen=True)
-class Reflex:
-    """A manoeuvre the kernel can install without asking Python (see ``Fleet.set_reflex``)."""
-
-    kind: int
-    duration_s: float = 0.0
-    speed: float = 0.0
-    angle_rad: float = 0.0
-    spread_rad: float = 0.0
+wrap_angle = _kernel.wrap_angle
+"""An angle wrapped to (-pi, pi], radians: the kernel's own arithmetic, so a heading a method computes in
+Python equals, to the last bit, the one the kernel's relative-drive reflex would give."""
 
 
 class Conflict(NamedTuple):
@@ -62,12 +60,22 @@ class CoordinationMethod(abc.ABC):
         self.rng = rng
 
     def reflex(self, trigger: int) -> Reflex | None:
-        """The fixed kernel manoeuvre equivalent to ``respond`` for this trigger, or None if there is none."""
+        """The fixed kernel manoeuvre that answers this trigger, or None if the answer needs Python."""
         return None
 
-    @abc.abstractmethod
     def respond(self, conflict: Conflict) -> None:
-        """Install the manoeuvre that handles ``conflict`` (at most one; none lets the task continue)."""
+        """Install the manoeuvre that handles ``conflict`` (at most one; none lets the task continue).
+
+        By default the method's reflex for the trigger, applied now exactly as the kernel would apply it
+        (same heading arithmetic, same random draws), so a run decided here equals one the kernel decides.
+        """
+        reflex = self.reflex(conflict.trigger)
+        if reflex is None:
+            raise NotImplementedError(
+                f"method {self.plugin_name!r} has no reflex for trigger {conflict.trigger}: "
+                "it must override respond()"
+            )
+        self.fleet.apply_reflex(conflict.robot, reflex, other_kind=conflict.other_kind, other=conflict.other)
 
     def describe(self) -> str:
         """Short label for tables and plots, e.g. ``repel(200ms)``."""

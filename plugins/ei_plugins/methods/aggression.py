@@ -15,9 +15,10 @@ away. Each robot decides only for itself: the other robot meets its own conflict
 step, as it faces this one) and answers it with its own method, so the interval books of both stay
 paired and a learner may give the two robots different methods.
 
-The kernel holds the aggression values and draws them (reflex ``REFLEX_AGGRESSION``); ``respond`` asks the
-kernel to apply that same reflex now, so a fixed aggression run never leaves the kernel and a run decided
-in Python (by a learner) is identical draw for draw.
+The kernel holds the aggression values and draws them (reflex ``REFLEX_AGGRESSION``); ``respond`` (the
+default: the reflex applied now, against the obstacle the conflict names) has the kernel decide too, so a
+fixed aggression run never leaves the kernel and a run decided in Python (by a learner) is identical draw
+for draw.
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ from __future__ import annotations
 import numpy as np
 
 from ei_framework import _kernel
-from ei_framework.api import Conflict, CoordinationMethod, Reflex, register_method
+from ei_framework.api import CoordinationMethod, Reflex, register_method
 from ei_plugins.methods._timed import DurationParams, ms_label
 
 
@@ -47,13 +48,6 @@ class Aggression(CoordinationMethod):
             duration_s=self.params.duration_ms / 1000.0,
             speed=self.fleet.params.max_speed,
         )
-
-    def respond(self, conflict: Conflict) -> None:
-        """Proceed or back away, see the module docstring; the kernel draws and decides."""
-        r = self.reflex(conflict.trigger)
-        assert r is not None
-        robot, kind, other = conflict.robot, conflict.other_kind, conflict.other
-        self.fleet.apply_reflex(robot, r.kind, r.duration_s, r.speed, other_kind=kind, other=other)
 
     def describe(self) -> str:
         """E.g. ``aggression(2000ms)``."""

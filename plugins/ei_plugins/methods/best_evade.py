@@ -10,7 +10,7 @@ its current heading, as the reference does).
 from __future__ import annotations
 
 from ei_framework import _kernel
-from ei_framework.api import Conflict, CoordinationMethod, Reflex, register_method
+from ei_framework.api import CoordinationMethod, Reflex, register_method
 from ei_plugins.methods._timed import DurationParams, ms_label
 
 
@@ -27,12 +27,6 @@ class BestEvade(CoordinationMethod):
             duration_s=self.params.duration_ms / 1000.0,
             speed=self.fleet.params.max_speed,
         )
-
-    def respond(self, conflict: Conflict) -> None:
-        """Turn to the best gap and drive it."""
-        fleet = self.fleet
-        heading = fleet.best_evade_heading(conflict.robot)
-        fleet.begin_drive(conflict.robot, heading, fleet.params.max_speed, self.params.duration_ms / 1000.0)
 
     def describe(self) -> str:
         """E.g. ``best_evade(200ms)``."""

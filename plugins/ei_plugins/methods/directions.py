@@ -14,8 +14,8 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 from ei_framework import _kernel
-from ei_framework.api import Conflict, CoordinationMethod, Reflex, register_method
-from ei_plugins.methods._timed import DEFAULT_DIRECTION_MS, check_duration_ms, drive_relative, ms_label
+from ei_framework.api import CoordinationMethod, Reflex, register_method
+from ei_plugins.methods._timed import DEFAULT_DIRECTION_MS, check_duration_ms, ms_label
 
 
 @dataclass(frozen=True)
@@ -58,11 +58,6 @@ class AbsoluteDirection(_Direction):
             angle_rad=self.heading_rad,
         )
 
-    def respond(self, conflict: Conflict) -> None:
-        """Drive the fixed bearing."""
-        fleet = self.fleet
-        fleet.begin_drive(conflict.robot, self.heading_rad, fleet.params.max_speed, self.duration_s)
-
 
 class RelativeDirection(_Direction):
     """Drive along the current heading turned by ``turn_rad`` at full speed."""
@@ -77,10 +72,6 @@ class RelativeDirection(_Direction):
             speed=self.fleet.params.max_speed,
             angle_rad=self.turn_rad,
         )
-
-    def respond(self, conflict: Conflict) -> None:
-        """Turn and drive."""
-        drive_relative(self.fleet, conflict.robot, self.turn_rad, self.duration_s)
 
 
 @register_method("north")

@@ -66,9 +66,33 @@ class DynamicWindow(CoordinationMethod):
             for key in ("headings", "speeds"):
                 if getattr(self, key) < 1:
                     raise ValueError(f"{key}={getattr(self, key)} is invalid: must be >= 1")
+            limit = _kernel.DYNAMIC_WINDOW_MAX_CANDIDATES
+            if self.headings * self.speeds > limit:
+                raise ValueError(
+                    f"headings={self.headings} with speeds={self.speeds} is invalid: headings x speeds must "
+                    f"be at most {limit} candidates (each is tested against every obstacle at every conflict)"
+                )
             for f in fields(self):
                 if f.name.startswith("weight_") and not math.isfinite(getattr(self, f.name)):
                     raise ValueError(f"{f.name}={getattr(self, f.name)} is invalid: must be finite")
+
+    def __init__(self, params: Params, fleet: _kernel.Fleet, rng: np.random.Generator) -> None:
+        super().__init__(params, fleet, rng)
+        fp = fleet.params
+        # Built once: the map, and the kernel's options (the method's parameters with the fleet's limits).
+        self.map = _kernel.MapRect(fp.width, fp.height)
+        self.window_params = _kernel.DynamicWindowParams(
+            max_speed=fp.max_speed,
+            max_accel=fp.max_accel,
+            window=params.window_s,
+            horizon=params.horizon_s,
+            headings=params.headings,
+            speeds=params.speeds,
+            weight_goal=params.weight_goal,
+            weight_clearance=params.weight_clearance,
+            weight_speed=params.weight_speed,
+            clearance_cap=params.clearance_cap,
+        )
 
     def relevance_gap(self) -> float:
         """Surface gap beyond which an obstacle cannot change the choice, map units.
@@ -132,38 +156,24 @@ class DynamicWindow(CoordinationMethod):
     def respond(self, conflict: Conflict) -> None:
         """Evaluate the window and drive its best velocity, or hold when every candidate collides."""
         fleet = self.fleet
-        fp = fleet.params
-        p = self.params
         robot = conflict.robot
-        duration_s = p.duration_ms / 1000.0
+        duration_s = self.params.duration_ms / 1000.0
         radius = self.footprint(robot)
         centres, velocities, radii = self.obstacles(robot, radius)
-        position = fleet.positions[robot]
-        velocity = fleet.velocities[robot]
-        goal = fleet.goals[robot]
-        found, heading, speed, _ = _kernel.evaluate_dynamic_window(
-            (float(position[0]), float(position[1])),
-            (float(velocity[0]), float(velocity[1])),
-            radius,
-            (float(goal[0]), float(goal[1])),
-            centres,
-            velocities,
-            radii,
-            fp.width,
-            fp.height,
-            max_speed=fp.max_speed,
-            max_accel=fp.max_accel,
-            window=p.window_s,
-            horizon=p.horizon_s,
-            headings=p.headings,
-            speeds=p.speeds,
-            weight_goal=p.weight_goal,
-            weight_clearance=p.weight_clearance,
-            weight_speed=p.weight_speed,
-            clearance_cap=p.clearance_cap,
+        position, velocity, goal = fleet.positions[robot], fleet.velocities[robot], fleet.goals[robot]
+        best = _kernel.evaluate_dynamic_window(
+            _kernel.DynamicWindowRobot(
+                (float(position[0]), float(position[1])),
+                (float(velocity[0]), float(velocity[1])),
+                radius,
+                (float(goal[0]), float(goal[1])),
+            ),
+            _kernel.MovingDiscs(centres, velocities, radii),
+            self.map,
+            self.window_params,
         )
-        if found:
-            fleet.begin_drive(robot, heading, speed, duration_s)
+        if best.found:
+            fleet.begin_drive(robot, best.heading, best.speed, duration_s)
         else:
             fleet.begin_hold(robot, duration_s)
 

@@ -6,8 +6,8 @@ out of a head-on conflict usually part sideways, narrow enough that they still b
 robot does the same, relative to the heading it got stuck on.
 
 The noise is drawn from the kernel's generator in both paths: the reflex draws it when the kernel applies
-it, and ``respond`` asks the kernel to apply the same reflex now (``fleet.apply_reflex``), so a run with
-reflexes and one decided in Python are identical, and a fixed noise method never leaves the kernel.
+it, and ``respond`` (the default: the reflex applied now) has the kernel draw it too, so a run with reflexes
+and one decided in Python are identical, and a fixed noise method never leaves the kernel.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ import math
 from dataclasses import dataclass
 
 from ei_framework import _kernel
-from ei_framework.api import Conflict, CoordinationMethod, Reflex, register_method
+from ei_framework.api import CoordinationMethod, Reflex, register_method
 from ei_plugins.methods._timed import check_duration_ms, ms_label
 
 DEFAULT_SPREAD_DEG = 45.0
@@ -52,12 +52,6 @@ class Noise(CoordinationMethod):
             angle_rad=math.pi,
             spread_rad=math.radians(self.params.spread_deg),
         )
-
-    def respond(self, conflict: Conflict) -> None:
-        """Back away with a fresh noise draw: the reflex's manoeuvre, applied now."""
-        r = self.reflex(conflict.trigger)
-        assert r is not None
-        self.fleet.apply_reflex(conflict.robot, r.kind, r.duration_s, r.speed, r.angle_rad, r.spread_rad)
 
     def describe(self) -> str:
         """E.g. ``noise(500ms)``; a non-default spread is named: ``noise(500ms,30deg)``."""

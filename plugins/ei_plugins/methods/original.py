@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ei_framework import _kernel
-from ei_framework.api import Conflict, CoordinationMethod, Reflex, register_method
+from ei_framework.api import CoordinationMethod, Reflex, register_method
 
 
 @register_method("original")
@@ -32,9 +32,5 @@ class Original(CoordinationMethod):
         return self.params.commit_s if trigger == _kernel.CONFLICT else 0.0
 
     def reflex(self, trigger: int) -> Reflex | None:
-        """The kernel's evade state is exactly this method, so it can always run as a reflex."""
+        """Enter the kernel's evade state, committed after a conflict, uncommitted after the stuck rule."""
         return Reflex(_kernel.REFLEX_EVADE, duration_s=self._commit(trigger))
-
-    def respond(self, conflict: Conflict) -> None:
-        """Enter evade, committed after a conflict, uncommitted after the stuck rule."""
-        self.fleet.begin_evade(conflict.robot, self._commit(conflict.trigger))

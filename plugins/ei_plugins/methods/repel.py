@@ -11,8 +11,8 @@ from __future__ import annotations
 import math
 
 from ei_framework import _kernel
-from ei_framework.api import Conflict, CoordinationMethod, Reflex, register_method
-from ei_plugins.methods._timed import DurationParams, drive_relative, ms_label
+from ei_framework.api import CoordinationMethod, Reflex, register_method
+from ei_plugins.methods._timed import DurationParams, ms_label
 
 
 @register_method("repel")
@@ -29,10 +29,6 @@ class Repel(CoordinationMethod):
             speed=self.fleet.params.max_speed,
             angle_rad=math.pi,
         )
-
-    def respond(self, conflict: Conflict) -> None:
-        """Back away along the reverse of the current heading."""
-        drive_relative(self.fleet, conflict.robot, math.pi, self.params.duration_ms / 1000.0)
 
     def describe(self) -> str:
         """E.g. ``repel(200ms)``."""

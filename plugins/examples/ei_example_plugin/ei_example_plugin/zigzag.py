@@ -12,15 +12,7 @@ import math
 from dataclasses import dataclass
 
 from ei_framework import _kernel
-from ei_framework.api import Conflict, CoordinationMethod, Reflex, register_method
-
-
-def wrap_angle(angle_rad: float) -> float:
-    """``angle_rad`` wrapped to (-pi, pi], as the kernel wraps the heading of a relative-drive reflex."""
-    wrapped = math.remainder(angle_rad, 2.0 * math.pi)  # IEEE remainder, like the kernel's std::remainder
-    if wrapped <= -math.pi:
-        wrapped += 2.0 * math.pi
-    return wrapped
+from ei_framework.api import Conflict, CoordinationMethod, Reflex, register_method, wrap_angle
 
 
 @register_method("zigzag")

@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pytest
 from ei_framework import _kernel
-from ei_framework.api import METHODS, ConfigError, Conflict, Reflex, build_params
+from ei_framework.api import METHODS, ConfigError, Conflict, Reflex, build_params, wrap_angle
 
-from ei_example_plugin.zigzag import Zigzag, wrap_angle
+from ei_example_plugin.zigzag import Zigzag
 
 
 class RecordingFleet:
