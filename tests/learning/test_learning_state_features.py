@@ -8,6 +8,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
+from ei_framework import _kernel
 from ei_framework.api import STATE_FEATURES, TaskKind, build_params
 from ei_framework.sim.coordinator import Coordinator
 from ei_framework.world.config import WorldConfig
@@ -119,3 +120,45 @@ def test_coordinator_state_order_follows_the_configured_order():
 
 def test_no_features_is_state_zero():
     assert _coordinator([], view(positions=[(105.0, 80.0)])).state_of(0) == 0
+
+
+# The kernel's features (a kernel learner's state) and the Python ones agree on every input: finite positions
+# off the map are clamped into the nearest cell, any finite heading is wrapped, and what has no cell or bin
+# (NaN, infinities) is refused by both -- never an undefined float-to-int cast.
+KERNEL_POSITION = _kernel.StateFeature.position(10, 4, WORLD.map_width, WORLD.map_height)
+KERNEL_HEADING = _kernel.StateFeature.heading(40)
+
+
+@pytest.mark.parametrize(
+    "xy",
+    [(-5.0, 310.0), (250.0, -10.0), (1e300, -1e300), (-1e-300, 299.99999), (200.0, 300.0), (105.0, 80.0)],
+)
+def test_kernel_and_python_position_agree_off_the_map(xy):
+    python = feature("position", x_cells=10, y_cells=4).observe(0, view(positions=[xy]))
+    assert KERNEL_POSITION.value(xy[0], xy[1], 0.0, 0) == python
+
+
+@pytest.mark.parametrize("heading", [-1e300, 1e300, -7.5, 100.0, math.pi, -math.pi, 3 * math.pi / 2])
+def test_kernel_and_python_heading_agree_for_any_finite_heading(heading):
+    python = feature("heading", bins=40).observe(0, view(headings=[heading]))
+    assert KERNEL_HEADING.value(0.0, 0.0, heading, 0) == python
+
+
+@pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])
+def test_kernel_and_python_features_refuse_what_has_no_value(bad):
+    with pytest.raises(ValueError, match="finite heading"):
+        KERNEL_HEADING.value(0.0, 0.0, bad, 0)
+    with pytest.raises((ValueError, OverflowError)):
+        feature("heading", bins=40).observe(0, view(headings=[bad]))
+    with pytest.raises(ValueError, match="finite centre"):
+        KERNEL_POSITION.value(bad, 10.0, 0.0, 0)
+    with pytest.raises((ValueError, OverflowError)):
+        feature("position").observe(0, view(positions=[(bad, 10.0)]))
+
+
+@pytest.mark.parametrize("task", [-5, -1, 3, 1000])
+def test_the_kernel_task_feature_refuses_a_state_outside_its_values(task):
+    kernel_task = _kernel.StateFeature.task(3)
+    assert [kernel_task.value(0.0, 0.0, 0.0, t) for t in range(3)] == [0, 1, 2]
+    with pytest.raises(ValueError, match=r"task state in \[0, values\)"):
+        kernel_task.value(0.0, 0.0, 0.0, task)
