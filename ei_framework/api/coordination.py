@@ -59,6 +59,13 @@ class CoordinationMethod(abc.ABC):
         self.fleet = fleet
         self.rng = rng
 
+    @classmethod
+    def contract_problem(cls, method: type) -> str | None:
+        """Why ``method`` cannot answer a conflict, or None: it must define ``reflex`` or ``respond``."""
+        if method.reflex is CoordinationMethod.reflex and method.respond is CoordinationMethod.respond:
+            return "defines neither reflex() nor respond(), so it has no answer to a conflict"
+        return None
+
     def reflex(self, trigger: int) -> Reflex | None:
         """The fixed kernel manoeuvre that answers this trigger, or None if the answer needs Python."""
         return None

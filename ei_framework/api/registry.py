@@ -51,6 +51,10 @@ class Registry(Generic[T]):
                 raise PluginError(
                     f"{self.kind} plugin {name!r}: {cls.__qualname__}.Params must be a dataclass"
                 )
+            # A base may check more of its contract (a method must answer somehow), by the same rule.
+            problem = getattr(self.base, "contract_problem", lambda cls: None)(cls)
+            if problem is not None:
+                raise PluginError(f"{self.kind} plugin {name!r}: {cls.__qualname__} {problem}")
             cls.plugin_name = name  # type: ignore[attr-defined]
             self._classes[name] = cls
             return cls
