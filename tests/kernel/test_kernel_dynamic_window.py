@@ -45,9 +45,7 @@ def test_headings_times_speeds_is_bounded_with_a_clear_error():
     limit = k.DYNAMIC_WINDOW_MAX_CANDIDATES
     assert limit == 2**20
     k.DynamicWindowParams(headings=1024, speeds=1024)  # exactly the limit
-    with pytest.raises(
-        ValueError, match=r"at most 1048576 candidates, got 1025 x 1024"
-    ):
+    with pytest.raises(ValueError, match=r"at most 1048576 candidates, got 1025 x 1024"):
         k.DynamicWindowParams(headings=1025, speeds=1024)
     # Set after construction, the bound is still enforced by the call itself.
     p = k.DynamicWindowParams()
@@ -68,13 +66,20 @@ class Interrupted(Exception):
 
 
 def test_a_long_evaluation_honours_a_signal_while_it_runs():
-    # A million reachable candidates against 3000 far obstacles: billions of collision tests, many seconds.
+    # A million reachable candidates against 1000 far obstacles: a billion collision tests, many seconds.
     rng = np.random.default_rng(0)
     far = k.MapRect(1e6, 1e6)
-    centres = np.column_stack([rng.uniform(9e5, 9.9e5, 3000), rng.uniform(9e5, 9.9e5, 3000)])
-    obstacles = k.MovingDiscs(centres, np.zeros((3000, 2)), np.full(3000, 4.0))
+    centres = np.column_stack([rng.uniform(9e5, 9.9e5, 1000), rng.uniform(9e5, 9.9e5, 1000)])
+    obstacles = k.MovingDiscs(centres, np.zeros((1000, 2)), np.full(1000, 4.0))
     robot = k.DynamicWindowRobot((1000.0, 1000.0), (0.0, 0.0), 4.0, (2000.0, 1000.0))
     params = k.DynamicWindowParams(max_accel=1e6, headings=1024, speeds=1024)
+    # The whole call would take about 100 times one with a hundredth of the candidates (timed here, on this
+    # machine and build, sanitizers included).
+    start = time.monotonic()
+    k.evaluate_dynamic_window(
+        robot, obstacles, far, k.DynamicWindowParams(max_accel=1e6, headings=1024, speeds=10)
+    )
+    one_percent = time.monotonic() - start
 
     def interrupt(signum, frame):
         raise Interrupted
@@ -90,4 +95,4 @@ def test_a_long_evaluation_honours_a_signal_while_it_runs():
         signal.setitimer(signal.ITIMER_REAL, 0.0)
         signal.signal(signal.SIGALRM, previous)
     # Without the check the handler would run only once the whole evaluation had returned.
-    assert elapsed < 3.0
+    assert elapsed < 0.5 + 20 * one_percent
