@@ -416,18 +416,28 @@ class MovingDiscs:
     def __len__(self) -> int: ...
 
 class DynamicWindowParams:
-    """Options of the dynamic-window evaluation (keywords only), checked when made and again per call."""
+    """Options of the dynamic-window evaluation (keywords only); immutable, checked when made."""
 
-    max_speed: float  # map units / s, > 0
-    max_accel: float  # map units / s^2, >= 0; reachable: |v - v_now| <= max_accel * window
-    window: float  # seconds, >= 0
-    horizon: float  # seconds, > 0; a candidate touching anything within it is discarded
-    headings: int  # candidate headings over the full circle, >= 1
-    speeds: int  # candidate speeds in (0, max_speed], >= 1; at most DYNAMIC_WINDOW_MAX_CANDIDATES in all
-    weight_goal: float  # weight of (1 + cos(angle to goal)) / 2
-    weight_clearance: float  # weight of min(clearance, clearance_cap) / clearance_cap
-    weight_speed: float  # weight of speed / max_speed
-    clearance_cap: float  # map units, > 0
+    @property
+    def max_speed(self) -> float: ...  # map units / s, > 0
+    @property
+    def max_accel(self) -> float: ...  # map units / s^2, >= 0; reachable: |v - v_now| <= max_accel * window
+    @property
+    def window(self) -> float: ...  # seconds, >= 0
+    @property
+    def horizon(self) -> float: ...  # seconds, > 0; a candidate touching anything in it is discarded
+    @property
+    def headings(self) -> int: ...  # candidate headings over the full circle, >= 1
+    @property
+    def speeds(self) -> int: ...  # speeds in (0, max_speed], >= 1; headings x speeds <= 2**20
+    @property
+    def weight_goal(self) -> float: ...  # weight of (1 + cos(angle to goal)) / 2
+    @property
+    def weight_clearance(self) -> float: ...  # weight of min(clearance, clearance_cap) / clearance_cap
+    @property
+    def weight_speed(self) -> float: ...  # weight of speed / max_speed
+    @property
+    def clearance_cap(self) -> float: ...  # map units, > 0
     def __init__(
         self,
         *,

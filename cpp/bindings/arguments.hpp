@@ -74,6 +74,21 @@ inline void check_radii(const FloatArray& radii, py::ssize_t rows, const char* n
   }
 }
 
+/// Discs passed as centres (N, 2) and radii (N,), checked together.
+struct DiscArrays {
+  FloatArray centres, radii;
+  Eigen::Map<const ei::Centres> centres_map() const { return as_centres(centres); }
+  Eigen::Map<const Eigen::VectorXd> radii_map() const { return as_vector(radii); }
+  py::ssize_t count() const { return centres.shape(0); }
+};
+
+inline DiscArrays disc_arrays(const py::handle& centres, const py::handle& radii, const char* centres_name,
+                              const char* radii_name) {
+  DiscArrays discs{float_array(centres, centres_name, 2), float_array(radii, radii_name, 0)};
+  check_radii(discs.radii, discs.count(), radii_name, centres_name);
+  return discs;
+}
+
 inline ei::MapRect map_rect(double width, double height) {
   if (!std::isfinite(width) || width <= 0.0) bad("width must be a finite number > 0 (an empty map has none)");
   if (!std::isfinite(height) || height <= 0.0) bad("height must be a finite number > 0 (an empty map has none)");

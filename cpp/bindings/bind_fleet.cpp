@@ -180,13 +180,10 @@ void bind_fleet(py::module_& m) {
       .def(py::init([](const ei::FleetParams& params, const py::object& robot_centres, const py::object& robot_radii,
                        const py::object& bucket_centres, const py::object& bucket_radii) {
              map_rect(params.map.width, params.map.height);
-             auto rc = float_array(robot_centres, "robot_centres", 2);
-             auto rr = float_array(robot_radii, "robot_radii", 0);
-             auto bc = float_array(bucket_centres, "bucket_centres", 2);
-             auto br = float_array(bucket_radii, "bucket_radii", 0);
-             check_radii(rr, rc.shape(0), "robot_radii", "robot_centres");
-             check_radii(br, bc.shape(0), "bucket_radii", "bucket_centres");
-             return ei::Fleet(params, as_centres(rc), as_vector(rr), as_centres(bc), as_vector(br));
+             const auto robots = disc_arrays(robot_centres, robot_radii, "robot_centres", "robot_radii");
+             const auto buckets = disc_arrays(bucket_centres, bucket_radii, "bucket_centres", "bucket_radii");
+             return ei::Fleet(params, robots.centres_map(), robots.radii_map(), buckets.centres_map(),
+                              buckets.radii_map());
            }),
            py::arg("params"), py::arg("robot_centres"), py::arg("robot_radii"), py::arg("bucket_centres"),
            py::arg("bucket_radii"))

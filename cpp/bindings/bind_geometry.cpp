@@ -18,6 +18,8 @@ namespace {
 
 std::string float_repr(double x) { return py::repr(py::float_(x)); }
 
+std::pair<double, double> as_pair(const ei::Vec2& p) { return {p.x(), p.y()}; }
+
 std::string pair_repr(const ei::Vec2& p) { return "(" + float_repr(p.x()) + ", " + float_repr(p.y()) + ")"; }
 
 /// The robot a dynamic window is evaluated for.
@@ -49,15 +51,13 @@ void bind_queries(py::module_& m) {
   m.def(
       "pairs_within",
       [](const py::object& centres, const py::object& radii, double width, double height, double gap) {
-        auto c = float_array(centres, "centres", 2);
-        auto r = float_array(radii, "radii", 0);
-        check_radii(r, c.shape(0), "radii", "centres");
+        const auto discs = disc_arrays(centres, radii, "centres", "radii");
         const ei::MapRect map = map_rect(width, height);
         if (!std::isfinite(gap) || gap < 0.0) bad("gap must be finite and >= 0");
         std::vector<std::array<std::int32_t, 2>> pairs;
         {
           py::gil_scoped_release release;
-          pairs = ei::pairs_within(as_centres(c), as_vector(r), map, gap);
+          pairs = ei::pairs_within(discs.centres_map(), discs.radii_map(), map, gap);
         }
         py::array_t<std::int32_t> out({static_cast<py::ssize_t>(pairs.size()), static_cast<py::ssize_t>(2)});
         if (!pairs.empty()) std::memcpy(out.mutable_data(), pairs.data(), pairs.size() * sizeof(pairs[0]));
@@ -69,15 +69,13 @@ void bind_queries(py::module_& m) {
       "neighbours_of",
       [](const py::object& centres, const py::object& radii, double width, double height, double x, double y,
          double radius, double gap, int exclude) {
-        auto c = float_array(centres, "centres", 2);
-        auto r = float_array(radii, "radii", 0);
-        check_radii(r, c.shape(0), "radii", "centres");
+        const auto discs = disc_arrays(centres, radii, "centres", "radii");
         const ei::MapRect map = map_rect(width, height);
         const ei::Vec2 p = point_arg({x, y}, "x, y");
         if (!std::isfinite(radius) || radius < 0.0) bad("radius must be finite and >= 0");
         if (!std::isfinite(gap) || gap < 0.0) bad("gap must be finite and >= 0");
-        const auto cm = as_centres(c);
-        const auto rm = as_vector(r);
+        const auto cm = discs.centres_map();
+        const auto rm = discs.radii_map();
         const double max_radius = rm.size() > 0 ? rm.maxCoeff() : 0.0;
         ei::NeighbourGrid grid(map, std::max(1e-6, gap + radius + max_radius));
         grid.rebuild(cm);
@@ -94,19 +92,18 @@ void bind_queries(py::module_& m) {
       [](const py::object& robot_centres, const py::object& robot_radii, const py::object& bucket_centres,
          const py::object& bucket_radii, double width, double height, int robot, double heading, int carried_bucket,
          double half_angle, double lookahead, bool walls, bool robots, bool buckets) {
-        auto rc = float_array(robot_centres, "robot_centres", 2);
-        auto rr = float_array(robot_radii, "robot_radii", 0);
-        auto bc = float_array(bucket_centres, "bucket_centres", 2);
-        auto br = float_array(bucket_radii, "bucket_radii", 0);
-        check_radii(rr, rc.shape(0), "robot_radii", "robot_centres");
-        check_radii(br, bc.shape(0), "bucket_radii", "bucket_centres");
+        const auto robot_discs = disc_arrays(robot_centres, robot_radii, "robot_centres", "robot_radii");
+        const auto bucket_discs = disc_arrays(bucket_centres, bucket_radii, "bucket_centres", "bucket_radii");
         const ei::MapRect map = map_rect(width, height);
-        if (robot < 0 || robot >= rc.shape(0)) bad("robot must index a row of robot_centres");
-        if (carried_bucket < -1 || carried_bucket >= bc.shape(0)) bad("carried_bucket must be -1 or a bucket index");
+        if (robot < 0 || robot >= robot_discs.count()) bad("robot must index a row of robot_centres");
+        if (carried_bucket < -1 || carried_bucket >= bucket_discs.count()) {
+          bad("carried_bucket must be -1 or a bucket index");
+        }
         finite_arg(heading, "heading");
         if (!std::isfinite(half_angle) || half_angle < 0.0) bad("half_angle must be finite and >= 0");
         if (!std::isfinite(lookahead) || lookahead < 0.0) bad("lookahead must be finite and >= 0");
-        const ei::Scene scene{as_centres(rc), as_vector(rr), as_centres(bc), as_vector(br), map};
+        const ei::Scene scene{robot_discs.centres_map(), robot_discs.radii_map(), bucket_discs.centres_map(),
+                              bucket_discs.radii_map(), map};
         const ei::ConeRule rule{half_angle, lookahead, walls};
         const ei::Obstacle o =
             ei::nearest_in_cone(scene, robot, heading, carried_bucket, rule, ei::InteractionMask{robots, buckets});
@@ -132,13 +129,12 @@ void bind_queries(py::module_& m) {
       "best_evade_heading",
       [](double x, double y, double heading, const py::object& centres, const py::object& radii, double width,
          double height, double radius, bool quirk) {
-        auto c = float_array(centres, "neighbour_centres", 2);
-        auto r = float_array(radii, "neighbour_radii", 0);
-        check_radii(r, c.shape(0), "neighbour_radii", "neighbour_centres");
+        const auto neighbours = disc_arrays(centres, radii, "neighbour_centres", "neighbour_radii");
         const ei::MapRect map = map_rect(width, height);
         if (!std::isfinite(radius) || radius <= 0.0) bad("radius must be finite and > 0");
-        return ei::best_evade_heading(point_arg({x, y}, "x, y"), finite_arg(heading, "heading"), as_centres(c),
-                                      as_vector(r), map, ei::BestEvadeOptions{radius, quirk});
+        return ei::best_evade_heading(point_arg({x, y}, "x, y"), finite_arg(heading, "heading"),
+                                      neighbours.centres_map(), neighbours.radii_map(), map,
+                                      ei::BestEvadeOptions{radius, quirk});
       },
       py::arg("x"), py::arg("y"), py::arg("heading"), py::arg("neighbour_centres"), py::arg("neighbour_radii"),
       py::arg("width"), py::arg("height"), py::arg("radius") = 12.0, py::arg("south_wall_quirk") = true);
@@ -163,10 +159,10 @@ void bind_dynamic_window(py::module_& m) {
                                        point_arg(goal, "goal"), radius};
            }),
            py::arg("position"), py::arg("velocity"), py::arg("radius"), py::arg("goal"))
-      .def_property_readonly("position", [](const DynamicWindowRobot& r) { return std::make_pair(r.position.x(), r.position.y()); })
-      .def_property_readonly("velocity", [](const DynamicWindowRobot& r) { return std::make_pair(r.velocity.x(), r.velocity.y()); })
+      .def_property_readonly("position", [](const DynamicWindowRobot& r) { return as_pair(r.position); })
+      .def_property_readonly("velocity", [](const DynamicWindowRobot& r) { return as_pair(r.velocity); })
       .def_readonly("radius", &DynamicWindowRobot::radius)
-      .def_property_readonly("goal", [](const DynamicWindowRobot& r) { return std::make_pair(r.goal.x(), r.goal.y()); })
+      .def_property_readonly("goal", [](const DynamicWindowRobot& r) { return as_pair(r.goal); })
       .def("__repr__", [](const DynamicWindowRobot& r) {
         return "DynamicWindowRobot(position=" + pair_repr(r.position) + ", velocity=" + pair_repr(r.velocity) +
                ", radius=" + float_repr(r.radius) + ", goal=" + pair_repr(r.goal) + ")";
@@ -174,16 +170,15 @@ void bind_dynamic_window(py::module_& m) {
 
   py::class_<MovingDiscs>(m, "MovingDiscs")
       .def(py::init([](const py::object& centres, const py::object& velocities, const py::object& radii) {
-             auto c = float_array(centres, "centres", 2);
-             auto v = float_array(velocities, "velocities", 2);
-             auto r = float_array(radii, "radii", 0);
-             check_radii(r, c.shape(0), "radii", "centres");
-             if (v.shape(0) != c.shape(0)) bad("velocities must have one row per row of centres");
-             return MovingDiscs{as_centres(c), as_centres(v), as_vector(r)};
+             const auto discs = disc_arrays(centres, radii, "centres", "radii");
+             const auto v = float_array(velocities, "velocities", 2);
+             if (v.shape(0) != discs.count()) bad("velocities must have one row per row of centres");
+             return MovingDiscs{discs.centres_map(), as_centres(v), discs.radii_map()};
            }),
            py::arg("centres"), py::arg("velocities"), py::arg("radii"))
       .def("__len__", [](const MovingDiscs& d) { return d.radii.size(); });
 
+  // Immutable, like Reflex: checked once, when made.
   const ei::DynamicWindowParams defaults;
   py::class_<ei::DynamicWindowParams>(m, "DynamicWindowParams")
       .def(py::init([](double max_speed, double max_accel, double window, double horizon, int headings, int speeds,
@@ -199,16 +194,16 @@ void bind_dynamic_window(py::module_& m) {
            py::arg("headings") = defaults.headings, py::arg("speeds") = defaults.speeds,
            py::arg("weight_goal") = defaults.weight_goal, py::arg("weight_clearance") = defaults.weight_clearance,
            py::arg("weight_speed") = defaults.weight_speed, py::arg("clearance_cap") = defaults.clearance_cap)
-      .def_readwrite("max_speed", &ei::DynamicWindowParams::max_speed)
-      .def_readwrite("max_accel", &ei::DynamicWindowParams::max_accel)
-      .def_readwrite("window", &ei::DynamicWindowParams::window)
-      .def_readwrite("horizon", &ei::DynamicWindowParams::horizon)
-      .def_readwrite("headings", &ei::DynamicWindowParams::headings)
-      .def_readwrite("speeds", &ei::DynamicWindowParams::speeds)
-      .def_readwrite("weight_goal", &ei::DynamicWindowParams::weight_goal)
-      .def_readwrite("weight_clearance", &ei::DynamicWindowParams::weight_clearance)
-      .def_readwrite("weight_speed", &ei::DynamicWindowParams::weight_speed)
-      .def_readwrite("clearance_cap", &ei::DynamicWindowParams::clearance_cap);
+      .def_property_readonly("max_speed", [](const ei::DynamicWindowParams& p) { return p.max_speed; })
+      .def_property_readonly("max_accel", [](const ei::DynamicWindowParams& p) { return p.max_accel; })
+      .def_property_readonly("window", [](const ei::DynamicWindowParams& p) { return p.window; })
+      .def_property_readonly("horizon", [](const ei::DynamicWindowParams& p) { return p.horizon; })
+      .def_property_readonly("headings", [](const ei::DynamicWindowParams& p) { return p.headings; })
+      .def_property_readonly("speeds", [](const ei::DynamicWindowParams& p) { return p.speeds; })
+      .def_property_readonly("weight_goal", [](const ei::DynamicWindowParams& p) { return p.weight_goal; })
+      .def_property_readonly("weight_clearance", [](const ei::DynamicWindowParams& p) { return p.weight_clearance; })
+      .def_property_readonly("weight_speed", [](const ei::DynamicWindowParams& p) { return p.weight_speed; })
+      .def_property_readonly("clearance_cap", [](const ei::DynamicWindowParams& p) { return p.clearance_cap; });
 
   py::class_<ei::DynamicWindowResult>(m, "DynamicWindowResult")
       .def_readonly("found", &ei::DynamicWindowResult::found)

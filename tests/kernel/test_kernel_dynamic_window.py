@@ -47,12 +47,10 @@ def test_headings_times_speeds_is_bounded_with_a_clear_error():
     k.DynamicWindowParams(headings=1024, speeds=1024)  # exactly the limit
     with pytest.raises(ValueError, match=r"at most 1048576 candidates, got 1025 x 1024"):
         k.DynamicWindowParams(headings=1025, speeds=1024)
-    # Set after construction, the bound is still enforced by the call itself.
+    # Made once and checked then: it cannot be changed into an unbounded grid afterwards.
     p = k.DynamicWindowParams()
-    p.headings, p.speeds = 100_000, 100_000
-    robot = k.DynamicWindowRobot((100.0, 150.0), (0.0, 0.0), 4.0, (190.0, 150.0))
-    with pytest.raises(ValueError, match="headings x speeds"):
-        k.evaluate_dynamic_window(robot, NO_OBSTACLES, MAP, p)
+    with pytest.raises(AttributeError):
+        p.headings = 100_000  # type: ignore[misc]
 
 
 def test_the_method_refuses_too_many_candidates_by_config_key():
