@@ -35,6 +35,14 @@ py::array events_to_array(const std::vector<ei::Event>& events) {
   return out;
 }
 
+/// A read-write property of FleetParams for a field of one of its nested structs (map, cone, best_evade).
+template <class Outer, class T>
+void nested_field(py::class_<ei::FleetParams>& cls, const char* name, Outer ei::FleetParams::*outer, T Outer::*inner) {
+  cls.def_property(
+      name, [outer, inner](const ei::FleetParams& p) { return p.*outer.*inner; },
+      [outer, inner](ei::FleetParams& p, T value) { p.*outer.*inner = value; });
+}
+
 /// An event kind from Python; its meaning (which kinds a call accepts) is the fleet's to check.
 ei::EventKind event_kind(int value, const char* name) {
   if (value < 0 || value >= ei::kEventKinds) {
@@ -98,15 +106,13 @@ const ei::TabularLearner& learner_of(const ei::Fleet& f) {
   return *f.learner();
 }
 
-// Read-only numpy views into the fleet's own arrays, kept alive by the fleet object.
-template <class Getter>
-auto view(Getter getter) {
-  return py::cpp_function(
-      [getter](py::object self) {
-        const ei::Fleet& fleet = self.cast<const ei::Fleet&>();
-        const auto& matrix = getter(fleet);
-        return py::cast(matrix, py::return_value_policy::reference_internal, self);
-      });
+/// A read-only numpy view of one of the fleet's arrays, kept alive by the fleet object.
+template <class Matrix>
+void state_view(py::class_<ei::Fleet>& cls, const char* name, const Matrix& (ei::Fleet::*getter)() const) {
+  cls.def_property_readonly(name, [getter](py::object self) {
+    const ei::Fleet& fleet = self.cast<const ei::Fleet&>();
+    return py::cast((fleet.*getter)(), py::return_value_policy::reference_internal, self);
+  });
 }
 
 }  // namespace
@@ -132,14 +138,9 @@ void bind_fleet(py::module_& m) {
   m.attr("MANOEUVRE_PROCEED") = static_cast<int>(ei::ManoeuvreKind::kProceed);
   bind_reflex(m);
 
-  py::class_<ei::FleetParams>(m, "FleetParams")
+  py::class_<ei::FleetParams> params(m, "FleetParams");
+  params
       .def(py::init<>())
-      .def_property(
-          "width", [](const ei::FleetParams& p) { return p.map.width; },
-          [](ei::FleetParams& p, double v) { p.map.width = v; })
-      .def_property(
-          "height", [](const ei::FleetParams& p) { return p.map.height; },
-          [](ei::FleetParams& p, double v) { p.map.height = v; })
       .def_readwrite("dt", &ei::FleetParams::dt)
       .def_readwrite("reference_steps", &ei::FleetParams::reference_steps)
       .def_readwrite("min_step", &ei::FleetParams::min_step)
@@ -148,21 +149,6 @@ void bind_fleet(py::module_& m) {
       .def_readwrite("max_accel", &ei::FleetParams::max_accel)
       .def_readwrite("collision_penalty", &ei::FleetParams::collision_penalty)
       .def_readwrite("arrival_tolerance", &ei::FleetParams::arrival_tolerance)
-      .def_property(
-          "cone_half_angle", [](const ei::FleetParams& p) { return p.cone.half_angle; },
-          [](ei::FleetParams& p, double v) { p.cone.half_angle = v; })
-      .def_property(
-          "cone_lookahead", [](const ei::FleetParams& p) { return p.cone.lookahead; },
-          [](ei::FleetParams& p, double v) { p.cone.lookahead = v; })
-      .def_property(
-          "cone_walls", [](const ei::FleetParams& p) { return p.cone.walls; },
-          [](ei::FleetParams& p, bool v) { p.cone.walls = v; })
-      .def_property(
-          "evade_radius", [](const ei::FleetParams& p) { return p.best_evade.radius; },
-          [](ei::FleetParams& p, double v) { p.best_evade.radius = v; })
-      .def_property(
-          "south_wall_quirk", [](const ei::FleetParams& p) { return p.best_evade.south_wall_quirk; },
-          [](ei::FleetParams& p, bool v) { p.best_evade.south_wall_quirk = v; })
       .def_readwrite("evade_wait_probability", &ei::FleetParams::evade_wait_probability)
       .def_readwrite("evade_exit_probability", &ei::FleetParams::evade_exit_probability)
       .def_readwrite("reference_dt", &ei::FleetParams::reference_dt)
@@ -174,6 +160,14 @@ void bind_fleet(py::module_& m) {
       .def_readwrite("bucket_interaction", &ei::FleetParams::bucket_interaction)
       .def_readwrite("seed", &ei::FleetParams::seed)
       .def_readwrite("stop_mask", &ei::FleetParams::stop_mask);
+  // Fields of the nested structs, flat in Python.
+  nested_field(params, "width", &ei::FleetParams::map, &ei::MapRect::width);
+  nested_field(params, "height", &ei::FleetParams::map, &ei::MapRect::height);
+  nested_field(params, "cone_half_angle", &ei::FleetParams::cone, &ei::ConeRule::half_angle);
+  nested_field(params, "cone_lookahead", &ei::FleetParams::cone, &ei::ConeRule::lookahead);
+  nested_field(params, "cone_walls", &ei::FleetParams::cone, &ei::ConeRule::walls);
+  nested_field(params, "evade_radius", &ei::FleetParams::best_evade, &ei::BestEvadeOptions::radius);
+  nested_field(params, "south_wall_quirk", &ei::FleetParams::best_evade, &ei::BestEvadeOptions::south_wall_quirk);
 
   py::class_<ei::Fleet> fleet(m, "Fleet");
   fleet
@@ -282,32 +276,25 @@ void bind_fleet(py::module_& m) {
       .def_property_readonly("robot_count", &ei::Fleet::robot_count)
       .def_property_readonly("bucket_count", &ei::Fleet::bucket_count)
       .def_property_readonly("params", &ei::Fleet::params);
-  fleet.def_property_readonly("positions", view([](const ei::Fleet& f) -> const auto& { return f.positions(); }))
-      .def_property_readonly("velocities", view([](const ei::Fleet& f) -> const auto& { return f.velocities(); }))
-      .def_property_readonly("headings", view([](const ei::Fleet& f) -> const auto& { return f.headings(); }))
-      .def_property_readonly("target_speeds",
-                             view([](const ei::Fleet& f) -> const auto& { return f.target_speeds(); }))
-      .def_property_readonly("goals", view([](const ei::Fleet& f) -> const auto& { return f.goals(); }))
-      .def_property_readonly("frozen_until", view([](const ei::Fleet& f) -> const auto& { return f.frozen_until(); }))
-      .def_property_readonly("distance_travelled",
-                             view([](const ei::Fleet& f) -> const auto& { return f.distance_travelled(); }))
-      .def_property_readonly("last_conflict_time",
-                             view([](const ei::Fleet& f) -> const auto& { return f.last_conflict_time(); }))
-      .def_property_readonly("last_resume_time",
-                             view([](const ei::Fleet& f) -> const auto& { return f.last_resume_time(); }))
-      .def_property_readonly("collisions", view([](const ei::Fleet& f) -> const auto& { return f.collisions(); }))
-      .def_property_readonly("carrying", view([](const ei::Fleet& f) -> const auto& { return f.carrying(); }))
-      .def_property_readonly("task_kinds", view([](const ei::Fleet& f) -> const auto& { return f.task_kinds(); }))
-      .def_property_readonly("manoeuvre_kinds",
-                             view([](const ei::Fleet& f) -> const auto& { return f.manoeuvre_kinds(); }))
-      .def_property_readonly("bucket_positions",
-                             view([](const ei::Fleet& f) -> const auto& { return f.bucket_positions(); }))
-      .def_property_readonly("aggression", view([](const ei::Fleet& f) -> const auto& { return f.aggression(); }))
-      .def_property_readonly("bucket_carriers",
-                             view([](const ei::Fleet& f) -> const auto& { return f.bucket_carriers(); }))
-      .def_property_readonly("robot_radii", view([](const ei::Fleet& f) -> const auto& { return f.robot_radii(); }))
-      .def_property_readonly("bucket_radii",
-                             view([](const ei::Fleet& f) -> const auto& { return f.bucket_radii(); }));
+  // Read-only numpy views of the fleet state, valid while the fleet lives.
+  state_view(fleet, "positions", &ei::Fleet::positions);
+  state_view(fleet, "velocities", &ei::Fleet::velocities);
+  state_view(fleet, "headings", &ei::Fleet::headings);
+  state_view(fleet, "target_speeds", &ei::Fleet::target_speeds);
+  state_view(fleet, "goals", &ei::Fleet::goals);
+  state_view(fleet, "frozen_until", &ei::Fleet::frozen_until);
+  state_view(fleet, "distance_travelled", &ei::Fleet::distance_travelled);
+  state_view(fleet, "last_conflict_time", &ei::Fleet::last_conflict_time);
+  state_view(fleet, "last_resume_time", &ei::Fleet::last_resume_time);
+  state_view(fleet, "collisions", &ei::Fleet::collisions);
+  state_view(fleet, "carrying", &ei::Fleet::carrying);
+  state_view(fleet, "task_kinds", &ei::Fleet::task_kinds);
+  state_view(fleet, "manoeuvre_kinds", &ei::Fleet::manoeuvre_kinds);
+  state_view(fleet, "bucket_positions", &ei::Fleet::bucket_positions);
+  state_view(fleet, "aggression", &ei::Fleet::aggression);
+  state_view(fleet, "bucket_carriers", &ei::Fleet::bucket_carriers);
+  state_view(fleet, "robot_radii", &ei::Fleet::robot_radii);
+  state_view(fleet, "bucket_radii", &ei::Fleet::bucket_radii);
 }
 
 }  // namespace ei_bind
