@@ -27,7 +27,7 @@ import numpy as np
 
 from ei_framework import _kernel
 from ei_framework.api import CoordinationMethod, Reflex, register_method
-from ei_plugins.methods._timed import DurationParams, ms_label
+from ei_plugins.methods._timed import DurationParams, full_speed, ms_label
 
 
 @register_method("aggression")
@@ -43,11 +43,7 @@ class Aggression(CoordinationMethod):
 
     def reflex(self, trigger: int) -> Reflex | None:
         """The kernel's aggression rule, backing away at full speed when it yields."""
-        return Reflex(
-            _kernel.REFLEX_AGGRESSION,
-            duration_s=self.params.duration_ms / 1000.0,
-            speed=self.fleet.params.max_speed,
-        )
+        return full_speed(self.fleet, _kernel.REFLEX_AGGRESSION, self.params.duration_ms)
 
     def describe(self) -> str:
         """E.g. ``aggression(2000ms)``."""

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from ei_framework import _kernel
 from ei_framework.api import CoordinationMethod, Reflex, register_method
-from ei_plugins.methods._timed import DurationParams, ms_label
+from ei_plugins.methods._timed import DurationParams, full_speed, ms_label
 
 
 @register_method("best_evade")
@@ -22,11 +22,7 @@ class BestEvade(CoordinationMethod):
 
     def reflex(self, trigger: int) -> Reflex | None:
         """The kernel computes the same gap direction itself, so no Python state is involved."""
-        return Reflex(
-            _kernel.REFLEX_DRIVE_BEST_EVADE,
-            duration_s=self.params.duration_ms / 1000.0,
-            speed=self.fleet.params.max_speed,
-        )
+        return full_speed(self.fleet, _kernel.REFLEX_DRIVE_BEST_EVADE, self.params.duration_ms)
 
     def describe(self) -> str:
         """E.g. ``best_evade(200ms)``."""

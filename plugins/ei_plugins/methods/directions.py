@@ -15,7 +15,7 @@ from typing import ClassVar
 
 from ei_framework import _kernel
 from ei_framework.api import CoordinationMethod, Reflex, register_method
-from ei_plugins.methods._timed import DEFAULT_DIRECTION_MS, check_duration_ms, ms_label
+from ei_plugins.methods._timed import DEFAULT_DIRECTION_MS, check_duration_ms, full_speed, ms_label
 
 
 @dataclass(frozen=True)
@@ -34,11 +34,6 @@ class _Direction(CoordinationMethod):
 
     Params = DirectionParams
 
-    @property
-    def duration_s(self) -> float:
-        """The kernel works in seconds, the paper in milliseconds."""
-        return self.params.duration_ms / 1000.0
-
     def describe(self) -> str:
         """E.g. ``north(500ms)``."""
         return f"{self.plugin_name}({ms_label(self.params.duration_ms)})"
@@ -51,11 +46,8 @@ class AbsoluteDirection(_Direction):
 
     def reflex(self, trigger: int) -> Reflex | None:
         """A fixed bearing needs nothing from Python."""
-        return Reflex(
-            _kernel.REFLEX_DRIVE_ABSOLUTE,
-            duration_s=self.duration_s,
-            speed=self.fleet.params.max_speed,
-            angle_rad=self.heading_rad,
+        return full_speed(
+            self.fleet, _kernel.REFLEX_DRIVE_ABSOLUTE, self.params.duration_ms, self.heading_rad
         )
 
 
@@ -66,12 +58,7 @@ class RelativeDirection(_Direction):
 
     def reflex(self, trigger: int) -> Reflex | None:
         """The turn is relative to the heading, which the kernel knows."""
-        return Reflex(
-            _kernel.REFLEX_DRIVE_RELATIVE,
-            duration_s=self.duration_s,
-            speed=self.fleet.params.max_speed,
-            angle_rad=self.turn_rad,
-        )
+        return full_speed(self.fleet, _kernel.REFLEX_DRIVE_RELATIVE, self.params.duration_ms, self.turn_rad)
 
 
 @register_method("north")

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 from ei_framework import _kernel
 from ei_framework.api import CoordinationMethod, Reflex, register_method
-from ei_plugins.methods._timed import check_duration_ms, ms_label
+from ei_plugins.methods._timed import check_duration_ms, full_speed, ms_label
 
 DEFAULT_SPREAD_DEG = 45.0
 
@@ -45,12 +45,9 @@ class Noise(CoordinationMethod):
 
     def reflex(self, trigger: int) -> Reflex | None:
         """Reverse heading plus uniform noise within the spread, drawn by the kernel."""
-        return Reflex(
-            _kernel.REFLEX_DRIVE_RELATIVE,
-            duration_s=self.params.duration_ms / 1000.0,
-            speed=self.fleet.params.max_speed,
-            angle_rad=math.pi,
-            spread_rad=math.radians(self.params.spread_deg),
+        spread_rad = math.radians(self.params.spread_deg)
+        return full_speed(
+            self.fleet, _kernel.REFLEX_DRIVE_RELATIVE, self.params.duration_ms, math.pi, spread_rad
         )
 
     def describe(self) -> str:

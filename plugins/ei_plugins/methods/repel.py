@@ -12,7 +12,7 @@ import math
 
 from ei_framework import _kernel
 from ei_framework.api import CoordinationMethod, Reflex, register_method
-from ei_plugins.methods._timed import DurationParams, ms_label
+from ei_plugins.methods._timed import DurationParams, full_speed, ms_label
 
 
 @register_method("repel")
@@ -23,11 +23,8 @@ class Repel(CoordinationMethod):
 
     def reflex(self, trigger: int) -> Reflex | None:
         """The answer depends only on the robot's heading, which the kernel knows."""
-        return Reflex(
-            _kernel.REFLEX_DRIVE_RELATIVE,
-            duration_s=self.params.duration_ms / 1000.0,
-            speed=self.fleet.params.max_speed,
-            angle_rad=math.pi,
+        return full_speed(
+            self.fleet, _kernel.REFLEX_DRIVE_RELATIVE, self.params.duration_ms, angle_rad=math.pi
         )
 
     def describe(self) -> str:
