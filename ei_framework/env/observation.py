@@ -37,7 +37,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ei_framework import _kernel
-from ei_framework.api import StateView, TaskKind
+from ei_framework.api import StateView, TaskKind, wrap_angle
 from ei_framework.api.learning import StateFeature
 
 TASK_KINDS = tuple(TaskKind)
@@ -79,12 +79,6 @@ class ConeRule:
             width=params.width,
             height=params.height,
         )
-
-
-def wrap_angle(angle: float) -> float:
-    """``angle`` wrapped to (-pi, pi]."""
-    wrapped = math.remainder(angle, 2 * math.pi)
-    return math.pi if wrapped == -math.pi else wrapped
 
 
 def cone_obstacles(

@@ -3,10 +3,10 @@
 from dataclasses import dataclass
 
 import pytest
-from methodkit import conflict, fleet_of
 
 from ei_framework import _kernel as k
 from ei_framework.api import METHODS, CoordinationMethod, PluginError, Reflex, Registry
+from tests.methods.methodkit import conflict, fleet_of
 
 
 @dataclass(frozen=True)
