@@ -1,10 +1,10 @@
-"""Learning curves from the records' timelines: mean EI over time, and each action's share of the choices.
+"""Curves over simulated time from the records' timelines: letters placed, mean EI, and each action's share.
 
-Every record's ``learning.timeline`` holds, per bin of ``timeline_bin_s`` simulated seconds, how often each
-action was chosen and its mean EI cost. A curve is one line of the report at one fleet size (the runs of one
-whole setting but the seed, as for the figure); each point is the mean over its seeds of the per-run value,
-with a band of one standard deviation. Letters placed over time are not drawn: a record keeps only its
-totals (whole run and window), not a letters timeline.
+Every record's ``letters_timeline`` holds the letters placed in each bin of ``letters_timeline_bin_s``
+simulated seconds, and a learning run's ``learning.timeline`` how often each action was chosen per bin and
+its mean EI cost. A curve is one line of the report at one fleet size (the runs of one whole setting but the
+seed, as for the figure); each point is the mean over its seeds of the per-run value, with a band of one
+standard deviation.
 """
 
 from __future__ import annotations
@@ -24,12 +24,13 @@ MAX_SHARE_PANELS = 6
 
 @dataclass
 class Curve:
-    """The runs of one setting: per bin start, each run's mean EI and each action's share of its choices."""
+    """The runs of one setting: per bin start, each run's letters placed, mean EI and action shares."""
 
     label: str
     robots: int
     bin_s: float
     actions: list[str]
+    letters: dict[float, list[float]] = field(default_factory=lambda: defaultdict(list))
     ei: dict[float, list[float]] = field(default_factory=lambda: defaultdict(list))
     shares: dict[str, dict[float, list[float]]] = field(default_factory=dict)
     seeds: list[int] = field(default_factory=list)
@@ -51,11 +52,20 @@ def bin_values(
     return out
 
 
+def _has_timeline(record: dict[str, Any]) -> bool:
+    return bool(record.get("letters_timeline") or (record.get("learning") or {}).get("timeline"))
+
+
+def _bin_s(record: dict[str, Any]) -> float:
+    learning = record.get("learning") or {}
+    return float(record.get("letters_timeline_bin_s") or learning["timeline_bin_s"])
+
+
 def learning_curves(root: Path) -> list[Curve]:
     """One curve per line and fleet size of the runs under ``root``; different settings never share one."""
     groups: dict[tuple[str, str], list[tuple[dict[str, Any], dict[str, Any]]]] = defaultdict(list)
     for job, record in load_records(root):
-        if not (record.get("learning") or {}).get("timeline"):
+        if not _has_timeline(record):
             continue
         row = row_of(record, job)
         key = repr(sorted((k, repr(v)) for k, v in row[SETTINGS].items()))
@@ -73,14 +83,15 @@ def learning_curves(root: Path) -> list[Curve]:
                 " [" + ", ".join(f"{k}={settings.get(k)}" for k in differ) + "]" if differ else ""
             )
             first = members[0][1]
-            learning = first["learning"]
-            curve = Curve(
-                name, int(first["robots"]), float(learning["timeline_bin_s"]), list(learning["actions"])
-            )
+            learning = first.get("learning") or {}
+            curve = Curve(name, int(first["robots"]), _bin_s(first), list(learning.get("actions") or []))
             curve.shares = {a: defaultdict(list) for a in curve.actions}
             for _, record in sorted(members, key=lambda m: m[1]["seed"]):
                 curve.seeds.append(int(record["seed"]))
-                for t0, ei, shares in bin_values(record["learning"]["timeline"], curve.actions):
+                for k, placed in enumerate(record.get("letters_timeline") or []):
+                    curve.letters[k * curve.bin_s].append(float(placed))
+                timeline = (record.get("learning") or {}).get("timeline") or []
+                for t0, ei, shares in bin_values(timeline, curve.actions):
                     curve.ei[t0].append(ei)
                     for action, share in shares.items():
                         curve.shares[action][t0].append(share)
@@ -98,9 +109,10 @@ def curves_caption(curves: list[Curve]) -> str:
     per_curve = f"{counts[0]}" if len(counts) == 1 else f"{counts[0]}-{counts[-1]}"
     bins = sorted({c.bin_s for c in curves})
     return (
-        f"Per {'/'.join(f'{b:g}' for b in bins)}-s bin: the mean over seeds of each run's mean EI (cost of a "
-        f"conflict's resolution, lower is better) and of each action's share of the run's choices; bands: "
-        f"one standard deviation over the seeds. {per_curve} seeds per curve."
+        f"Per {'/'.join(f'{b:g}' for b in bins)}-s bin: the mean over seeds of each run's letters placed in "
+        f"the bin, of its mean EI (cost of a conflict's resolution, lower is better) and of each action's "
+        f"share of the run's choices; bands: one standard deviation over the seeds. {per_curve} seeds per "
+        f"curve."
     )
 
 
@@ -108,7 +120,8 @@ def draw_curves(root: Path, path: Path) -> str:
     """Draw the learning curves of ``root`` into ``path`` (PNG); returns the caption.
 
     Raises:
-        ValueError: No record under ``root`` has a timeline.
+        ValueError: No record under ``root`` has a timeline (records written before letters timelines,
+            with no learning).
     """
     import matplotlib
 
@@ -117,19 +130,31 @@ def draw_curves(root: Path, path: Path) -> str:
 
     curves = learning_curves(root)
     if not curves:
-        raise ValueError(f"no record under {root} has a learning timeline")
+        raise ValueError(f"no record under {root} has a letters or learning timeline")
     learning = [c for c in curves if len(c.actions) > 1][:MAX_SHARE_PANELS]
     several_sizes = len({c.robots for c in curves}) > 1
-    rows = 1 + len(learning)
+    # Panels over every curve that has the data: letters placed, then mean EI; then one per learning curve.
+    overlays = [
+        (attr, title, ylabel)
+        for attr, title, ylabel in (
+            ("letters", "letters placed over time", f"letters placed per {curves[0].bin_s:g} s"),
+            ("ei", "mean EI over time", "mean EI (cost)"),
+        )
+        if any(getattr(c, attr) for c in curves)
+    ]
+    rows = len(overlays) + len(learning)
     fig, axes = plt.subplots(rows, 1, figsize=(8, 3.0 * rows + 0.6), squeeze=False, sharex=True)
     colours = plt.get_cmap("tab10")
-    ax = axes[0][0]
-    for k, curve in enumerate(curves):
-        _band(ax, curve.ei, curve.bin_s, _name(curve, several_sizes), colours(k % colours.N))
-    ax.set_ylabel("mean EI (cost)")
-    ax.set_title("mean EI over time")
-    ax.legend(fontsize="x-small")
-    for panel, curve in zip(axes[1:], learning, strict=False):
+    for panel, (attr, title, ylabel) in zip(axes, overlays, strict=False):
+        ax = panel[0]
+        for k, curve in enumerate(curves):
+            values = getattr(curve, attr)
+            if values:
+                _band(ax, values, curve.bin_s, _name(curve, several_sizes), colours(k % colours.N))
+        ax.set_ylabel(ylabel)
+        ax.set_title(title)
+        ax.legend(fontsize="x-small")
+    for panel, curve in zip(axes[len(overlays) :], learning, strict=False):
         ax = panel[0]
         for k, action in enumerate(curve.actions):
             _band(ax, curve.shares[action], curve.bin_s, action, colours(k % colours.N))

@@ -33,7 +33,7 @@ from ei_framework.sim.motion import fleet_params
 from ei_framework.sim.run_spec import PluginChoice, RunSpec
 from ei_framework.sim.station_agenda import StationAgenda
 from ei_framework.sim.task_executor import TaskExecutor
-from ei_framework.sim.telemetry import LearningTelemetry
+from ei_framework.sim.telemetry import TIMELINE_BIN_S, LearningTelemetry, letters_timeline
 from ei_framework.sim.time_shares import TimeShares
 from ei_framework.sim.warehouse_state import WarehouseState
 from ei_framework.world.layout import initial_robot_positions
@@ -271,6 +271,10 @@ class Simulation:
             "allocator": spec.allocator.name,
             "letters_placed": self.warehouse.letters_placed,
             "letters_placed_window": self.warehouse.letters_placed - snap.get("letters_placed", 0),
+            "letters_timeline_bin_s": TIMELINE_BIN_S,
+            "letters_timeline": letters_timeline(
+                [t for station in self.warehouse.word_stations for t in station.placement_times], now
+            ),
             "words_completed": self.warehouse.words_completed,
             "words_completed_window": self.warehouse.words_completed - snap.get("words_completed", 0),
             "collisions": {k: int(v) for k, v in zip(("robot", "bucket", "wall"), collisions, strict=True)},

@@ -13,6 +13,7 @@ computation over the whole run at once, so every mean is the same to the last bi
 
 from __future__ import annotations
 
+import math
 from collections import deque
 from typing import Any
 
@@ -53,6 +54,19 @@ def timeline_bin(time: npt.NDArray[np.float64]) -> npt.NDArray[np.int64]:
     k -= time < k * TIMELINE_BIN_S  # the division may round up across an edge...
     k += time >= (k + 1) * TIMELINE_BIN_S  # ...or down
     return k
+
+
+def letters_timeline(placement_times: list[float], until_s: float) -> list[int]:
+    """Letters placed in each timeline bin of [0, until_s): the letters-over-time curve of every run.
+
+    Bins as the learning timeline's (``timeline_bin``), so both curves share an axis; a letter placed at
+    ``until_s`` exactly (a run's last moment) counts in the last bin.
+    """
+    bins = max(1, math.ceil(until_s / TIMELINE_BIN_S))
+    if not placement_times:
+        return [0] * bins
+    k = np.minimum(timeline_bin(np.asarray(placement_times, dtype=np.float64)), bins - 1)
+    return [int(c) for c in np.bincount(k, minlength=bins)]
 
 
 class LearningTelemetry:

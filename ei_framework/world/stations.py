@@ -148,7 +148,7 @@ class Station:
             request = self._queue.popleft()
             reason = self._refusal(request)
             if reason is None:
-                self._current = _Service(request, at, at + self._take(request))
+                self._current = _Service(request, at, at + self._take(request, at))
                 continue
             self.drops[reason] += 1
             self._free_at = at
@@ -178,8 +178,8 @@ class Station:
     def _refusal(self, request: _Request) -> DropReason | None:
         raise NotImplementedError
 
-    def _take(self, request: _Request) -> float:
-        """Remove the goods from their source; return the service duration, s."""
+    def _take(self, request: _Request, at: float) -> float:
+        """Remove the goods from their source when the service starts at ``at``; return its duration, s."""
         raise NotImplementedError
 
     def _finish(self, service: _Service) -> Transfer:
@@ -197,6 +197,8 @@ class WordStation(Station):
         self._target_word = -1
         # Letters moved into words, each counted when its transfer starts (the paper's measure).
         self.letters_placed = 0
+        # When each was placed, s: the letters-over-time curves (one float per letter, not per step).
+        self.placement_times: list[float] = []
         self.words_completed = 0
 
     @property
@@ -247,12 +249,13 @@ class WordStation(Station):
             return DropReason.NO_WORD_NEEDS_LETTER
         return None
 
-    def _take(self, request: _Request) -> float:
+    def _take(self, request: _Request, at: float) -> float:
         # As in the reference, the letter reaches its word, and counts as placed, when the transfer starts.
         self._target_word = self._first_word_needing(request.letter)
         self._inventory.remove(request.bucket, request.letter)
         self._words[self._target_word][1].remove(request.letter)
         self.letters_placed += 1
+        self.placement_times.append(at)
         return self._config.bucket_to_letter_time
 
     def _finish(self, service: _Service) -> Transfer:
@@ -335,7 +338,7 @@ class LetterStation(Station):
             return DropReason.BUCKET_FULL
         return None
 
-    def _take(self, request: _Request) -> float:
+    def _take(self, request: _Request, at: float) -> float:
         self._bundles.remove(request.letter)
         self._room_freed()
         return self._config.letter_to_bucket_time

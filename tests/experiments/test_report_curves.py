@@ -1,4 +1,4 @@
-"""ei-report --curves: mean EI and choice shares over time from the records' learning timelines."""
+"""ei-report --curves: letters placed, mean EI and choice shares over time from the records' timelines."""
 
 from __future__ import annotations
 
@@ -19,12 +19,14 @@ def _bin(t0, a, b):
     return {"t0_s": t0, "actions": actions}
 
 
-def _record(seed, timeline, robots=10, rho=0.5):
+def _record(seed, timeline, robots=10, rho=0.5, letters=None):
     return {
         "robots": robots,
         "seed": seed,
         "method": "stateless_q(ab)",
         "letters_placed_window": 1,
+        "letters_timeline_bin_s": 60.0,
+        "letters_timeline": letters or [],
         "learning": {"actions": ["a", "b"], "timeline_bin_s": 60.0, "timeline": timeline},
         "config": {"robots": robots, "seed": 0, "duration": 120.0, "window": 60.0, "learner": {"rho": rho}},
     }
@@ -54,6 +56,7 @@ def test_curves_average_runs_of_one_setting_and_keep_other_settings_apart(tmp_pa
     assert curve.seeds == [0, 1]
     assert curve.ei[0.0] == pytest.approx([0.6, 0.6]) and curve.ei[60.0] == pytest.approx([0.4, 0.4])
     assert curve.shares["a"][60.0] == [1.0, 0.5] and curve.shares["b"][0.0] == [0.25, 0.5]
+    assert not curve.letters  # these records carry no letters
 
 
 def test_the_command_draws_curves_png(tmp_path, capsys):
@@ -66,8 +69,19 @@ def test_the_command_draws_curves_png(tmp_path, capsys):
     assert (tmp_path / "curves.png").stat().st_size > 10_000
 
 
+def test_letters_per_bin_are_averaged_over_seeds_also_without_learning(tmp_path):
+    fixed = {**_record(0, [], letters=[4, 6, 0]), "method": "original", "learning": None}
+    write_jsonl_atomically(
+        tmp_path / "j" / "results.jsonl", [fixed, {**fixed, "seed": 1, "letters_timeline": [2, 2, 8]}]
+    )
+    (curve,) = learning_curves(tmp_path)
+    assert curve.label == "original" and curve.actions == [] and not curve.ei
+    assert dict(curve.letters) == {0.0: [4.0, 2.0], 60.0: [6.0, 2.0], 120.0: [0.0, 8.0]}
+    assert report([str(tmp_path), "--curves"]) == 0  # one panel: letters only
+
+
 def test_a_folder_without_timelines_is_refused(tmp_path, capsys):
-    record = _record(0, [])
+    record = {**_record(0, []), "letters_timeline": None, "letters_timeline_bin_s": None}
     write_jsonl_atomically(tmp_path / "j" / "results.jsonl", [record])
     assert report([str(tmp_path), "--curves"]) == 2
-    assert "has a learning timeline" in capsys.readouterr().err
+    assert "has a letters or learning timeline" in capsys.readouterr().err

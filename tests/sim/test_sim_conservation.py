@@ -119,7 +119,20 @@ def test_conservation_at_every_event(robots, flags):
     # The observer ran at every step-finishing event at least (the test is not vacuous).
     assert check.calls > robots
     assert summary["letters_placed"] > 0
+    # Every placed letter is in exactly one 60-s bin of the letters timeline, which covers the whole run.
+    assert summary["letters_timeline_bin_s"] == 60.0
+    assert len(summary["letters_timeline"]) == 2  # 90 s: [0, 60) and [60, 90]
+    assert sum(summary["letters_timeline"]) == summary["letters_placed"]
+    assert min(summary["letters_timeline"]) >= 0
     if flags:
         assert summary["collisions"]["robot"] == 0, "robots collided with each other with interaction off"
     if flags.get("no_interaction"):
         assert summary["collisions"]["bucket"] == 0
+
+
+def test_the_letters_timeline_after_an_aligned_window_start_is_the_windows_count():
+    spec = make_spec(robots=20, duration_s=240.0, window_s=120.0, seed=5)
+    summary = Simulation(spec).run()
+    timeline = summary["letters_timeline"]
+    assert len(timeline) == 4
+    assert sum(timeline[2:]) == summary["letters_placed_window"] > 0
