@@ -35,6 +35,19 @@ def make_spec(
     )
 
 
+def run_capturing_chunks(sim: Any) -> tuple[dict[str, Any], list[np.ndarray]]:
+    """Run ``sim`` to the end, keeping a copy of every kernel-log chunk its interval book is handed."""
+    chunks: list[np.ndarray] = []
+    record = sim.intervals.record
+
+    def capture(log: Any) -> None:
+        chunks.append(np.array(log))
+        record(log)
+
+    sim.intervals.record = capture
+    return sim.run(), chunks
+
+
 def comparable(summary: dict[str, Any], *also: str) -> dict[str, Any]:
     """A run summary without the fields that may legitimately differ between identical runs (and ``also``).
 

@@ -12,20 +12,12 @@ import pytest
 
 from ei_framework import _kernel
 from ei_framework.sim.simulation import Simulation
-from tests.sim.simkit import make_spec
+from tests.sim.simkit import make_spec, run_capturing_chunks
 
 
 def run_capturing_log(**fields):
     sim = Simulation(make_spec(**fields))
-    chunks = []
-    record = sim.intervals.record
-
-    def capture(log):
-        chunks.append(np.array(log))
-        record(log)
-
-    sim.intervals.record = capture  # type: ignore[method-assign]
-    summary = sim.run()
+    summary, chunks = run_capturing_chunks(sim)
     return sim, summary, np.concatenate(chunks)
 
 

@@ -18,7 +18,7 @@ from ei_framework.sim import simulation as simulation_module
 from ei_framework.sim.intervals import IntervalBook
 from ei_framework.sim.run_spec import PluginChoice
 from ei_framework.sim.simulation import Simulation
-from tests.sim.simkit import make_spec, whole_run_tables
+from tests.sim.simkit import make_spec, run_capturing_chunks, whole_run_tables
 
 LOG_DTYPE = np.dtype(
     {
@@ -67,15 +67,7 @@ def test_streaming_tables_equal_the_whole_run_computation(name, monkeypatch):
     fields, drain_s, decider = CASES[name]
     monkeypatch.setattr(simulation_module, "LOG_DRAIN_INTERVAL_S", drain_s)
     sim = Simulation(make_spec(**fields), trace_decisions=True)
-    chunks = []
-    record = sim.intervals.record
-
-    def capture(log):
-        chunks.append(np.array(log))
-        record(log)
-
-    sim.intervals.record = capture  # type: ignore[method-assign]
-    summary = sim.run()
+    summary, chunks = run_capturing_chunks(sim)
     assert len(chunks) >= 2
     coordinator = sim.coordinator
     if coordinator.reflex_action is not None:
