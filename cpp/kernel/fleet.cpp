@@ -149,8 +149,7 @@ Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const R
     wait_probability_ = rescale_probability(params_.evade_wait_probability, params_.dt, params_.reference_dt);
     exit_probability_ = rescale_probability(params_.evade_exit_probability, params_.dt, params_.reference_dt);
   }
-  nominal_step_ = nominal_step_of(params_);
-  step_ = nominal_step_;
+  step_ = nominal_step_of(params_);
   cos_half_angle_ = std::cos(params_.cone.half_angle);
 }
 

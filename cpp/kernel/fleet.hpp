@@ -279,7 +279,6 @@ class Fleet {
   Event pending_{};
   std::vector<Event> log_;
   double cos_half_angle_ = 1.0;  // of the cone rule, for every cone test
-  double nominal_step_ = 0.0;      // dt, or min_step with reference steps: what the list budget counts in
   double step_ = 0.0;              // length of the open (or last) step, s
   double wait_probability_ = 0.0, exit_probability_ = 0.0;  // per step of dt
 
