@@ -97,8 +97,12 @@ class LearningTelemetry:
             costs = np.asarray(self.coordinator.reward.costs(active, passive), dtype=np.float64)
             actions = self._actions(robot, kernel_action)
             bins = timeline_bin(time)
-            for k in np.unique(bins).tolist():
+            # A chunk's episodes span a few bins; scanning that range avoids np.unique, whose first call in a
+            # process imports numpy.ma (tens of milliseconds, a tenth of a short run).
+            for k in range(int(bins.min()), int(bins.max()) + 1):
                 mask = bins == k
+                if not mask.any():
+                    continue
                 if k in self._bins:
                     raise RuntimeError(f"an episode at {time[mask][0]} s arrived after its bin was closed")
                 self._open_bins.setdefault(k, []).append((robot[mask], costs[mask], actions[mask]))
