@@ -3,7 +3,7 @@
 Prints one markdown table. Every scene is at the reference density (20 robots and 68 buckets per
 200 x 300 map units); larger fleets get a larger map with the same 2:3 aspect.
 
-Part A times ``_kernel.pairs_within`` (surface gap <= 4, radii 3-5) against
+Part A times ``_kernel.pairs_within`` (surface gap <= 4, radii 3-5; making its ``Discs`` included) against
 ``cKDTree(centres).query_pairs(gap + 2 * max_radius)`` followed by the exact surface-gap filter (tree build
 included; scipy's result is not sorted, ours is, and sorting is left out of scipy's time), and against a
 chunked numpy brute force where that is feasible. All answers are compared in the same run.
@@ -128,7 +128,8 @@ def bench_pairs(n, rng, budget_s, brute_limit):
     width, height = map_for(n)
     centres = rng.uniform((0.0, 0.0), (width, height), (n, 2))
     radii = rng.uniform(3.0, 5.0, n)
-    ours_s, ours = median_time(lambda: k.pairs_within(centres, radii, width, height, GAP), budget_s)
+    area = k.MapRect(width, height)
+    ours_s, ours = median_time(lambda: k.pairs_within(k.Discs(centres, radii), area, GAP), budget_s)
     scipy_s, theirs = median_time(lambda: scipy_pairs(centres, radii, GAP), budget_s)
     same = np.array_equal(sorted_pairs(ours), sorted_pairs(theirs)) and np.array_equal(
         ours, sorted_pairs(ours)

@@ -249,7 +249,6 @@ class Fleet:
     def setdown(self, robot: int) -> bool:
         """Reference setdown rule; True if the bucket was set down."""
     def place_bucket(self, bucket: int, x: float, y: float) -> None: ...
-
     def advance(self, until: float, wake: float = ..., checkpoint: float = ...) -> Event | None:
         """Step until a stopping event (returned) or until time >= min(until, wake, checkpoint) (None).
 
@@ -311,71 +310,6 @@ class Fleet:
     @property
     def bucket_radii(self) -> npt.NDArray[np.float64]: ...  # (M,), map units
 
-def pairs_within(
-    centres: npt.NDArray[np.float64], radii: npt.NDArray[np.float64], width: float, height: float, gap: float
-) -> npt.NDArray[np.int32]:
-    """All pairs i < j whose surfaces are at most gap apart, (K, 2), sorted lexicographically."""
-
-def neighbours_of(
-    centres: npt.NDArray[np.float64],
-    radii: npt.NDArray[np.float64],
-    width: float,
-    height: float,
-    x: float,
-    y: float,
-    radius: float,
-    gap: float,
-    exclude: int = -1,
-) -> npt.NDArray[np.int32]:
-    """Indices of the discs whose surfaces are at most gap from the query disc, ascending."""
-
-def nearest_in_cone(
-    robot_centres: npt.NDArray[np.float64],
-    robot_radii: npt.NDArray[np.float64],
-    bucket_centres: npt.NDArray[np.float64],
-    bucket_radii: npt.NDArray[np.float64],
-    width: float,
-    height: float,
-    robot: int,
-    heading: float,
-    carried_bucket: int = -1,
-    half_angle: float = ...,
-    lookahead: float = 12.0,
-    walls: bool = False,
-    robots: bool = True,
-    buckets: bool = True,
-) -> tuple[int, int, float]:
-    """(kind, index, centre distance) of the reference's forward-cone conflict, kind NONE if none."""
-
-def time_to_collision(
-    p1: tuple[float, float],
-    v1: tuple[float, float],
-    r1: float,
-    p2: tuple[float, float],
-    v2: tuple[float, float],
-    r2: float,
-    horizon: float,
-) -> float:
-    """Earliest touching time in [0, horizon] of two constant-velocity discs; inf if none."""
-
-def best_evade_heading(
-    x: float,
-    y: float,
-    heading: float,
-    neighbour_centres: npt.NDArray[np.float64],
-    neighbour_radii: npt.NDArray[np.float64],
-    width: float,
-    height: float,
-    radius: float = 12.0,
-    south_wall_quirk: bool = True,
-) -> float:
-    """The reference's gap-seeking direction (radians)."""
-
-def wrap_angle(angle: float) -> float:
-    """``angle`` wrapped to (-pi, pi], radians, as the kernel wraps the headings it forms."""
-
-DYNAMIC_WINDOW_MAX_CANDIDATES: Final[int]  # the most headings x speeds one evaluation may have (2**20)
-
 class MapRect:
     """The map: [0, width] x [0, height], map units; both finite and > 0 (ValueError otherwise)."""
 
@@ -384,6 +318,134 @@ class MapRect:
     def width(self) -> float: ...
     @property
     def height(self) -> float: ...
+
+class Discs:
+    """Discs for the geometry queries, checked and copied when made (later edits do not reach it).
+
+    ``centres`` must be a float64 array of shape (N, 2) and ``radii`` one of shape (N,), finite, radii >= 0;
+    otherwise ``ValueError`` names the argument.
+    """
+
+    def __init__(
+        self,
+        centres: npt.NDArray[np.float64],  # (N, 2), map units
+        radii: npt.NDArray[np.float64],  # (N,), map units
+    ) -> None: ...
+    def __len__(self) -> int: ...
+
+class MovingDisc:
+    """A disc at constant velocity (``time_to_collision``); finite, radius >= 0, else ValueError naming it."""
+
+    def __init__(
+        self, position: tuple[float, float], velocity: tuple[float, float], radius: float
+    ) -> None: ...
+    @property
+    def position(self) -> tuple[float, float]: ...
+    @property
+    def velocity(self) -> tuple[float, float]: ...  # map units / s
+    @property
+    def radius(self) -> float: ...  # map units
+
+class NeighbourQuery:
+    """The query disc of ``neighbours_of``: discs whose surfaces are at most ``gap`` from it, but ``exclude``.
+
+    ``centre`` finite, ``radius`` and ``gap`` finite and >= 0 (map units), else ValueError naming the field;
+    ``exclude`` is an index of the queried discs, or -1 for none.
+    """
+
+    def __init__(self, centre: tuple[float, float], radius: float, gap: float, exclude: int = -1) -> None: ...
+    @property
+    def centre(self) -> tuple[float, float]: ...
+    @property
+    def radius(self) -> float: ...
+    @property
+    def gap(self) -> float: ...
+    @property
+    def exclude(self) -> int: ...
+
+class ConeQuery:
+    """Robot ``robot``, heading ``heading`` (radians), asks ``nearest_in_cone``, by the reference's rule.
+
+    ``carried_bucket`` is the robot's own bucket or -1 (then buckets are ignored). ``half_angle`` (radians)
+    and ``lookahead`` (map units) must be finite and >= 0; ``walls`` counts walls as obstacles;
+    ``robot_interaction`` / ``bucket_interaction`` say which kinds count (as in ``FleetParams``). Bad values
+    raise ValueError naming the field; ``nearest_in_cone`` checks that ``robot`` and ``carried_bucket``
+    index its discs.
+    """
+
+    def __init__(
+        self,
+        robot: int,
+        heading: float,
+        carried_bucket: int = -1,
+        *,
+        half_angle: float = ...,  # pi / 4 + 0.5
+        lookahead: float = 12.0,
+        walls: bool = False,
+        robot_interaction: bool = True,
+        bucket_interaction: bool = True,
+    ) -> None: ...
+    @property
+    def robot(self) -> int: ...
+    @property
+    def heading(self) -> float: ...
+    @property
+    def carried_bucket(self) -> int: ...
+    @property
+    def half_angle(self) -> float: ...
+    @property
+    def lookahead(self) -> float: ...
+    @property
+    def walls(self) -> bool: ...
+    @property
+    def robot_interaction(self) -> bool: ...
+    @property
+    def bucket_interaction(self) -> bool: ...
+
+class BestEvadeQuery:
+    """Where ``best_evade_heading`` seeks a gap from: a robot at ``position`` heading ``heading`` (radians).
+
+    Neighbours whose discs meet the circle of ``radius`` (finite, > 0, map units) count; ``south_wall_quirk``
+    reproduces the reference's bearing of the y = 0 wall (see ``FleetParams``). Bad values raise ValueError
+    naming the field.
+    """
+
+    def __init__(
+        self,
+        position: tuple[float, float],
+        heading: float,
+        *,
+        radius: float = 12.0,
+        south_wall_quirk: bool = True,
+    ) -> None: ...
+    @property
+    def position(self) -> tuple[float, float]: ...
+    @property
+    def heading(self) -> float: ...
+    @property
+    def radius(self) -> float: ...
+    @property
+    def south_wall_quirk(self) -> bool: ...
+
+def pairs_within(discs: Discs, map: MapRect, gap: float) -> npt.NDArray[np.int32]:
+    """All pairs i < j whose surfaces are at most gap (>= 0) apart, (K, 2), sorted lexicographically."""
+
+def neighbours_of(discs: Discs, map: MapRect, query: NeighbourQuery) -> npt.NDArray[np.int32]:
+    """Indices of the discs whose surfaces are at most query.gap from the query disc, ascending."""
+
+def nearest_in_cone(robots: Discs, buckets: Discs, map: MapRect, query: ConeQuery) -> tuple[int, int, float]:
+    """(kind, index, centre distance) of the reference's forward-cone conflict, kind NONE if none."""
+
+def time_to_collision(a: MovingDisc, b: MovingDisc, horizon: float) -> float:
+    """Earliest touching time in [0, horizon] (horizon >= 0, seconds) of two discs; inf if none."""
+
+def best_evade_heading(neighbours: Discs, map: MapRect, query: BestEvadeQuery) -> float:
+    """The reference's gap-seeking direction (radians) among ``neighbours`` (those the caller selected)."""
+
+def wrap_angle(angle: float) -> float:
+    """``angle`` wrapped to (-pi, pi], radians, as the kernel wraps the headings it forms."""
+
+DYNAMIC_WINDOW_MAX_CANDIDATES: Final[int]  # the most headings x speeds one evaluation may have (2**20)
 
 class DynamicWindowRobot:
     """The robot a dynamic window is evaluated for: its centre, velocity, footprint radius and goal."""

@@ -89,6 +89,19 @@ inline DiscArrays disc_arrays(const py::handle& centres, const py::handle& radii
   return discs;
 }
 
+/// Discs copied out of the caller's centres (N, 2) and radii (N,) once checked: the bound Discs every geometry query
+/// takes, owned so that no later write to the caller's arrays can undo the check.
+struct Discs {
+  ei::Centres centres;
+  ei::Radii radii;
+  py::ssize_t count() const { return radii.size(); }
+};
+
+inline Discs make_discs(const py::handle& centres, const py::handle& radii) {
+  const auto checked = disc_arrays(centres, radii, "centres", "radii");
+  return Discs{checked.centres_map(), checked.radii_map()};
+}
+
 inline ei::MapRect map_rect(double width, double height) {
   if (!std::isfinite(width) || width <= 0.0) bad("width must be a finite number > 0 (an empty map has none)");
   if (!std::isfinite(height) || height <= 0.0) bad("height must be a finite number > 0 (an empty map has none)");

@@ -1,5 +1,6 @@
 // Bindings of the kernel's geometry: object kinds and walls, neighbour queries, the forward-cone test, collision
-// times, gap seeking and the dynamic window, each as a free function over arrays the caller passes.
+// times, gap seeking and the dynamic window, each as a free function over small value types (Discs, MapRect, a
+// query) that check the caller's arrays and numbers once, when made.
 #include "arguments.hpp"
 
 #include <pybind11/stl.h>
@@ -45,104 +46,51 @@ void bind_constants(py::module_& m) {
   m.attr("NORTH") = static_cast<int>(ei::Wall::kNorth);
 }
 
-void bind_queries(py::module_& m) {
-  m.def("wrap_angle", &ei::wrap_angle, py::arg("angle"));
+/// A disc moving at constant velocity (one side of time_to_collision).
+struct MovingDisc {
+  ei::Vec2 position, velocity;
+  double radius;
+};
 
-  m.def(
-      "pairs_within",
-      [](const py::object& centres, const py::object& radii, double width, double height, double gap) {
-        const auto discs = disc_arrays(centres, radii, "centres", "radii");
-        const ei::MapRect map = map_rect(width, height);
-        if (!std::isfinite(gap) || gap < 0.0) bad("gap must be finite and >= 0");
-        std::vector<std::array<std::int32_t, 2>> pairs;
-        {
-          py::gil_scoped_release release;
-          pairs = ei::pairs_within(discs.centres_map(), discs.radii_map(), map, gap);
-        }
-        py::array_t<std::int32_t> out({static_cast<py::ssize_t>(pairs.size()), static_cast<py::ssize_t>(2)});
-        if (!pairs.empty()) std::memcpy(out.mutable_data(), pairs.data(), pairs.size() * sizeof(pairs[0]));
-        return out;
-      },
-      py::arg("centres"), py::arg("radii"), py::arg("width"), py::arg("height"), py::arg("gap"));
+/// The disc whose neighbours neighbours_of lists, and the one index it leaves out (-1: none).
+struct NeighbourQuery {
+  ei::Vec2 centre;
+  double radius, gap;
+  std::int32_t exclude;
+};
 
-  m.def(
-      "neighbours_of",
-      [](const py::object& centres, const py::object& radii, double width, double height, double x, double y,
-         double radius, double gap, int exclude) {
-        const auto discs = disc_arrays(centres, radii, "centres", "radii");
-        const ei::MapRect map = map_rect(width, height);
-        const ei::Vec2 p = point_arg({x, y}, "x, y");
-        if (!std::isfinite(radius) || radius < 0.0) bad("radius must be finite and >= 0");
-        if (!std::isfinite(gap) || gap < 0.0) bad("gap must be finite and >= 0");
-        const auto cm = discs.centres_map();
-        const auto rm = discs.radii_map();
-        const double max_radius = rm.size() > 0 ? rm.maxCoeff() : 0.0;
-        ei::NeighbourGrid grid(map, std::max(1e-6, gap + radius + max_radius));
-        grid.rebuild(cm);
-        const auto found = ei::neighbours_of(grid, cm, rm, max_radius, p, radius, gap, exclude);
-        py::array_t<std::int32_t> out(static_cast<py::ssize_t>(found.size()));
-        if (!found.empty()) std::memcpy(out.mutable_data(), found.data(), found.size() * sizeof(found[0]));
-        return out;
-      },
-      py::arg("centres"), py::arg("radii"), py::arg("width"), py::arg("height"), py::arg("x"), py::arg("y"),
-      py::arg("radius"), py::arg("gap"), py::arg("exclude") = -1);
+/// Who asks nearest_in_cone (robot, heading, own bucket or -1), by which rule and against which kinds.
+struct ConeQuery {
+  std::int32_t robot;
+  double heading;
+  std::int32_t carried_bucket;
+  ei::ConeRule rule;
+  ei::InteractionMask mask;
+};
 
-  m.def(
-      "nearest_in_cone",
-      [](const py::object& robot_centres, const py::object& robot_radii, const py::object& bucket_centres,
-         const py::object& bucket_radii, double width, double height, int robot, double heading, int carried_bucket,
-         double half_angle, double lookahead, bool walls, bool robots, bool buckets) {
-        const auto robot_discs = disc_arrays(robot_centres, robot_radii, "robot_centres", "robot_radii");
-        const auto bucket_discs = disc_arrays(bucket_centres, bucket_radii, "bucket_centres", "bucket_radii");
-        const ei::MapRect map = map_rect(width, height);
-        if (robot < 0 || robot >= robot_discs.count()) bad("robot must index a row of robot_centres");
-        if (carried_bucket < -1 || carried_bucket >= bucket_discs.count()) {
-          bad("carried_bucket must be -1 or a bucket index");
-        }
-        finite_arg(heading, "heading");
-        if (!std::isfinite(half_angle) || half_angle < 0.0) bad("half_angle must be finite and >= 0");
-        if (!std::isfinite(lookahead) || lookahead < 0.0) bad("lookahead must be finite and >= 0");
-        const ei::Scene scene{robot_discs.centres_map(), robot_discs.radii_map(), bucket_discs.centres_map(),
-                              bucket_discs.radii_map(), map};
-        const ei::ConeRule rule{half_angle, lookahead, walls};
-        const ei::Obstacle o =
-            ei::nearest_in_cone(scene, robot, heading, carried_bucket, rule, ei::InteractionMask{robots, buckets});
-        return py::make_tuple(static_cast<int>(o.kind), o.index, o.distance);
-      },
-      py::arg("robot_centres"), py::arg("robot_radii"), py::arg("bucket_centres"), py::arg("bucket_radii"),
-      py::arg("width"), py::arg("height"), py::arg("robot"), py::arg("heading"), py::arg("carried_bucket") = -1,
-      py::arg("half_angle") = M_PI / 4.0 + 0.5, py::arg("lookahead") = 12.0, py::arg("walls") = false,
-      py::arg("robots") = true, py::arg("buckets") = true);
+/// Where best_evade_heading seeks a gap from, and how.
+struct BestEvadeQuery {
+  ei::Vec2 position;
+  double heading;
+  ei::BestEvadeOptions options;
+};
 
-  m.def(
-      "time_to_collision",
-      [](std::pair<double, double> p1, std::pair<double, double> v1, double r1, std::pair<double, double> p2,
-         std::pair<double, double> v2, double r2, double horizon) {
-        if (!(r1 >= 0.0) || !(r2 >= 0.0)) bad("r1 and r2 must be >= 0");
-        if (std::isnan(horizon) || horizon < 0.0) bad("horizon must be >= 0");
-        return ei::time_to_collision(point_arg(p1, "p1"), point_arg(v1, "v1"), finite_arg(r1, "r1"),
-                                     point_arg(p2, "p2"), point_arg(v2, "v2"), finite_arg(r2, "r2"), horizon);
-      },
-      py::arg("p1"), py::arg("v1"), py::arg("r1"), py::arg("p2"), py::arg("v2"), py::arg("r2"), py::arg("horizon"));
-
-  m.def(
-      "best_evade_heading",
-      [](double x, double y, double heading, const py::object& centres, const py::object& radii, double width,
-         double height, double radius, bool quirk) {
-        const auto neighbours = disc_arrays(centres, radii, "neighbour_centres", "neighbour_radii");
-        const ei::MapRect map = map_rect(width, height);
-        if (!std::isfinite(radius) || radius <= 0.0) bad("radius must be finite and > 0");
-        return ei::best_evade_heading(point_arg({x, y}, "x, y"), finite_arg(heading, "heading"),
-                                      neighbours.centres_map(), neighbours.radii_map(), map,
-                                      ei::BestEvadeOptions{radius, quirk});
-      },
-      py::arg("x"), py::arg("y"), py::arg("heading"), py::arg("neighbour_centres"), py::arg("neighbour_radii"),
-      py::arg("width"), py::arg("height"), py::arg("radius") = 12.0, py::arg("south_wall_quirk") = true);
+double non_negative(double value, const char* name) {
+  if (!std::isfinite(value) || value < 0.0) bad(std::string(name) + " must be finite and >= 0");
+  return value;
 }
 
-void bind_dynamic_window(py::module_& m) {
-  m.attr("DYNAMIC_WINDOW_MAX_CANDIDATES") = ei::kMaxDynamicWindowCandidates;
+template <class Array>
+py::array_t<std::int32_t> int32_rows(const Array& rows, py::ssize_t columns) {
+  std::vector<py::ssize_t> shape{static_cast<py::ssize_t>(rows.size())};
+  if (columns > 0) shape.push_back(columns);
+  py::array_t<std::int32_t> out(shape);
+  if (!rows.empty()) std::memcpy(out.mutable_data(), rows.data(), rows.size() * sizeof(rows[0]));
+  return out;
+}
 
+// The value types the queries take, each checked once when made and immutable after (like Reflex).
+void bind_query_types(py::module_& m) {
   py::class_<ei::MapRect>(m, "MapRect")
       .def(py::init(&map_rect), py::arg("width"), py::arg("height"))
       .def_readonly("width", &ei::MapRect::width)
@@ -150,6 +98,139 @@ void bind_dynamic_window(py::module_& m) {
       .def("__repr__", [](const ei::MapRect& r) {
         return "MapRect(width=" + float_repr(r.width) + ", height=" + float_repr(r.height) + ")";
       });
+
+  py::class_<Discs>(m, "Discs")
+      .def(py::init(&make_discs), py::arg("centres"), py::arg("radii"))
+      .def("__len__", &Discs::count);
+
+  py::class_<MovingDisc>(m, "MovingDisc")
+      .def(py::init([](std::pair<double, double> position, std::pair<double, double> velocity, double radius) {
+             return MovingDisc{point_arg(position, "position"), point_arg(velocity, "velocity"),
+                               non_negative(radius, "radius")};
+           }),
+           py::arg("position"), py::arg("velocity"), py::arg("radius"))
+      .def_property_readonly("position", [](const MovingDisc& d) { return as_pair(d.position); })
+      .def_property_readonly("velocity", [](const MovingDisc& d) { return as_pair(d.velocity); })
+      .def_readonly("radius", &MovingDisc::radius)
+      .def("__repr__", [](const MovingDisc& d) {
+        return "MovingDisc(position=" + pair_repr(d.position) + ", velocity=" + pair_repr(d.velocity) +
+               ", radius=" + float_repr(d.radius) + ")";
+      });
+
+  py::class_<NeighbourQuery>(m, "NeighbourQuery")
+      .def(py::init([](std::pair<double, double> centre, double radius, double gap, std::int32_t exclude) {
+             return NeighbourQuery{point_arg(centre, "centre"), non_negative(radius, "radius"),
+                                   non_negative(gap, "gap"), exclude};
+           }),
+           py::arg("centre"), py::arg("radius"), py::arg("gap"), py::arg("exclude") = -1)
+      .def_property_readonly("centre", [](const NeighbourQuery& q) { return as_pair(q.centre); })
+      .def_readonly("radius", &NeighbourQuery::radius)
+      .def_readonly("gap", &NeighbourQuery::gap)
+      .def_readonly("exclude", &NeighbourQuery::exclude)
+      .def("__repr__", [](const NeighbourQuery& q) {
+        return "NeighbourQuery(centre=" + pair_repr(q.centre) + ", radius=" + float_repr(q.radius) +
+               ", gap=" + float_repr(q.gap) + ", exclude=" + std::to_string(q.exclude) + ")";
+      });
+
+  const ei::ConeRule cone;
+  const ei::InteractionMask mask;
+  py::class_<ConeQuery>(m, "ConeQuery")
+      .def(py::init([](std::int32_t robot, double heading, std::int32_t carried_bucket, double half_angle,
+                       double lookahead, bool walls, bool robot_interaction, bool bucket_interaction) {
+             if (robot < 0) bad("robot must be >= 0 (a row of the robots' discs)");
+             if (carried_bucket < -1) bad("carried_bucket must be -1 or a bucket index");
+             return ConeQuery{robot, finite_arg(heading, "heading"), carried_bucket,
+                              ei::ConeRule{non_negative(half_angle, "half_angle"),
+                                           non_negative(lookahead, "lookahead"), walls},
+                              ei::InteractionMask{robot_interaction, bucket_interaction}};
+           }),
+           py::arg("robot"), py::arg("heading"), py::arg("carried_bucket") = -1, py::kw_only(),
+           py::arg("half_angle") = cone.half_angle, py::arg("lookahead") = cone.lookahead,
+           py::arg("walls") = cone.walls, py::arg("robot_interaction") = mask.robots,
+           py::arg("bucket_interaction") = mask.buckets)
+      .def_readonly("robot", &ConeQuery::robot)
+      .def_readonly("heading", &ConeQuery::heading)
+      .def_readonly("carried_bucket", &ConeQuery::carried_bucket)
+      .def_property_readonly("half_angle", [](const ConeQuery& q) { return q.rule.half_angle; })
+      .def_property_readonly("lookahead", [](const ConeQuery& q) { return q.rule.lookahead; })
+      .def_property_readonly("walls", [](const ConeQuery& q) { return q.rule.walls; })
+      .def_property_readonly("robot_interaction", [](const ConeQuery& q) { return q.mask.robots; })
+      .def_property_readonly("bucket_interaction", [](const ConeQuery& q) { return q.mask.buckets; });
+
+  const ei::BestEvadeOptions evade;
+  py::class_<BestEvadeQuery>(m, "BestEvadeQuery")
+      .def(py::init([](std::pair<double, double> position, double heading, double radius, bool south_wall_quirk) {
+             if (!std::isfinite(radius) || radius <= 0.0) bad("radius must be finite and > 0");
+             return BestEvadeQuery{point_arg(position, "position"), finite_arg(heading, "heading"),
+                                   ei::BestEvadeOptions{radius, south_wall_quirk}};
+           }),
+           py::arg("position"), py::arg("heading"), py::kw_only(), py::arg("radius") = evade.radius,
+           py::arg("south_wall_quirk") = evade.south_wall_quirk)
+      .def_property_readonly("position", [](const BestEvadeQuery& q) { return as_pair(q.position); })
+      .def_readonly("heading", &BestEvadeQuery::heading)
+      .def_property_readonly("radius", [](const BestEvadeQuery& q) { return q.options.radius; })
+      .def_property_readonly("south_wall_quirk", [](const BestEvadeQuery& q) { return q.options.south_wall_quirk; });
+}
+
+void bind_queries(py::module_& m) {
+  m.def("wrap_angle", &ei::wrap_angle, py::arg("angle"));
+
+  m.def(
+      "pairs_within",
+      [](const Discs& discs, const ei::MapRect& map, double gap) {
+        non_negative(gap, "gap");
+        std::vector<std::array<std::int32_t, 2>> pairs;
+        {
+          py::gil_scoped_release release;
+          pairs = ei::pairs_within(discs.centres, discs.radii, map, gap);
+        }
+        return int32_rows(pairs, 2);
+      },
+      py::arg("discs"), py::arg("map"), py::arg("gap"));
+
+  m.def(
+      "neighbours_of",
+      [](const Discs& discs, const ei::MapRect& map, const NeighbourQuery& query) {
+        const double max_radius = discs.count() > 0 ? discs.radii.maxCoeff() : 0.0;
+        ei::NeighbourGrid grid(map, std::max(1e-6, query.gap + query.radius + max_radius));
+        grid.rebuild(discs.centres);
+        return int32_rows(ei::neighbours_of(grid, discs.centres, discs.radii, max_radius, query.centre, query.radius,
+                                            query.gap, query.exclude),
+                          0);
+      },
+      py::arg("discs"), py::arg("map"), py::arg("query"));
+
+  m.def(
+      "nearest_in_cone",
+      [](const Discs& robots, const Discs& buckets, const ei::MapRect& map, const ConeQuery& query) {
+        if (query.robot >= robots.count()) bad("query.robot must index one of the robots' discs");
+        if (query.carried_bucket >= buckets.count()) bad("query.carried_bucket must be -1 or a bucket index");
+        const ei::Scene scene{robots.centres, robots.radii, buckets.centres, buckets.radii, map};
+        const ei::Obstacle o =
+            ei::nearest_in_cone(scene, query.robot, query.heading, query.carried_bucket, query.rule, query.mask);
+        return py::make_tuple(static_cast<int>(o.kind), o.index, o.distance);
+      },
+      py::arg("robots"), py::arg("buckets"), py::arg("map"), py::arg("query"));
+
+  m.def(
+      "time_to_collision",
+      [](const MovingDisc& a, const MovingDisc& b, double horizon) {
+        if (std::isnan(horizon) || horizon < 0.0) bad("horizon must be >= 0");
+        return ei::time_to_collision(a.position, a.velocity, a.radius, b.position, b.velocity, b.radius, horizon);
+      },
+      py::arg("a"), py::arg("b"), py::arg("horizon"));
+
+  m.def(
+      "best_evade_heading",
+      [](const Discs& neighbours, const ei::MapRect& map, const BestEvadeQuery& query) {
+        return ei::best_evade_heading(query.position, query.heading, neighbours.centres, neighbours.radii, map,
+                                      query.options);
+      },
+      py::arg("neighbours"), py::arg("map"), py::arg("query"));
+}
+
+void bind_dynamic_window(py::module_& m) {
+  m.attr("DYNAMIC_WINDOW_MAX_CANDIDATES") = ei::kMaxDynamicWindowCandidates;
 
   py::class_<DynamicWindowRobot>(m, "DynamicWindowRobot")
       .def(py::init([](std::pair<double, double> position, std::pair<double, double> velocity, double radius,
@@ -236,6 +317,7 @@ void bind_dynamic_window(py::module_& m) {
 
 void bind_geometry(py::module_& m) {
   bind_constants(m);
+  bind_query_types(m);
   bind_queries(m);
   bind_dynamic_window(m);
 }

@@ -9,6 +9,7 @@ import numpy as np
 from ei_framework import _kernel as k
 
 W, H = 200.0, 300.0
+MAP = k.MapRect(W, H)
 
 
 def misaligned(a: np.ndarray) -> np.ndarray:
@@ -27,15 +28,12 @@ def scene(n: int = 40, seed: int = 3) -> tuple[np.ndarray, np.ndarray]:
 
 def test_pairs_and_neighbours_of_misaligned_input_equal_the_aligned_answer():
     centres, radii = scene()
-    expected = k.pairs_within(centres, radii, W, H, 30.0)
+    aligned, shifted = k.Discs(centres, radii), k.Discs(misaligned(centres), misaligned(radii))
+    expected = k.pairs_within(aligned, MAP, 30.0)
     assert len(expected) > 0
-    np.testing.assert_array_equal(
-        k.pairs_within(misaligned(centres), misaligned(radii), W, H, 30.0), expected
-    )
-    near = k.neighbours_of(centres, radii, W, H, 100.0, 150.0, 4.0, 40.0)
-    np.testing.assert_array_equal(
-        k.neighbours_of(misaligned(centres), misaligned(radii), W, H, 100.0, 150.0, 4.0, 40.0), near
-    )
+    np.testing.assert_array_equal(k.pairs_within(shifted, MAP, 30.0), expected)
+    query = k.NeighbourQuery((100.0, 150.0), 4.0, 40.0)
+    np.testing.assert_array_equal(k.neighbours_of(shifted, MAP, query), k.neighbours_of(aligned, MAP, query))
 
 
 def test_a_fleet_built_from_misaligned_input_equals_one_built_from_aligned_input():
@@ -63,11 +61,9 @@ def test_a_fleet_built_from_misaligned_input_equals_one_built_from_aligned_input
 
 def test_gap_seeking_and_dynamic_window_obstacles_read_misaligned_input():
     centres, radii = scene(8)
-    heading = k.best_evade_heading(100.0, 150.0, 0.3, centres, radii, W, H, radius=200.0)
-    assert (
-        k.best_evade_heading(100.0, 150.0, 0.3, misaligned(centres), misaligned(radii), W, H, radius=200.0)
-        == heading
-    )
+    query = k.BestEvadeQuery((100.0, 150.0), 0.3, radius=200.0)
+    heading = k.best_evade_heading(k.Discs(centres, radii), MAP, query)
+    assert k.best_evade_heading(k.Discs(misaligned(centres), misaligned(radii)), MAP, query) == heading
     velocities = np.tile([1.0, -2.0], (8, 1))
     robot = k.DynamicWindowRobot((100.0, 150.0), (0.0, 0.0), 4.0, (150.0, 150.0))
     params = k.DynamicWindowParams()

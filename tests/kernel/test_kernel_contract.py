@@ -13,6 +13,9 @@ CENTRES = np.array([[10.0, 10.0], [50.0, 50.0], [70.0, 50.0]])
 RADII = np.full(3, 4.0)
 NO_CENTRES = np.zeros((0, 2))
 NO_RADII = np.zeros(0)
+MAP = k.MapRect(W, H)
+DISCS = k.Discs(CENTRES, RADII)
+NO_DISCS = k.Discs(NO_CENTRES, NO_RADII)
 
 
 def make_fleet(**overrides):
@@ -53,16 +56,16 @@ def radii_for(centres):
 
 
 @pytest.mark.parametrize("case", BAD_CENTRES)
-def test_pairs_within_rejects_bad_centres(case):
+def test_discs_reject_bad_centres(case):
     centres = BAD_CENTRES[case]
     with pytest.raises(ValueError, match="centres"):
-        k.pairs_within(centres, radii_for(centres), W, H, 4.0)
+        k.Discs(centres, radii_for(centres))
 
 
 @pytest.mark.parametrize("case", BAD_RADII)
-def test_pairs_within_rejects_bad_radii(case):
+def test_discs_reject_bad_radii(case):
     with pytest.raises(ValueError, match="radii"):
-        k.pairs_within(CENTRES, BAD_RADII[case], W, H, 4.0)
+        k.Discs(CENTRES, BAD_RADII[case])
 
 
 @pytest.mark.parametrize(
@@ -80,7 +83,7 @@ def test_pairs_within_rejects_bad_radii(case):
 )
 def test_pairs_within_rejects_bad_scalars(width, height, gap, named):
     with pytest.raises(ValueError, match=named):
-        k.pairs_within(CENTRES, RADII, width, height, gap)
+        k.pairs_within(k.Discs(CENTRES, RADII), k.MapRect(width, height), gap)
 
 
 @pytest.mark.parametrize("case", BAD_CENTRES)
@@ -182,28 +185,35 @@ def test_commands_reject_bad_arguments():
 
 
 def test_functions_reject_bad_scalars():
-    with pytest.raises(ValueError, match="r1"):
-        k.time_to_collision((0, 0), (1, 0), -1.0, (5, 0), (0, 0), 1.0, 10.0)
+    disc = k.MovingDisc((0, 0), (1, 0), 1.0)
+    with pytest.raises(ValueError, match="radius"):
+        k.MovingDisc((0, 0), (1, 0), -1.0)
     with pytest.raises(ValueError, match="horizon"):
-        k.time_to_collision((0, 0), (1, 0), 1.0, (5, 0), (0, 0), 1.0, -1.0)
-    with pytest.raises(ValueError, match="p1"):
-        k.time_to_collision((math.nan, 0), (1, 0), 1.0, (5, 0), (0, 0), 1.0, 1.0)
+        k.time_to_collision(disc, disc, -1.0)
+    with pytest.raises(ValueError, match="position"):
+        k.MovingDisc((math.nan, 0), (1, 0), 1.0)
+    with pytest.raises(ValueError, match="velocity"):
+        k.MovingDisc((0, 0), (math.inf, 0), 1.0)
     with pytest.raises(ValueError, match="radius"):
-        k.best_evade_heading(10, 10, 0.0, NO_CENTRES, NO_RADII, W, H, radius=-1.0)
-    with pytest.raises(ValueError, match="neighbour_centres"):
-        k.best_evade_heading(10, 10, 0.0, np.zeros((2, 3)), np.ones(2), W, H)
-    with pytest.raises(ValueError, match="width"):
-        k.best_evade_heading(10, 10, 0.0, NO_CENTRES, NO_RADII, 0.0, H)
-    with pytest.raises(ValueError, match="robot"):
-        k.nearest_in_cone(CENTRES, RADII, NO_CENTRES, NO_RADII, W, H, 7, 0.0)
-    with pytest.raises(ValueError, match="carried_bucket"):
-        k.nearest_in_cone(CENTRES, RADII, NO_CENTRES, NO_RADII, W, H, 0, 0.0, carried_bucket=0)
+        k.BestEvadeQuery((10, 10), 0.0, radius=-1.0)
     with pytest.raises(ValueError, match="heading"):
-        k.nearest_in_cone(CENTRES, RADII, NO_CENTRES, NO_RADII, W, H, 0, math.nan)
-    with pytest.raises(ValueError, match="bucket_radii"):
-        k.nearest_in_cone(CENTRES, RADII, CENTRES, -RADII, W, H, 0, 0.0)
+        k.BestEvadeQuery((10, 10), math.nan)
+    with pytest.raises(ValueError, match="robot"):
+        k.nearest_in_cone(DISCS, NO_DISCS, MAP, k.ConeQuery(7, 0.0))
+    with pytest.raises(ValueError, match="carried_bucket"):
+        k.nearest_in_cone(DISCS, NO_DISCS, MAP, k.ConeQuery(0, 0.0, carried_bucket=0))
+    with pytest.raises(ValueError, match="heading"):
+        k.ConeQuery(0, math.nan)
+    with pytest.raises(ValueError, match="lookahead"):
+        k.ConeQuery(0, 0.0, lookahead=-1.0)
+    with pytest.raises(ValueError, match="half_angle"):
+        k.ConeQuery(0, 0.0, half_angle=math.inf)
     with pytest.raises(ValueError, match="radius"):
-        k.neighbours_of(CENTRES, RADII, W, H, 1.0, 1.0, -2.0, 1.0)
+        k.NeighbourQuery((1.0, 1.0), -2.0, 1.0)
+    with pytest.raises(ValueError, match="gap"):
+        k.NeighbourQuery((1.0, 1.0), 2.0, math.nan)
+    with pytest.raises(ValueError, match="centre"):
+        k.NeighbourQuery((1.0, math.inf), 2.0, 1.0)
     with pytest.raises(ValueError, match="velocities"):
         k.MovingDiscs(CENTRES, np.zeros((2, 2)), RADII)
     with pytest.raises(ValueError, match="radius"):
@@ -223,19 +233,31 @@ def test_non_contiguous_inputs_give_the_same_answer():
     rng = np.random.default_rng(1)
     centres = rng.uniform((0, 0), (W, H), (300, 2))
     radii = rng.uniform(3, 5, 300)
-    expected = k.pairs_within(centres, radii, W, H, 4.0)
+    expected = k.pairs_within(k.Discs(centres, radii), MAP, 4.0)
     assert expected.shape[0] > 0
-    np.testing.assert_array_equal(k.pairs_within(np.asfortranarray(centres), radii, W, H, 4.0), expected)
+    np.testing.assert_array_equal(
+        k.pairs_within(k.Discs(np.asfortranarray(centres), radii), MAP, 4.0), expected
+    )
     wide = np.zeros((300, 4))
     wide[:, ::2] = centres
     strided_radii = np.repeat(radii, 2)[::2]
-    np.testing.assert_array_equal(k.pairs_within(wide[:, ::2], strided_radii, W, H, 4.0), expected)
+    np.testing.assert_array_equal(k.pairs_within(k.Discs(wide[:, ::2], strided_radii), MAP, 4.0), expected)
+
+
+def test_discs_own_their_values():
+    centres, radii = CENTRES.copy(), RADII.copy()
+    discs = k.Discs(centres, radii)
+    expected = k.pairs_within(discs, MAP, 20.0)
+    centres[:] = np.nan  # a later write to the caller's arrays cannot reach the checked copy
+    radii[:] = -1.0
+    np.testing.assert_array_equal(k.pairs_within(discs, MAP, 20.0), expected)
+    assert len(discs) == 3
 
 
 def test_empty_and_single_inputs():
-    assert k.pairs_within(NO_CENTRES, NO_RADII, W, H, 4.0).shape == (0, 2)
-    assert k.pairs_within(CENTRES[:1], RADII[:1], W, H, 4.0).shape == (0, 2)
-    assert k.neighbours_of(NO_CENTRES, NO_RADII, W, H, 1.0, 1.0, 1.0, 1.0).shape == (0,)
+    assert k.pairs_within(NO_DISCS, MAP, 4.0).shape == (0, 2)
+    assert k.pairs_within(k.Discs(CENTRES[:1], RADII[:1]), MAP, 4.0).shape == (0, 2)
+    assert k.neighbours_of(NO_DISCS, MAP, k.NeighbourQuery((1.0, 1.0), 1.0, 1.0)).shape == (0,)
     fleet = k.Fleet(k.FleetParams(), NO_CENTRES, NO_RADII, NO_CENTRES, NO_RADII)
     assert fleet.advance(1.0) is None
     assert fleet.positions.shape == (0, 2)
@@ -378,6 +400,6 @@ def test_unaligned_input_is_accepted_and_byte_swapped_input_is_rejected():
     unaligned = np.zeros(centres.nbytes + 1, dtype=np.uint8)[1:].view(np.float64).reshape(3, 2)
     unaligned[:] = centres
     assert not unaligned.flags.aligned
-    np.testing.assert_array_equal(k.pairs_within(unaligned, np.ones(3), W, H, 1.0), [[0, 1]])
+    np.testing.assert_array_equal(k.pairs_within(k.Discs(unaligned, np.ones(3)), MAP, 1.0), [[0, 1]])
     with pytest.raises(ValueError, match="centres"):
-        k.pairs_within(centres.astype(">f8"), np.ones(3), W, H, 1.0)
+        k.Discs(centres.astype(">f8"), np.ones(3))

@@ -7,6 +7,8 @@ import pytest
 
 from ei_framework import _kernel as k
 
+MAP = k.MapRect(200.0, 300.0)
+
 
 def brute_pairs(centres: np.ndarray, radii: np.ndarray, gap: float) -> np.ndarray:
     """All i < j with |c_i - c_j| - r_i - r_j <= gap, lexicographic, by a chunked double loop in numpy."""
@@ -51,7 +53,7 @@ def random_scene(rng, n, width, height, touching_walls=True):
 )
 def test_pairs_within_matches_brute_force(rng, n, width, height, gap):
     centres, radii = random_scene(rng, n, width, height)
-    got = k.pairs_within(centres, radii, width, height, gap)
+    got = k.pairs_within(k.Discs(centres, radii), k.MapRect(width, height), gap)
     want = brute_pairs(centres, radii, gap)
     assert got.dtype == np.int32
     assert got.shape[1] == 2
@@ -61,12 +63,12 @@ def test_pairs_within_matches_brute_force(rng, n, width, height, gap):
 
 def test_pairs_within_hand_cases():
     centres = np.array([[10.0, 10.0], [22.0, 10.0], [10.0, 22.0], [100.0, 100.0], [100.0, 100.0]])
-    radii = np.array([4.0, 4.0, 4.0, 1.0, 1.0])
+    discs = k.Discs(centres, np.array([4.0, 4.0, 4.0, 1.0, 1.0]))
     # Surfaces exactly 4 apart count (at most gap); coincident discs count; (1, 2) are 12*sqrt(2)-8 apart.
-    np.testing.assert_array_equal(k.pairs_within(centres, radii, 200, 300, 4.0), [[0, 1], [0, 2], [3, 4]])
-    np.testing.assert_array_equal(k.pairs_within(centres, radii, 200, 300, 3.999), [[3, 4]])
+    np.testing.assert_array_equal(k.pairs_within(discs, MAP, 4.0), [[0, 1], [0, 2], [3, 4]])
+    np.testing.assert_array_equal(k.pairs_within(discs, MAP, 3.999), [[3, 4]])
     np.testing.assert_array_equal(
-        k.pairs_within(centres, radii, 200, 300, 12 * math.sqrt(2) - 8 + 1e-9),
+        k.pairs_within(discs, MAP, 12 * math.sqrt(2) - 8 + 1e-9),
         [[0, 1], [0, 2], [1, 2], [3, 4]],
     )
 
@@ -74,12 +76,13 @@ def test_pairs_within_hand_cases():
 def test_pairs_within_finds_everything_in_one_cluster(rng):
     centres = 100.0 + rng.normal(0.0, 0.5, (300, 2))
     radii = np.full(300, 4.0)
-    got = k.pairs_within(centres, radii, 200, 300, 0.0)
+    got = k.pairs_within(k.Discs(centres, radii), MAP, 0.0)
     assert len(got) == 300 * 299 // 2
 
 
 def test_neighbours_of_matches_brute_force(rng):
     centres, radii = random_scene(rng, 2000, 200.0, 300.0)
+    discs = k.Discs(centres, radii)
     for _ in range(200):
         x, y = rng.uniform(-5, 205), rng.uniform(-5, 305)
         radius, gap = rng.uniform(0, 6), rng.uniform(0, 15)
@@ -87,7 +90,7 @@ def test_neighbours_of_matches_brute_force(rng):
         surface = np.hypot(centres[:, 0] - x, centres[:, 1] - y) - radii - radius
         want = np.nonzero(surface <= gap)[0]
         want = want[want != exclude]
-        got = k.neighbours_of(centres, radii, 200.0, 300.0, x, y, radius, gap, exclude)
+        got = k.neighbours_of(discs, MAP, k.NeighbourQuery((x, y), radius, gap, exclude))
         np.testing.assert_array_equal(got, want)
 
 
@@ -145,22 +148,17 @@ def test_nearest_in_cone_matches_brute_force(rng):
         half_angle = math.pi / 4 + 0.5 if rng.random() < 0.5 else rng.uniform(0, math.pi)
         lookahead = 12.0 if rng.random() < 0.5 else rng.uniform(0, 30)
         walls, robots, buckets = (bool(b) for b in rng.integers(0, 2, 3))
-        got = k.nearest_in_cone(
-            rc,
-            rr,
-            bc,
-            br,
-            width,
-            height,
+        query = k.ConeQuery(
             robot,
             heading,
             carried,
-            half_angle,
-            lookahead,
-            walls,
-            robots,
-            buckets,
+            half_angle=half_angle,
+            lookahead=lookahead,
+            walls=walls,
+            robot_interaction=robots,
+            bucket_interaction=buckets,
         )
+        got = k.nearest_in_cone(k.Discs(rc, rr), k.Discs(bc, br), k.MapRect(width, height), query)
         want = brute_cone(
             rc, bc, width, height, robot, heading, carried, half_angle, lookahead, walls, robots, buckets
         )
@@ -172,19 +170,22 @@ def test_nearest_in_cone_matches_brute_force(rng):
 
 def test_nearest_in_cone_hand_case():
     rc = np.array([[50.0, 50.0], [60.0, 50.0], [50.0, 59.0], [45.0, 50.0]])
-    rr = np.full(4, 4.0)
-    bc = np.array([[50.0, 50.0], [55.0, 51.0]])
-    br = np.full(2, 4.0)
+    robots = k.Discs(rc, np.full(4, 4.0))
+    buckets = k.Discs(np.array([[50.0, 50.0], [55.0, 51.0]]), np.full(2, 4.0))
+
+    def nearest(query: k.ConeQuery) -> tuple[int, int, float]:
+        return k.nearest_in_cone(robots, buckets, MAP, query)
+
     # Heading east: robot 1 (10 away, bearing 0) is in the cone, robot 2 (bearing 90 deg) and 3 (behind) not.
-    assert k.nearest_in_cone(rc, rr, bc, br, 200, 300, 0, 0.0) == (k.ROBOT, 1, 10.0)
+    assert nearest(k.ConeQuery(0, 0.0)) == (k.ROBOT, 1, 10.0)
     # Heading north: robot 2 at 9.
-    assert k.nearest_in_cone(rc, rr, bc, br, 200, 300, 0, math.pi / 2) == (k.ROBOT, 2, 9.0)
+    assert nearest(k.ConeQuery(0, math.pi / 2)) == (k.ROBOT, 2, 9.0)
     # Carrying bucket 0, bucket 1 is nearer than robot 1; the own bucket is never an obstacle.
-    kind, index, distance = k.nearest_in_cone(rc, rr, bc, br, 200, 300, 0, 0.0, carried_bucket=0)
+    kind, index, distance = nearest(k.ConeQuery(0, 0.0, carried_bucket=0))
     assert (kind, index) == (k.BUCKET, 1)
     assert distance == pytest.approx(math.hypot(5, 1))
     # Not carrying: buckets do not count.
-    assert k.nearest_in_cone(rc, rr, bc, br, 200, 300, 0, 0.0, robots=False)[0] == k.NONE
+    assert nearest(k.ConeQuery(0, 0.0, robot_interaction=False))[0] == k.NONE
 
 
 # ------------------------------------------------------------------ time to collision
@@ -208,13 +209,14 @@ def test_nearest_in_cone_hand_case():
     ],
 )
 def test_time_to_collision_hand_cases(p1, v1, r1, p2, v2, r2, horizon, expected):
-    got = k.time_to_collision(p1, v1, r1, p2, v2, r2, horizon)
+    a, b = k.MovingDisc(p1, v1, r1), k.MovingDisc(p2, v2, r2)
+    got = k.time_to_collision(a, b, horizon)
     if math.isinf(expected):
         assert math.isinf(got) and got > 0
     else:
         assert got == pytest.approx(expected, rel=1e-12, abs=1e-12)
     # Symmetric in the two discs.
-    assert k.time_to_collision(p2, v2, r2, p1, v1, r1, horizon) == pytest.approx(got, rel=1e-12, abs=1e-12)
+    assert k.time_to_collision(b, a, horizon) == pytest.approx(got, rel=1e-12, abs=1e-12)
 
 
 # ------------------------------------------------------------------ best evade
@@ -231,18 +233,19 @@ def test_best_evade_single_neighbour_points_straight_away(rng):
         heading = rng.uniform(-math.pi, math.pi)
         x, y = 100.0, 150.0  # more than 12 from every wall
         centre = np.array([[x + distance * math.cos(theta), y + distance * math.sin(theta)]])
-        got = k.best_evade_heading(x, y, heading, centre, np.array([4.0]), 200.0, 300.0)
+        got = k.best_evade_heading(k.Discs(centre, np.array([4.0])), MAP, k.BestEvadeQuery((x, y), heading))
         assert angle_between(got, theta + math.pi) < 1e-9
 
 
 def test_best_evade_without_neighbours_keeps_the_heading():
-    assert k.best_evade_heading(100, 150, 0.7, np.zeros((0, 2)), np.zeros(0), 200, 300) == 0.7
+    none = k.Discs(np.zeros((0, 2)), np.zeros(0))
+    assert k.best_evade_heading(none, MAP, k.BestEvadeQuery((100, 150), 0.7)) == 0.7
 
 
 def test_best_evade_two_neighbours_take_the_wider_gap():
     # Neighbours at bearings 0 and 90 degrees: the wide gap (270 deg) is bisected at 225 deg.
     centres = np.array([[106.0, 150.0], [100.0, 156.0]])
-    got = k.best_evade_heading(100, 150, 0.0, centres, np.full(2, 4.0), 200, 300)
+    got = k.best_evade_heading(k.Discs(centres, np.full(2, 4.0)), MAP, k.BestEvadeQuery((100, 150), 0.0))
     assert angle_between(got, math.radians(225)) < 1e-9
 
 
@@ -251,6 +254,8 @@ def test_fleet_best_evade_agrees_with_the_free_function():
     centres = np.array([[100.0, 150.0], [109.0, 154.5], [200.0 - 4.0, 10.0]])
     fleet = k.Fleet(params, centres, np.full(3, 4.0), np.zeros((0, 2)), np.zeros(0))
     got = fleet.best_evade_heading(0)
-    want = k.best_evade_heading(100, 150, 0.0, centres[1:2], np.full(1, 4.0), 200, 300)
+    want = k.best_evade_heading(
+        k.Discs(centres[1:2], np.full(1, 4.0)), MAP, k.BestEvadeQuery((100, 150), 0.0)
+    )
     assert got == pytest.approx(want, abs=1e-12)
     assert angle_between(got, math.atan2(-4.5, -9.0)) < 1e-9

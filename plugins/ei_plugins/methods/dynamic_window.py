@@ -113,23 +113,15 @@ class DynamicWindow(CoordinationMethod):
         gap = self.relevance_gap()
         parts: list[tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]] = []
         if params.robot_interaction:
-            near = _kernel.neighbours_of(
-                fleet.positions, fleet.robot_radii, params.width, params.height, x, y, radius, gap, robot
-            )
+            robots = _kernel.Discs(fleet.positions, fleet.robot_radii)
+            query = _kernel.NeighbourQuery((x, y), radius, gap, robot)
+            near = _kernel.neighbours_of(robots, self.map, query)
             parts.append((fleet.positions[near], fleet.velocities[near], fleet.robot_radii[near]))
         carried = int(fleet.carrying[robot])
         if carried >= 0 and params.bucket_interaction and fleet.bucket_count > 0:
-            near = _kernel.neighbours_of(
-                fleet.bucket_positions,
-                fleet.bucket_radii,
-                params.width,
-                params.height,
-                x,
-                y,
-                radius,
-                gap,
-                carried,
-            )
+            buckets = _kernel.Discs(fleet.bucket_positions, fleet.bucket_radii)
+            query = _kernel.NeighbourQuery((x, y), radius, gap, carried)
+            near = _kernel.neighbours_of(buckets, self.map, query)
             carriers = fleet.bucket_carriers[near]
             velocities = np.where(
                 (carriers >= 0)[:, None], fleet.velocities[np.maximum(carriers, 0)], 0.0
