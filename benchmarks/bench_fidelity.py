@@ -490,10 +490,8 @@ def lone_robot_leg(
     params = fleet_params(world, motion, dt=dt, seed=seed)
     fleet = _kernel.Fleet(
         params,
-        np.array([LEG_START], dtype=np.float64),
-        np.array([world.robot_radius]),
-        np.zeros((0, 2)),
-        np.zeros(0),
+        _kernel.Discs(np.array([LEG_START], dtype=np.float64), np.array([world.robot_radius])),
+        _kernel.Discs(np.zeros((0, 2)), np.zeros(0)),
     )
     fleet.set_heading(0, 0.0 if heading_case == "toward" else math.pi / 2)
     commit = METHODS.get("original").Params().commit_s

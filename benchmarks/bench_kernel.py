@@ -171,7 +171,7 @@ def busy_fleet(n, rng):
     params.width, params.height = width, height
     params.seed = int(rng.integers(1 << 31))
     params.stop_mask = (1 << k.ARRIVED) | (1 << k.COMMAND_DONE)
-    fleet = k.Fleet(params, robots, np.full(n, RADIUS), buckets, np.full(m, RADIUS))
+    fleet = k.Fleet(params, k.Discs(robots, np.full(n, RADIUS)), k.Discs(buckets, np.full(m, RADIUS)))
     fleet.set_reflex(-1, k.CONFLICT, k.Reflex(k.REFLEX_EVADE, 0.25))
     fleet.set_reflex(-1, k.BLOCKED, k.Reflex(k.REFLEX_EVADE, 0.0))
 

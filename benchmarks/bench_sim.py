@@ -124,10 +124,8 @@ def kernel_alone_wall(sim: Simulation, duration_s: float, seed: int) -> float:
     robots = np.array(sim.fleet.positions)
     fleet = _kernel.Fleet(
         params,
-        robots,
-        np.full(len(robots), world.robot_radius),
-        np.array(sim.fleet.bucket_positions),
-        np.full(world.n_buckets, world.bucket_radius),
+        _kernel.Discs(robots, np.full(len(robots), world.robot_radius)),
+        _kernel.Discs(np.array(sim.fleet.bucket_positions), np.full(world.n_buckets, world.bucket_radius)),
     )
     commit = METHODS.get("original").Params().commit_s
     fleet.set_reflex(-1, _kernel.CONFLICT, _kernel.Reflex(_kernel.REFLEX_EVADE, commit))

@@ -176,16 +176,13 @@ class FleetParams:
     def __init__(self) -> None: ...
 
 class Fleet:
-    """All robots and buckets of one world, stepped together."""
+    """All robots and buckets of one world, stepped together.
 
-    def __init__(
-        self,
-        params: FleetParams,
-        robot_centres: npt.NDArray[np.float64],  # (N, 2)
-        robot_radii: npt.NDArray[np.float64],  # (N,)
-        bucket_centres: npt.NDArray[np.float64],  # (M, 2)
-        bucket_radii: npt.NDArray[np.float64],  # (M,)
-    ) -> None: ...
+    Robots (N) and buckets (M) start where their ``Discs`` are, each inside the map with a radius > 0
+    (ValueError naming ``robot_centres``, ``robot_radii``, ``bucket_centres`` or ``bucket_radii`` otherwise).
+    """
+
+    def __init__(self, params: FleetParams, robots: Discs, buckets: Discs) -> None: ...
 
     # Task commands: what the robot does for the warehouse. Each replaces the previous task command.
     def move_to(self, robot: int, x: float, y: float, detect_conflicts: bool = True) -> None:

@@ -171,16 +171,11 @@ void bind_fleet(py::module_& m) {
 
   py::class_<ei::Fleet> fleet(m, "Fleet");
   fleet
-      .def(py::init([](const ei::FleetParams& params, const py::object& robot_centres, const py::object& robot_radii,
-                       const py::object& bucket_centres, const py::object& bucket_radii) {
+      .def(py::init([](const ei::FleetParams& params, const Discs& robots, const Discs& buckets) {
              map_rect(params.map.width, params.map.height);
-             const auto robots = disc_arrays(robot_centres, robot_radii, "robot_centres", "robot_radii");
-             const auto buckets = disc_arrays(bucket_centres, bucket_radii, "bucket_centres", "bucket_radii");
-             return ei::Fleet(params, robots.centres_map(), robots.radii_map(), buckets.centres_map(),
-                              buckets.radii_map());
+             return ei::Fleet(params, robots.centres, robots.radii, buckets.centres, buckets.radii);
            }),
-           py::arg("params"), py::arg("robot_centres"), py::arg("robot_radii"), py::arg("bucket_centres"),
-           py::arg("bucket_radii"))
+           py::arg("params"), py::arg("robots"), py::arg("buckets"))
       .def(
           "move_to", [](ei::Fleet& f, int robot, double x, double y, bool detect) { f.move_to(robot, {x, y}, detect); },
           py::arg("robot"), py::arg("x"), py::arg("y"), py::arg("detect_conflicts") = true)

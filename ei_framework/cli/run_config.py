@@ -220,9 +220,9 @@ def _check_kernel_params(world: WorldConfig, motion: MotionConfig, dt: float | N
     times the robot radius is infinite). An empty fleet is built: the kernel validates on construction.
     """
     params = fleet_params(world, motion, dt=dt, seed=0)
-    empty = np.zeros((0, 2))
+    empty = _kernel.Discs(np.zeros((0, 2)), np.zeros(0))
     try:
-        _kernel.Fleet(params, empty, np.zeros(0), empty, np.zeros(0))
+        _kernel.Fleet(params, empty, empty)
     except ValueError as error:
         field = str(error).split(" ", 1)[0]
         key = KERNEL_FIELD_KEYS.get(field)

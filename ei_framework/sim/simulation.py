@@ -89,10 +89,11 @@ class Simulation:
         )
         self.fleet = _kernel.Fleet(
             params,
-            robots,
-            np.full(spec.robots, world.robot_radius),
-            np.ascontiguousarray(self.warehouse.bucket_positions, dtype=np.float64),
-            np.full(world.n_buckets, world.bucket_radius),
+            _kernel.Discs(robots, np.full(spec.robots, world.robot_radius)),
+            _kernel.Discs(
+                np.ascontiguousarray(self.warehouse.bucket_positions, dtype=np.float64),
+                np.full(world.n_buckets, world.bucket_radius),
+            ),
         )
         self.state = WarehouseState(self.warehouse, self.fleet)
         view: AllocatorView = self.state  # all the allocator and the state features see of the run

@@ -41,10 +41,8 @@ def scene(robot_xy: list[tuple[float, float]], seed: int = 3, **params: object):
     robots = np.array(robot_xy, dtype=np.float64)
     fleet = _kernel.Fleet(
         fleet_params(world, MotionConfig(), dt=1 / 60, seed=seed),
-        robots,
-        np.full(len(robots), world.robot_radius),
-        np.ascontiguousarray(warehouse.bucket_positions),
-        np.full(world.n_buckets, world.bucket_radius),
+        _kernel.Discs(robots, np.full(len(robots), world.robot_radius)),
+        _kernel.Discs(warehouse.bucket_positions, np.full(world.n_buckets, world.bucket_radius)),
     )
     state = WarehouseState(warehouse, fleet)
     cls = ALLOCATORS.get("greedy")

@@ -38,10 +38,8 @@ def scene(seed: int = 0):
     robots = np.array([[100.0, 150.0]])
     fleet = _kernel.Fleet(
         fleet_params(world, MotionConfig(), dt=1 / 60, seed=seed),
-        robots,
-        np.full(1, world.robot_radius),
-        np.ascontiguousarray(warehouse.bucket_positions),
-        np.full(world.n_buckets, world.bucket_radius),
+        _kernel.Discs(robots, np.full(1, world.robot_radius)),
+        _kernel.Discs(warehouse.bucket_positions, np.full(world.n_buckets, world.bucket_radius)),
     )
     state = WarehouseState(warehouse, fleet)
     cls = ALLOCATORS.get("simple")

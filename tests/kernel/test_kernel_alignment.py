@@ -40,13 +40,11 @@ def test_a_fleet_built_from_misaligned_input_equals_one_built_from_aligned_input
     centres = np.array([[20.0 + 30 * i, 50.0] for i in range(5)])
     radii = np.full(5, 4.0)
     buckets = np.array([[100.0, 200.0]])
-    a = k.Fleet(k.FleetParams(), centres, radii, buckets, np.array([4.0]))
+    a = k.Fleet(k.FleetParams(), k.Discs(centres, radii), k.Discs(buckets, np.array([4.0])))
     b = k.Fleet(
         k.FleetParams(),
-        misaligned(centres),
-        misaligned(radii),
-        misaligned(buckets),
-        misaligned(np.array([4.0])),
+        k.Discs(misaligned(centres), misaligned(radii)),
+        k.Discs(misaligned(buckets), misaligned(np.array([4.0]))),
     )
     for fleet in (a, b):
         for robot in range(5):

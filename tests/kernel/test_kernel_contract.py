@@ -23,7 +23,7 @@ def make_fleet(**overrides):
     for name, value in overrides.items():
         setattr(params, name, value)
     buckets = np.array([[100.0, 100.0], [150.0, 200.0]])
-    return k.Fleet(params, CENTRES.copy(), RADII.copy(), buckets, np.full(2, 4.0))
+    return k.Fleet(params, k.Discs(CENTRES, RADII), k.Discs(buckets, np.full(2, 4.0)))
 
 
 # ------------------------------------------------------------------ bad arrays
@@ -86,39 +86,21 @@ def test_pairs_within_rejects_bad_scalars(width, height, gap, named):
         k.pairs_within(k.Discs(CENTRES, RADII), k.MapRect(width, height), gap)
 
 
-@pytest.mark.parametrize("case", BAD_CENTRES)
-def test_fleet_rejects_bad_robot_centres(case):
-    centres = BAD_CENTRES[case]
-    with pytest.raises(ValueError, match="robot_centres"):
-        k.Fleet(k.FleetParams(), centres, radii_for(centres), NO_CENTRES, NO_RADII)
-
-
-@pytest.mark.parametrize("case", BAD_CENTRES)
-def test_fleet_rejects_bad_bucket_centres(case):
-    centres = BAD_CENTRES[case]
-    with pytest.raises(ValueError, match="bucket_centres"):
-        k.Fleet(k.FleetParams(), CENTRES, RADII, centres, radii_for(centres))
-
-
-@pytest.mark.parametrize("case", BAD_RADII)
-def test_fleet_rejects_bad_robot_radii(case):
-    with pytest.raises(ValueError, match="robot_radii"):
-        k.Fleet(k.FleetParams(), CENTRES, BAD_RADII[case], NO_CENTRES, NO_RADII)
-
-
-@pytest.mark.parametrize("case", BAD_RADII)
-def test_fleet_rejects_bad_bucket_radii(case):
-    with pytest.raises(ValueError, match="bucket_radii"):
-        k.Fleet(k.FleetParams(), NO_CENTRES, NO_RADII, CENTRES, BAD_RADII[case])
+def test_fleet_takes_discs_not_loose_arrays():
+    with pytest.raises(TypeError):
+        k.Fleet(k.FleetParams(), CENTRES, RADII, NO_CENTRES, NO_RADII)
+    fleet = k.Fleet(k.FleetParams(), DISCS, NO_DISCS)
+    np.testing.assert_array_equal(fleet.positions, CENTRES)
+    np.testing.assert_array_equal(fleet.robot_radii, RADII)
 
 
 def test_fleet_rejects_zero_radius_and_discs_outside_the_map():
     with pytest.raises(ValueError, match="robot_radii"):
-        k.Fleet(k.FleetParams(), CENTRES, np.array([4.0, 0.0, 4.0]), NO_CENTRES, NO_RADII)
+        k.Fleet(k.FleetParams(), k.Discs(CENTRES, np.array([4.0, 0.0, 4.0])), NO_DISCS)
     with pytest.raises(ValueError, match="robot_centres"):
-        k.Fleet(k.FleetParams(), np.array([[3.0, 100.0]]), np.array([4.0]), NO_CENTRES, NO_RADII)
+        k.Fleet(k.FleetParams(), k.Discs(np.array([[3.0, 100.0]]), np.array([4.0])), NO_DISCS)
     with pytest.raises(ValueError, match="bucket_centres"):
-        k.Fleet(k.FleetParams(), NO_CENTRES, NO_RADII, np.array([[100.0, 298.0]]), np.array([4.0]))
+        k.Fleet(k.FleetParams(), NO_DISCS, k.Discs(np.array([[100.0, 298.0]]), np.array([4.0])))
 
 
 @pytest.mark.parametrize(
@@ -147,7 +129,7 @@ def test_fleet_rejects_bad_params(field, value):
     params = k.FleetParams()
     setattr(params, field, value)
     with pytest.raises(ValueError, match=field):
-        k.Fleet(params, CENTRES, RADII, NO_CENTRES, NO_RADII)
+        k.Fleet(params, DISCS, NO_DISCS)
 
 
 def test_commands_reject_bad_arguments():
@@ -258,7 +240,7 @@ def test_empty_and_single_inputs():
     assert k.pairs_within(NO_DISCS, MAP, 4.0).shape == (0, 2)
     assert k.pairs_within(k.Discs(CENTRES[:1], RADII[:1]), MAP, 4.0).shape == (0, 2)
     assert k.neighbours_of(NO_DISCS, MAP, k.NeighbourQuery((1.0, 1.0), 1.0, 1.0)).shape == (0,)
-    fleet = k.Fleet(k.FleetParams(), NO_CENTRES, NO_RADII, NO_CENTRES, NO_RADII)
+    fleet = k.Fleet(k.FleetParams(), NO_DISCS, NO_DISCS)
     assert fleet.advance(1.0) is None
     assert fleet.positions.shape == (0, 2)
     assert fleet.collisions.shape == (0, 3)

@@ -17,7 +17,7 @@ def fleet_of(robots, buckets=(), **overrides):
         setattr(params, name, value)
     rc = np.asarray(robots, dtype=float).reshape(-1, 2)
     bc = np.asarray(buckets, dtype=float).reshape(-1, 2)
-    return k.Fleet(params, rc, np.full(len(rc), R), bc, np.full(len(bc), R))
+    return k.Fleet(params, k.Discs(rc, np.full(len(rc), R)), k.Discs(bc, np.full(len(bc), R)))
 
 
 def test_drive_from_rest_matches_the_euler_sum():

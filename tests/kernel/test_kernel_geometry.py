@@ -252,7 +252,7 @@ def test_best_evade_two_neighbours_take_the_wider_gap():
 def test_fleet_best_evade_agrees_with_the_free_function():
     params = k.FleetParams()
     centres = np.array([[100.0, 150.0], [109.0, 154.5], [200.0 - 4.0, 10.0]])
-    fleet = k.Fleet(params, centres, np.full(3, 4.0), np.zeros((0, 2)), np.zeros(0))
+    fleet = k.Fleet(params, k.Discs(centres, np.full(3, 4.0)), k.Discs(np.zeros((0, 2)), np.zeros(0)))
     got = fleet.best_evade_heading(0)
     want = k.best_evade_heading(
         k.Discs(centres[1:2], np.full(1, 4.0)), MAP, k.BestEvadeQuery((100, 150), 0.0)

@@ -16,9 +16,8 @@ KINDS = [
 
 
 def one_robot_fleet() -> k.Fleet:
-    return k.Fleet(
-        k.FleetParams(), np.array([[100.0, 150.0]]), np.array([4.0]), np.zeros((0, 2)), np.zeros(0)
-    )
+    robot = k.Discs(np.array([[100.0, 150.0]]), np.array([4.0]))
+    return k.Fleet(k.FleetParams(), robot, k.Discs(np.zeros((0, 2)), np.zeros(0)))
 
 
 def test_fields_are_named_with_units_and_default_to_zero():

@@ -28,7 +28,7 @@ def fleet_of(robots, buckets=(), heading: float = 0.0, **overrides: Any) -> k.Fl
         setattr(params, name, value)
     rc = np.asarray(robots, dtype=float).reshape(-1, 2)
     bc = np.asarray(buckets, dtype=float).reshape(-1, 2)
-    fleet = k.Fleet(params, rc, np.full(len(rc), R), bc, np.full(len(bc), R))
+    fleet = k.Fleet(params, k.Discs(rc, np.full(len(rc), R)), k.Discs(bc, np.full(len(bc), R)))
     fleet.set_heading(0, heading)
     return fleet
 

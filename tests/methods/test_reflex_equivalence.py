@@ -26,7 +26,7 @@ def busy_fleet() -> k.Fleet:
     params.seed = 99
     grid = np.array([(10.0 + 20 * i, 10.0 + 20 * j) for i in range(4) for j in range(4)])
     buckets = np.vstack([grid[:3], [(20.0, 40.0), (60.0, 40.0), (40.0, 70.0)]])
-    fleet = k.Fleet(params, grid, np.full(16, R), buckets, np.full(len(buckets), R))
+    fleet = k.Fleet(params, k.Discs(grid, np.full(16, R)), k.Discs(buckets, np.full(len(buckets), R)))
     for robot in range(3):  # three carriers, so that buckets count in their conflicts and gap seeking
         assert fleet.pickup(robot, robot, 1.0)
     return fleet

@@ -19,7 +19,8 @@ from ei_framework.world.config import WorldConfig
 def test_head_on_robots_both_raise_a_robot_conflict_naming_each_other():
     params = fleet_params(WorldConfig(), MotionConfig(), dt=1.0 / 60.0, seed=5)
     starts = np.array([[50.0, 150.0], [150.0, 150.0]])
-    fleet = _kernel.Fleet(params, starts, np.array([4.0, 4.0]), np.zeros((0, 2)), np.zeros(0))
+    no_buckets = _kernel.Discs(np.zeros((0, 2)), np.zeros(0))
+    fleet = _kernel.Fleet(params, _kernel.Discs(starts, np.array([4.0, 4.0])), no_buckets)
     fleet.move_to(0, 150.0, 150.0)
     fleet.move_to(1, 50.0, 150.0)
     first_conflict: dict[int, tuple] = {}

@@ -138,7 +138,8 @@ def test_a_braked_leg_arrives_at_rest_on_time():
     """The root cause in isolation: 100 units facing the goal take exactly t(100) = 2.5 s plus one step."""
     motion = MotionConfig(cruise_estimate_quirk=False)
     params = fleet_params(WorldConfig(no_interaction=True), motion, dt=DT, seed=1)
-    fleet = _kernel.Fleet(params, np.array([[50.0, 150.0]]), np.array([4.0]), np.zeros((0, 2)), np.zeros(0))
+    robot = _kernel.Discs(np.array([[50.0, 150.0]]), np.array([4.0]))
+    fleet = _kernel.Fleet(params, robot, _kernel.Discs(np.zeros((0, 2)), np.zeros(0)))
     fleet.move_to(0, 150.0, 150.0)
     event = fleet.advance(10.0)
     assert event is not None and event[2] == _kernel.ARRIVED
