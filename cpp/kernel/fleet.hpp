@@ -221,7 +221,9 @@ class Fleet {
     return {positions_, robot_radii_, bucket_positions_, bucket_radii_, carrying_, bucket_carrier_};
   }
   // Called before every query; inline so that the common case (nothing to rebuild) costs one test.
-  void ensure_neighbours() const { lists_.ensure(discs(), step_); }
+  void ensure_neighbours() const {
+    if (lists_.stale()) lists_.rebuild(discs(), step_);
+  }
   /// The length of the reference step that would start now, s, given the caller's until and wake times.
   double step_length(double until, double wake) const;
   double acceleration_gap_squared(int robot) const;
@@ -231,7 +233,9 @@ class Fleet {
   /// The carrier's stored-bucket queries (NeighbourLists::any_listed_bucket) during its turn.
   template <class Predicate>
   bool any_listed_bucket(int robot, Predicate&& pred) const {
-    return lists_.any_listed_bucket(robot, robot == turn_carrier_, discs(), pred);
+    // During its turn the carrier's list was made current by begin_turn; otherwise check it now.
+    if (robot != turn_carrier_) lists_.bucket_list_of(robot, discs());
+    return lists_.any_listed_bucket(robot, bucket_carrier_, pred);
   }
   template <class Visit>
   bool any_near(int robot, Visit&& visit, int bands = NeighbourLists::kAllBands) const {

@@ -54,7 +54,7 @@ bool Fleet::position_free_among(int robot, const Vec2& p, RobotCounts&& robot_co
     return discs_overlap(c, br, row_of(bucket_positions_, k), bucket_radii_[k]) &&
            bucket_counts(row_of(bucket_positions_, k));
   };
-  if (lists_.any_stored_bucket(c, br + max_bucket_radius_, discs(), touches)) return false;
+  if (lists_.any_stored_bucket(c, br + max_bucket_radius_, bucket_carrier_, touches)) return false;
   return !params_.robot_interaction || !lists_.robot_grid().any_candidate(c, br + max_bucket_radius_ + lists_.pad(), [&](std::int32_t j) {
     return j != robot && carrying_[j] >= 0 && touches(carrying_[j]);
   });
@@ -93,7 +93,7 @@ bool Fleet::anything_visible(int robot, double radius) const {
   }
   if (!buckets) return false;
   if (radius + max_bucket_radius_ <= lists_.bucket_reach()) return any_listed_bucket(robot, stored_seen);
-  return lists_.any_stored_bucket(p, radius + max_bucket_radius_, discs(), stored_seen);
+  return lists_.any_stored_bucket(p, radius + max_bucket_radius_, bucket_carrier_, stored_seen);
 }
 
 double Fleet::best_evade_heading_of(int robot) const {

@@ -52,10 +52,11 @@ class NeighbourLists {
 
   /// Called when a step of `step` seconds opens: the lists go stale after their budget of steps or time.
   void open_step(double step);
-  /// Rebuilds whatever is stale; `step` is the open step's length. Inline: nearly always nothing to do.
-  void ensure(const FleetDiscs& discs, double step) {
-    if (!robots_valid_ || !buckets_valid_) rebuild(discs, step);
-  }
+  /// Whether a query must first rebuild; nearly always false. The caller builds the FleetDiscs only then:
+  /// making them at every query cost 4 % of a 20-robot run.
+  bool stale() const { return !robots_valid_ || !buckets_valid_; }
+  /// Rebuilds whatever is stale; `step` is the open step's length.
+  void rebuild(const FleetDiscs& discs, double step);
   void robot_jumped() { robots_valid_ = false; }  ///< a robot moved other than by a step (a pickup snap)
   void bucket_placed() { buckets_valid_ = false; }  ///< a stored bucket was teleported
   void bucket_set_down(std::int32_t bucket) { loose_buckets_.push_back(bucket); }
@@ -74,24 +75,23 @@ class NeighbourLists {
 
   /// Makes sure a carrier's stored-bucket list is current for where it stands now.
   const std::vector<std::int32_t>& bucket_list_of(int robot, const FleetDiscs& discs);
-  /// The carrier's own queries: the stored buckets on its list (skipping those picked up since) and those
-  /// set down since the grid was filed, while pred is false. `list_current`: bucket_list_of was called since
-  /// the robot last moved, so its list needs no check. Covers every stored bucket within bucket_reach().
+  /// The carrier's own queries: the stored buckets on its list as bucket_list_of last made it (skipping those
+  /// picked up since) and those set down since the grid was filed, while pred is false. The caller makes
+  /// sure the list is current for where the robot stands; then it covers every stored bucket within
+  /// bucket_reach().
   template <class Predicate>
-  bool any_listed_bucket(int robot, bool list_current, const FleetDiscs& discs, Predicate&& pred) {
-    const std::vector<std::int32_t>& listed =
-        list_current ? bucket_lists_[static_cast<std::size_t>(robot)].buckets : bucket_list_of(robot, discs);
-    for (const std::int32_t k : listed)
-      if (discs.bucket_carrier[k] < 0 && pred(k)) return true;
+  bool any_listed_bucket(int robot, const IndexVector& bucket_carrier, Predicate&& pred) const {
+    for (const std::int32_t k : bucket_lists_[static_cast<std::size_t>(robot)].buckets)
+      if (bucket_carrier[k] < 0 && pred(k)) return true;
     for (const std::int32_t b : loose_buckets_)
-      if (discs.bucket_carrier[b] < 0 && pred(b)) return true;
+      if (bucket_carrier[b] < 0 && pred(b)) return true;
     return false;
   }
   /// Stored buckets near any place `p` for which pred is true: the grid's (skipping those picked up since it
   /// was built), then those set down since.
   template <class Predicate>
-  bool any_stored_bucket(const Vec2& p, double reach, const FleetDiscs& discs, Predicate&& pred) const {
-    auto stored = [&](std::int32_t k) { return discs.bucket_carrier[k] < 0 && pred(k); };
+  bool any_stored_bucket(const Vec2& p, double reach, const IndexVector& bucket_carrier, Predicate&& pred) const {
+    auto stored = [&](std::int32_t k) { return bucket_carrier[k] < 0 && pred(k); };
     for (const std::int32_t b : loose_buckets_)
       if (stored(b)) return true;
     return bucket_grid_.any_candidate(p, reach, stored);
@@ -104,7 +104,6 @@ class NeighbourLists {
   double bucket_reach() const { return bucket_core_reach_; }  ///< same for a carrier's stored buckets
 
  private:
-  void rebuild(const FleetDiscs& discs, double step);
   void set_budget(double step);
   double robot_reach() const;
   double touch_reach() const;

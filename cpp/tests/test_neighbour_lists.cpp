@@ -83,7 +83,7 @@ TEST(NeighbourLists, EveryRobotWithinTheCoreReachIsListedAtEveryStep) {
         p = p.cwiseMax(Vec2::Constant(kRadius)).cwiseMin(Vec2(map.width - kRadius, map.height - kRadius));
         set_row(s.robots, i, p);
       }
-      lists.ensure(s.discs(), dt);
+      if (lists.stale()) lists.rebuild(s.discs(), dt);
       expect_lists_cover_core_reach(lists, s, step);
     }
   }
@@ -96,7 +96,7 @@ TEST(NeighbourLists, TouchBandHoldsEveryRobotThatCanTouchAfterThisStep) {
   const double dt = 1.0 / 60.0;
   NeighbourLists lists(map, reference_reach(), 200, dt);
   lists.open_step(dt);
-  lists.ensure(s.discs(), dt);
+  if (lists.stale()) lists.rebuild(s.discs(), dt);
   // Two robots of radius 4 can touch after one move of at most 50 / 60 each.
   const double touching = 2.0 * kRadius + 2.0 * 50.0 * dt;
   for (int i = 0; i < 200; ++i) {
@@ -121,7 +121,7 @@ TEST(NeighbourLists, StoredBucketQueriesSeeWhatAFullScanSees) {
   Scene s = random_scene(30, 400, map, rng);
   const double dt = 1.0 / 60.0;
   NeighbourLists lists(map, reference_reach(), 30, dt);
-  lists.ensure(s.discs(), dt);
+  if (lists.stale()) lists.rebuild(s.discs(), dt);
   // Robot 0 picks up bucket 5 (the grid was built with it stored), robot 1 sets bucket 9 down elsewhere.
   s.carrying[0] = 5;
   s.bucket_carrier[5] = 0;
@@ -132,7 +132,7 @@ TEST(NeighbourLists, StoredBucketQueriesSeeWhatAFullScanSees) {
     const Vec2 p(x(rng), x(rng));
     const double reach = 20.0;
     std::set<int> seen, expected;
-    lists.any_stored_bucket(p, reach, s.discs(), [&](std::int32_t k) {
+    lists.any_stored_bucket(p, reach, s.bucket_carrier, [&](std::int32_t k) {
       if ((row_of(s.buckets, k) - p).norm() <= reach) seen.insert(k);
       return false;
     });
@@ -143,7 +143,8 @@ TEST(NeighbourLists, StoredBucketQueriesSeeWhatAFullScanSees) {
   }
   // A carrier's own list covers every stored bucket within bucket_reach() of it.
   std::set<int> listed_buckets, expected;
-  lists.any_listed_bucket(0, false, s.discs(), [&](std::int32_t k) {
+  lists.bucket_list_of(0, s.discs());
+  lists.any_listed_bucket(0, s.bucket_carrier, [&](std::int32_t k) {
     listed_buckets.insert(k);
     return false;
   });
