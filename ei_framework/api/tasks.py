@@ -21,6 +21,10 @@ class TaskKind(enum.Enum):
     STORE = "store"  # bucket back to a storage spot
     ROAM = "roam"  # nothing to do: move out of the way
 
+    # Members are singletons compared by identity, so identity hashing is consistent; Enum's own __hash__ is
+    # a Python function (hash of the name), and the time shares look a kind up at every step of every robot.
+    __hash__ = object.__hash__
+
 
 @dataclass(frozen=True)
 class DeliverLetter:

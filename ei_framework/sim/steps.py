@@ -22,6 +22,10 @@ class StepKind(enum.Enum):
     SETDOWN = "setdown"
     TRANSFER = "transfer"  # parked at a station, waiting for the letter or bundle
 
+    # Members are singletons compared by identity, so identity hashing is consistent; Enum's own __hash__ is
+    # a Python function (hash of the name), and the time shares look a kind up at every step of every robot.
+    __hash__ = object.__hash__
+
 
 @dataclass(frozen=True)
 class MoveStep:
