@@ -30,6 +30,11 @@ file(GLOB EI_KERNEL_SOURCES CONFIGURE_DEPENDS kernel/*.cpp)
 add_library(ei_kernel STATIC ${EI_KERNEL_SOURCES})
 target_include_directories(ei_kernel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/kernel)
 target_link_libraries(ei_kernel PUBLIC Eigen3::Eigen)
+# The reference's single-precision arithmetic (kernel/single_precision.hpp) is reproduced bit for bit only
+# if every product and sum is rounded on its own, so no multiply-add may be fused, wherever FMA exists.
+if(NOT MSVC)
+  target_compile_options(ei_kernel PRIVATE -ffp-contract=off)
+endif()
 if(EI_IPO_SUPPORTED AND CMAKE_BUILD_TYPE MATCHES "Release|RelWithDebInfo")
   set_property(TARGET ei_kernel PROPERTY INTERPROCEDURAL_OPTIMIZATION ON)
 endif()

@@ -15,17 +15,6 @@ namespace {
 
 bool finite(double x) { return std::isfinite(x); }
 
-// The reference keeps headings in [0, 2 pi) and velocities in single precision, and rescales a velocity
-// whose rounded components exceed the speed limit. Whether full speed along `heading` does so, rounded as
-// the reference rounds.
-bool overspeeds_in_single_precision(double heading, double max_speed) {
-  const auto direction = static_cast<float>(heading < 0.0 ? heading + 2.0 * M_PI : heading);
-  const auto speed = static_cast<float>(max_speed);
-  const auto x = static_cast<float>(static_cast<double>(speed) * std::cos(static_cast<double>(direction)));
-  const auto y = static_cast<float>(static_cast<double>(speed) * std::sin(static_cast<double>(direction)));
-  return x * x + y * y > speed * speed;
-}
-
 // Converts a per-step probability defined at reference_dt into the probability for a step of dt, so that
 // the expected waiting time in seconds does not depend on the step length.
 double rescale_probability(double p, double dt, double reference_dt) {
@@ -115,11 +104,12 @@ Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const R
   headings_ = Eigen::VectorXd::Zero(n);
   heading_dir_ = Centres::Zero(n, 2);
   heading_dir_.col(0).setOnes();
-  float_overspeed_.assign(static_cast<std::size_t>(n), overspeeds_in_single_precision(0.0, params_.max_speed));
+  single_precision_ = params_.float_velocity_quirk && params_.reference_steps;
+  single_dir_ = heading_dir_;
+  acceleration_until_ = Eigen::VectorXd::Constant(n, -std::numeric_limits<double>::infinity());
   target_speed_ = Eigen::VectorXd::Zero(n);
   frozen_until_ = Eigen::VectorXd::Constant(n, -std::numeric_limits<double>::infinity());
   interrupted_acceleration_end_ = Eigen::VectorXd::Constant(n, -std::numeric_limits<double>::infinity());
-  target_set_time_ = Eigen::VectorXd::Constant(n, -std::numeric_limits<double>::infinity());
   distance_ = Eigen::VectorXd::Zero(n);
   last_conflict_ = Eigen::VectorXd::Constant(n, -std::numeric_limits<double>::infinity());
   last_resume_ = Eigen::VectorXd::Constant(n, -std::numeric_limits<double>::infinity());
@@ -215,7 +205,7 @@ void Fleet::begin_evade(int robot, double commit) {
     // Reference section 7 step 3: turn to the best gap, full speed, drive blindly for the commitment.
     point(robot, best_evade_heading_of(robot));
     target_speed_[robot] = params_.max_speed;
-    target_set_time_[robot] = time_;
+    target_changed(robot);
     cruise_until_[robot] = time_ + commit;
     frustration_[robot] = 0.0;
   }
@@ -233,6 +223,7 @@ void Fleet::begin_drive(int robot, double heading, double speed, double duration
   man_end_[robot] = time_ + duration;
   point(robot, heading);
   target_speed_[robot] = speed;
+  target_changed(robot);
 }
 
 void Fleet::begin_hold(int robot, double duration) {
@@ -242,6 +233,7 @@ void Fleet::begin_hold(int robot, double duration) {
   clear_manoeuvre_state(robot);
   man_end_[robot] = time_ + duration;
   target_speed_[robot] = 0.0;
+  target_changed(robot);
 }
 
 void Fleet::begin_proceed(int robot, double duration) {
@@ -280,8 +272,17 @@ void Fleet::point(int robot, double heading) {
   headings_[robot] = heading;
   heading_dir_(robot, 0) = std::cos(heading);
   heading_dir_(robot, 1) = std::sin(heading);
-  if (params_.float_velocity_quirk && params_.reference_steps)
-    float_overspeed_[static_cast<std::size_t>(robot)] = overspeeds_in_single_precision(heading, params_.max_speed);
+  if (single_precision_) {
+    set_row(single_dir_, robot, single_precision::direction(heading));
+    target_changed(robot);
+  }
+}
+
+void Fleet::target_changed(int robot) {
+  if (!single_precision_) return;
+  const Vec2 target = single_precision::target(target_speed_[robot], row_of(single_dir_, robot));
+  acceleration_until_[robot] =
+      time_ + single_precision::acceleration_time(target, row_of(velocities_, robot), params_.max_accel);
 }
 
 void Fleet::apply_reflex_now(int robot, const Reflex& reflex, const Obstacle& obstacle) {
@@ -388,7 +389,8 @@ std::optional<Event> Fleet::advance(double until, double wake, double checkpoint
       open_step(until, wake);
     }
     ensure_neighbours();
-    if (run_turns() == Outcome::kStop) return end_turn();
+    const Outcome turns = single_precision_ ? run_turns<true>() : run_turns<false>();
+    if (turns == Outcome::kStop) return end_turn();
     close_step();
   }
 }
@@ -409,6 +411,7 @@ void Fleet::open_step(double until, double wake) {
 // where it now is; a rejected move ends its turn (reference section 3). A stop leaves the cursor on the
 // robot whose event the caller must answer; between calls no turn is running, so the caller may pick up or
 // set down buckets and query any robot.
+template <bool kSinglePrecision>
 Fleet::Outcome Fleet::run_turns() {
   const int n = robot_count();
   for (; cursor_ < n; ++cursor_) {
@@ -425,7 +428,7 @@ Fleet::Outcome Fleet::run_turns() {
     if (frozen_until_[i] > time_ + kTimeSlack) continue;
     begin_turn(i);
     bool rejected = false;
-    const Outcome moved = integrate(i, rejected);
+    const Outcome moved = integrate<kSinglePrecision>(i, rejected);
     if (rejected) {
       if (moved == Outcome::kStop) {
         ++cursor_;  // motion was the robot's last act of the step: resume with the next robot
@@ -467,10 +470,18 @@ double Fleet::step_length(double until, double wake) const {
   const double shortest = time_ + params_.min_step;
   const double quick_gap = params_.min_step * params_.max_accel;
   double next = std::min(until, wake);
+  if (single_precision_) {
+    // The reference's acceleration events as it fixed them; one still ahead by any amount counts, as in the
+    // reference, which is what holds a robot at full speed along an overspeeding heading at min_step.
+    for (int i = 0; i < robot_count(); ++i) {
+      next = std::min(next, timed_event_of(i));
+      if (acceleration_until_[i] > time_) next = std::min(next, acceleration_until_[i]);
+      if (next <= shortest) return params_.min_step;
+    }
+    return std::max(std::min(params_.max_step, next - time_), params_.min_step);
+  }
   double smallest_gap = std::numeric_limits<double>::infinity();
-  const bool rounding = params_.float_velocity_quirk;
   for (int i = 0; i < robot_count(); ++i) {
-    if (rounding && pending_by_rounding(i)) return params_.min_step;
     next = std::min(next, timed_event_of(i));
     const double gap = acceleration_gap_squared(i);
     if (gap > 0.0) smallest_gap = std::min(smallest_gap, gap);
@@ -487,30 +498,14 @@ double Fleet::step_length(double until, double wake) const {
 double Fleet::acceleration_gap_squared(int robot) const {
   // Standing and meant to stand: the common case of waiting robots.
   if (target_speed_[robot] == 0.0 && velocities_(robot, 0) == 0.0 && velocities_(robot, 1) == 0.0) return 0.0;
-  Vec2 target = target_speed_[robot] * row_of(heading_dir_, robot);
-  const double target_squared = target.squaredNorm();
-  if (target_squared > params_.max_speed * params_.max_speed) target *= params_.max_speed / std::sqrt(target_squared);
-  const double gap = (target - row_of(velocities_, robot)).squaredNorm();
+  const double gap = (limited_target(robot) - row_of(velocities_, robot)).squaredNorm();
   const double resolvable = kTimeSlack * params_.max_accel;
   return gap > resolvable * resolvable ? gap : 0.0;
 }
 
 double Fleet::acceleration_end(int robot) const {
+  if (single_precision_) return acceleration_until_[robot];
   return time_ + std::sqrt(acceleration_gap_squared(robot)) / params_.max_accel;
-}
-
-// Whether the robot's reference controller sets full speed this step along a heading that overspeeds in
-// single precision, which leaves an acceleration pending by rounding (float_velocity_quirk): a move or an
-// evade, unblocked and uncommitted, already at its (limited) target velocity.
-bool Fleet::pending_by_rounding(int robot) const {
-  if (!float_overspeed_[static_cast<std::size_t>(robot)] || target_speed_[robot] != params_.max_speed) return false;
-  if (target_set_time_[robot] < time_ - kTimeSlack) return false;
-  const double t = time_ + kTimeSlack;
-  if (frozen_until_[robot] > t || cruise_until_[robot] > t) return false;
-  const auto manoeuvre = static_cast<ManoeuvreKind>(manoeuvre_kind_[robot]);
-  const bool moving_to = static_cast<TaskKind>(task_kind_[robot]) == TaskKind::kMoveTo;
-  if (!(manoeuvre == ManoeuvreKind::kEvade || (manoeuvre == ManoeuvreKind::kNone && moving_to))) return false;
-  return acceleration_gap_squared(robot) == 0.0;
 }
 
 // The robot's events other than the end of its acceleration: a block, a commitment, a timed command.

@@ -30,6 +30,7 @@
 #include "reference_quadtree.hpp"
 #include "random.hpp"
 #include "reflex.hpp"
+#include "single_precision.hpp"
 #include "state_features.hpp"
 #include "tabular_learner.hpp"
 
@@ -97,9 +98,11 @@ struct FleetParams {
   /// Reproduce the reference's cruise-commitment estimate, which uses the acceleration time where the
   /// deceleration time belongs (reference section 7 step 8).
   bool cruise_estimate_quirk = true;
-  /// Reproduce the reference's single-precision velocities with reference steps: a robot cruising or
-  /// evading at full speed along a heading whose rounded velocity components exceed the speed limit keeps
-  /// an acceleration pending by rounding, which holds every step at min_step (reference sections 3 and 4).
+  /// Reproduce the reference's single-precision velocities with reference steps (reference sections 3 and
+  /// 4; single_precision.hpp): headings, target velocities and velocities are rounded as the reference
+  /// rounds them, so braking can end a hair short of rest, and a robot cruising or evading at full speed
+  /// along a heading whose rounded velocity components exceed the speed limit keeps an acceleration pending
+  /// by rounding, which holds every step at min_step. A fixed dt always integrates in double precision.
   bool float_velocity_quirk = true;
   /// Reproduce the reference's evade wait test, which asks its quadtree whether the goal is occupied and so
   /// sees only the robots and buckets filed in quadtree leaves near the waiting robot (reference section 9).
@@ -226,8 +229,9 @@ class Fleet {
   double step_length(double until, double wake) const;
   double acceleration_gap_squared(int robot) const;
   double acceleration_end(int robot) const;
+  /// With single_precision_, records the reference's acceleration event after a target or heading change.
+  void target_changed(int robot);
   double timed_event_of(int robot) const;
-  bool pending_by_rounding(int robot) const;
   /// The carrier's stored-bucket queries (NeighbourLists::any_listed_bucket) during its turn.
   template <class Predicate>
   bool any_listed_bucket(int robot, Predicate&& pred) const {
@@ -238,6 +242,7 @@ class Fleet {
     return lists_.any_near(robot, visit, bands);
   }
   void open_step(double until, double wake);
+  template <bool kSinglePrecision>
   Outcome run_turns();  ///< kStop: a stopping event is pending_ and the turn is suspended
   void close_step();
   void begin_turn(int robot);
@@ -250,7 +255,10 @@ class Fleet {
   void decide_by_learner(int robot, EventKind trigger, const Obstacle& obstacle);
   void apply_reflex(int robot, const Reflex& reflex, const Obstacle& obstacle);
   bool proceeds_by_aggression(int robot, int other);
+  /// kSinglePrecision: the reference's single-precision arithmetic (single_precision.hpp).
+  template <bool kSinglePrecision>
   Outcome integrate(int robot, bool& rejected);  ///< rejected: the move was illegal (the robot does not act)
+  Vec2 limited_target(int robot) const;  ///< the target velocity within the speed limit
   Outcome finish_manoeuvre(int robot);
   Outcome run_task(int robot, bool suppress_conflicts);
   ObjectKind move_blocker(int robot, const Vec2& centre, std::int32_t* other) const;
@@ -286,14 +294,18 @@ class Fleet {
   double max_robot_radius_ = 0.0, max_bucket_radius_ = 0.0;
   Centres positions_, velocities_, goal_, bucket_positions_;
   Centres heading_dir_;  // (cos, sin) of headings_, kept in step by point()
-  std::vector<std::uint8_t> float_overspeed_;  // per robot: its heading overspeeds in single precision
+  // float_velocity_quirk with reference steps: velocities follow the reference's single-precision arithmetic.
+  bool single_precision_ = false;
+  Centres single_dir_;  // (cos, sin) of the heading as the reference stores it (single_precision_ only)
+  // single_precision_ only: when the robot's acceleration ends, as the reference fixes it whenever the target
+  // changes (the rounded distance to the unlimited target over the acceleration). In double precision it is
+  // the same moment whenever measured, so it is recomputed instead; in single precision it is not, and the
+  // last step of an acceleration (whether braking leaves a residue) depends on it.
+  Eigen::VectorXd acceleration_until_;
   Eigen::VectorXd headings_, target_speed_, frozen_until_, distance_, last_conflict_, last_resume_;
   // When a robot's acceleration would have ended had its move not been rejected: the reference keeps that
   // moment as a pending event after the collision has stopped the robot.
   Eigen::VectorXd interrupted_acceleration_end_;
-  // When the reference's controllers (move, evade) last set the robot's target velocity: only a setting
-  // recomputes the reference's acceleration event, which float_velocity_quirk depends on.
-  Eigen::VectorXd target_set_time_;
   Counts collisions_;
   Int32Vector carrying_, bucket_carrier_;
   Int8Vector task_kind_, manoeuvre_kind_;

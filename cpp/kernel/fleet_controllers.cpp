@@ -31,10 +31,12 @@ Fleet::Outcome Fleet::run_controller(int robot) {
       if (time_ >= man_end_[robot] - kTimeSlack) return finish_manoeuvre(robot);
       point(robot, man_heading_[robot]);
       target_speed_[robot] = man_speed_[robot];
+      target_changed(robot);
       return Outcome::kContinue;
     case ManoeuvreKind::kHold:
       if (time_ >= man_end_[robot] - kTimeSlack) return finish_manoeuvre(robot);
       target_speed_[robot] = 0.0;
+      target_changed(robot);
       return Outcome::kContinue;
     case ManoeuvreKind::kProceed:
       if (time_ >= man_end_[robot] - kTimeSlack) return finish_manoeuvre(robot);
@@ -62,13 +64,16 @@ Fleet::Outcome Fleet::run_task(int robot, bool suppress_conflicts) {
       if (time_ >= task_end_[robot] - kTimeSlack) {
         task_kind_[robot] = static_cast<std::int8_t>(TaskKind::kIdle);
         target_speed_[robot] = 0.0;
+        target_changed(robot);
         return raise(robot, EventKind::kCommandDone, ObjectKind::kNone, -1);
       }
       point(robot, task_heading_[robot]);
       target_speed_[robot] = task_speed_[robot];
+      target_changed(robot);
       return Outcome::kContinue;
     case TaskKind::kHold:
       target_speed_[robot] = 0.0;
+      target_changed(robot);
       if (time_ >= task_end_[robot] - kTimeSlack) {
         task_kind_[robot] = static_cast<std::int8_t>(TaskKind::kIdle);
         return raise(robot, EventKind::kCommandDone, ObjectKind::kNone, -1);
@@ -76,6 +81,7 @@ Fleet::Outcome Fleet::run_task(int robot, bool suppress_conflicts) {
       return Outcome::kContinue;
     case TaskKind::kIdle:
       target_speed_[robot] = 0.0;
+      target_changed(robot);
       return Outcome::kContinue;
   }
   return Outcome::kContinue;
@@ -86,7 +92,8 @@ Fleet::Outcome Fleet::controller_move_to(int robot, bool suppress_conflicts) {
   const double t = time_;
   const Vec2 p = row_of(positions_, robot);
   const Vec2 velocity = row_of(velocities_, robot);
-  const double speed = velocity.norm();
+  // With single precision, speeds and distances are measured as the reference measures them.
+  const double speed = single_precision_ ? single_precision::length(velocity) : velocity.norm();
   const double radius = robot_radii_[robot];
   const double a = params_.max_accel;
 
@@ -122,10 +129,15 @@ Fleet::Outcome Fleet::controller_move_to(int robot, bool suppress_conflicts) {
   // 5: arrival.
   const Vec2 goal = row_of(goal_, robot);
   const Vec2 to_goal = goal - p;
-  const double distance = to_goal.norm();
+  const double distance = single_precision_ ? single_precision::length(Vec2(single_precision::rounded(goal.x()) -
+                                                                                single_precision::rounded(p.x()),
+                                                                            single_precision::rounded(goal.y()) -
+                                                                                single_precision::rounded(p.y())))
+                                            : to_goal.norm();
   if (distance < params_.arrival_tolerance && speed == 0.0) {
     task_kind_[robot] = static_cast<std::int8_t>(TaskKind::kIdle);
     target_speed_[robot] = 0.0;
+    target_changed(robot);
     frustration_[robot] = 0.0;
     return raise(robot, EventKind::kArrived, ObjectKind::kNone, -1);
   }
@@ -144,7 +156,7 @@ Fleet::Outcome Fleet::controller_move_to(int robot, bool suppress_conflicts) {
   if (off_aim || !aim_on_map) {
     if (distance > 0.0) point(robot, std::atan2(to_goal.y(), to_goal.x()));
     if (speed > 0.0) target_speed_[robot] = 0.0;
-    target_set_time_[robot] = t;
+    target_changed(robot);
     cruise_until_[robot] = acceleration_end(robot);
     return Outcome::kContinue;
   }
@@ -153,6 +165,7 @@ Fleet::Outcome Fleet::controller_move_to(int robot, bool suppress_conflicts) {
   // during the commitment) halves frustration's distance to 1, so a robot in a crowd creeps in slowly.
   if (speed > 0.0 && speed * speed / (2.0 * a) > distance) {
     target_speed_[robot] = 0.0;
+    target_changed(robot);
     cruise_until_[robot] = acceleration_end(robot);
     frustration_[robot] = (frustration_[robot] + 1.0) / 2.0;
     return Outcome::kContinue;
@@ -164,7 +177,7 @@ Fleet::Outcome Fleet::controller_move_to(int robot, bool suppress_conflicts) {
   // axis, which the reference's formula puts in the past (no commitment) when that component is negative.
   const double cruise = params_.max_speed * std::max(1.0 - frustration_[robot], 1.0 / 128.0);
   target_speed_[robot] = cruise;
-  target_set_time_[robot] = t;
+  target_changed(robot);
   const double accel_time = acceleration_end(robot) - t;
   const double accel_distance = speed * accel_time + 0.5 * a * accel_time * accel_time;
   // The reference estimates the braking distance with the acceleration time (quirk); the clean estimate
@@ -174,8 +187,9 @@ Fleet::Outcome Fleet::controller_move_to(int robot, bool suppress_conflicts) {
   if (accel_distance + brake_distance <= distance) {
     cruise_until_[robot] = t + accel_time;
   } else {
-    const bool along_x = std::abs(heading_vec.x()) > std::abs(heading_vec.y());
-    const double component = along_x ? heading_vec.x() : heading_vec.y();
+    const Vec2 dir = single_precision_ ? row_of(single_dir_, robot) : heading_vec;
+    const bool along_x = std::abs(dir.x()) > std::abs(dir.y());
+    const double component = along_x ? dir.x() : dir.y();
     const double axis_speed = along_x ? velocity.x() : velocity.y();
     const double axis_accel = a * component;
     const double root = std::sqrt(2.0 * axis_accel * distance * component + axis_speed * axis_speed);
@@ -270,7 +284,7 @@ Fleet::Outcome Fleet::controller_evade(int robot) {
   const bool target_free = !moving_to || evade_goal_free(robot);
   if (!target_free && random_.bernoulli(wait_probability_)) return Outcome::kContinue;
   target_speed_[robot] = params_.max_speed;
-  target_set_time_[robot] = time_;
+  target_changed(robot);
   point(robot, best_evade_heading_of(robot));
   if (random_.bernoulli(exit_probability_)) return finish_manoeuvre(robot);
   return Outcome::kContinue;

@@ -57,7 +57,46 @@ ObjectKind Fleet::move_blocker(int robot, const Vec2& centre, std::int32_t* othe
   return ObjectKind::kNone;
 }
 
+Vec2 Fleet::limited_target(int robot) const {
+  if (single_precision_) {
+    const Vec2 target = single_precision::target(target_speed_[robot], row_of(single_dir_, robot));
+    return single_precision::speed_limited(target, params_.max_speed);
+  }
+  Vec2 target = target_speed_[robot] * row_of(heading_dir_, robot);
+  const double target_squared = target.squaredNorm();
+  if (target_squared > params_.max_speed * params_.max_speed) target *= params_.max_speed / std::sqrt(target_squared);
+  return target;
+}
+
+namespace {
+
+// The double-precision velocity step: the target within the speed limit, the change within the acceleration
+// limit.
+Vec2 accelerated_in_double(const Vec2& velocity, Vec2 target, double dt, double max_speed, double max_accel) {
+  // Both limits below are tested on squared norms first, with a margin far above rounding: a square root
+  // is taken only near or over a limit, where the exact test decides as before.
+  constexpr double kSafelyBelow = 1.0 - 1e-12;
+  const double speed_floor = max_speed * kSafelyBelow;
+  if (target.squaredNorm() >= speed_floor * speed_floor) {
+    const double target_norm = target.norm();
+    if (target_norm > max_speed) target *= max_speed / target_norm;
+  }
+  const Vec2 change = target - velocity;
+  const double change_limit = max_accel * dt;
+  // A change over the limit by rounding alone reaches the target exactly: braking must end at speed 0
+  // exactly, because arrival and pickup test for it.
+  const double change_cap = change_limit * (1.0 + 1e-9);
+  const double change_floor = change_cap * kSafelyBelow;
+  const double change_squared = change.squaredNorm();
+  const double change_norm = change_squared >= change_floor * change_floor ? std::sqrt(change_squared) : 0.0;
+  if (change_norm > change_cap) return velocity + change * (change_limit / change_norm);
+  return target;
+}
+
+}  // namespace
+
 // Reference section 4: the velocity follows the target within the limits; an illegal move is rejected.
+template <bool kSinglePrecision>
 Fleet::Outcome Fleet::integrate(int robot, bool& rejected) {
   // A robot at rest that is told to stay at rest: the common case of waiting robots, and a no-op below.
   if (target_speed_[robot] == 0.0 && velocities_(robot, 0) == 0.0 && velocities_(robot, 1) == 0.0) {
@@ -65,42 +104,36 @@ Fleet::Outcome Fleet::integrate(int robot, bool& rejected) {
     return Outcome::kContinue;
   }
   const double dt = step_;
-  // Both limits below are tested on squared norms first, with a margin far above rounding: a square root
-  // is taken only near or over a limit, where the exact test decides as before.
-  constexpr double kSafelyBelow = 1.0 - 1e-12;
-  Vec2 target = target_speed_[robot] * row_of(heading_dir_, robot);
-  const double speed_floor = params_.max_speed * kSafelyBelow;
-  if (target.squaredNorm() >= speed_floor * speed_floor) {
-    const double target_norm = target.norm();
-    if (target_norm > params_.max_speed) target *= params_.max_speed / target_norm;
-  }
   Vec2 velocity = row_of(velocities_, robot);
-  const Vec2 change = target - velocity;
-  const double change_limit = params_.max_accel * dt;
-  // A change over the limit by rounding alone reaches the target exactly: braking must end at speed 0
-  // exactly, because arrival and pickup test for it.
-  const double change_cap = change_limit * (1.0 + 1e-9);
-  const double change_floor = change_cap * kSafelyBelow;
-  const double change_squared = change.squaredNorm();
-  const double change_norm = change_squared >= change_floor * change_floor ? std::sqrt(change_squared) : 0.0;
-  if (change_norm > change_cap) {
-    velocity += change * (change_limit / change_norm);
+  if constexpr (kSinglePrecision) {
+    const Vec2 target = single_precision::target(target_speed_[robot], row_of(single_dir_, robot));
+    velocity = single_precision::accelerated(velocity, single_precision::speed_limited(target, params_.max_speed), dt,
+                                             params_.max_accel);
   } else {
-    velocity = target;
+    velocity = accelerated_in_double(velocity, target_speed_[robot] * row_of(heading_dir_, robot), dt,
+                                     params_.max_speed, params_.max_accel);
   }
   if (velocity.isZero(0.0)) {
     set_row(velocities_, robot, Vec2::Zero());
     return Outcome::kContinue;
   }
   const Vec2 from = row_of(positions_, robot);
-  const Vec2 to = from + velocity * dt;
+  Vec2 to;
+  if constexpr (kSinglePrecision) {
+    to = single_precision::moved(from, velocity, dt);
+  } else {
+    to = from + velocity * dt;
+  }
   std::int32_t other = -1;
   const ObjectKind blocker = move_blocker(robot, to, &other);
   if (blocker != ObjectKind::kNone) {
     rejected = true;
-    // The reference set that moment at the robot's last act, at the start of this step.
-    interrupted_acceleration_end_[robot] =
-        time_ - step_ + std::sqrt(acceleration_gap_squared(robot)) / params_.max_accel;
+    // The reference set that moment at the robot's last act, at the start of this step (in single precision
+    // acceleration_until_ keeps it as it is).
+    if constexpr (!kSinglePrecision) {
+      interrupted_acceleration_end_[robot] =
+          time_ - step_ + std::sqrt(acceleration_gap_squared(robot)) / params_.max_accel;
+    }
     set_row(velocities_, robot, Vec2::Zero());
     target_speed_[robot] = 0.0;
     frozen_until_[robot] = time_ + params_.collision_penalty;
@@ -122,5 +155,8 @@ Fleet::Outcome Fleet::integrate(int robot, bool& rejected) {
   }
   return Outcome::kContinue;
 }
+
+template Fleet::Outcome Fleet::integrate<false>(int, bool&);
+template Fleet::Outcome Fleet::integrate<true>(int, bool&);
 
 }  // namespace ei

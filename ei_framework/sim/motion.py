@@ -10,6 +10,8 @@ import math
 from dataclasses import dataclass, fields
 from typing import Any
 
+import numpy as np
+
 from ei_framework import _kernel
 from ei_framework.api.errors import ConfigError
 from ei_framework.world.config import WorldConfig
@@ -30,9 +32,12 @@ class MotionConfig:
         stuck_evaluations: Move evaluations in a row at speed 0 tolerated before the stuck rule fires
             (reference 3); the count is the robot's and only motion resets it.
         cruise_estimate_quirk: Reproduce the reference's braking-point estimate bug.
-        float_velocity_quirk: Reproduce the reference's single-precision velocities, which keep the
-            reference's step at its minimum while some robot cruises at full speed along a heading whose
-            rounded velocity exceeds the limit (only with ``dt=reference``).
+        float_velocity_quirk: Reproduce the reference's single-precision arithmetic of motion (only with
+            ``dt=reference``): headings, target velocities and velocities rounded as it rounds them, the
+            end of an acceleration fixed when the target changes, and step bounds in single precision. A
+            braking can then end a hair short of rest, so the robot is not yet at rest and creeps on; and
+            every step is at its minimum while some robot cruises at full speed along a heading whose
+            rounded velocity exceeds the limit.
         quadtree_wait_quirk: Reproduce the reference's evade wait test, which asks its quadtree whether the
             goal is occupied and so sees only the robots and buckets filed in leaves near the waiting robot;
             false tests every disc.
@@ -110,6 +115,12 @@ def fleet_params(
     params.reference_steps = dt is None
     params.min_step = world.tolerance / 3.0 / world.max_velocity
     params.max_step = 1.8 * world.robot_radius / world.max_velocity
+    if motion.float_velocity_quirk:
+        # The reference computes both bounds in single precision, and its step lengths decide whether a
+        # braking ends at rest (see MotionConfig.float_velocity_quirk).
+        f = np.float32
+        params.min_step = float(f(world.tolerance) / f(3.0) / f(world.max_velocity))
+        params.max_step = float(f(1.8) * f(world.robot_radius) / f(world.max_velocity))
     if dt is not None:
         params.dt = dt
     params.max_speed = world.max_velocity
