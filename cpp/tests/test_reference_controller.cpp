@@ -179,9 +179,11 @@ TEST(ReferenceSteps, AnAccelerationEndsOnItsOwnEvent) {
   // The drive acts at the end of the first step (0.144 s: nothing pending, the robot has no target yet);
   // from rest to 50 then takes 0.5 s, to 0.644 s: steps of 0.144 to 0.288, 0.432 and 0.576, then the
   // acceleration's own event cuts the next step to 0.068. After that nothing is pending until the drive's
-  // end at 10 s: max_step again. Checkpoints return after every step without shaping any.
+  // end at 10 s: max_step again. Checkpoints return after every step without shaping any. In double
+  // precision: single_precision.hpp's rounding is pinned in SinglePrecision.* and the Python kernel tests.
   FleetParams params;
   params.reference_steps = true;
+  params.float_velocity_quirk = false;
   Fleet f = make_fleet(params, {{20.0, 150.0}});
   f.drive(0, 0.0, 50.0, 10.0);
   const double ends[] = {0.144, 0.288, 0.432, 0.576, 0.644, 0.788};
