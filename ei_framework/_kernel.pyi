@@ -167,7 +167,7 @@ class FleetParams:
     reference_dt: float  # seconds; the fixed step the probabilities are defined at
     stuck_evaluations: int  # move evaluations in a row at speed 0 before BLOCKED
     cruise_estimate_quirk: bool  # reference bug in the cruise commitment estimate
-    float_velocity_quirk: bool  # reference steps: single-precision rounding holds some steps at min_step
+    float_velocity_quirk: bool  # reference steps: the reference's single-precision motion arithmetic
     quadtree_wait_quirk: bool  # evade wait test sees only discs in quadtree leaves near the robot (reference)
     robot_interaction: bool  # False = GoThru (robots, and the buckets they carry, pass through each other)
     bucket_interaction: bool  # False with robot_interaction False = nothing interacts but walls

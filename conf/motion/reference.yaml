@@ -7,7 +7,7 @@ evade_exit_probability: 0.5   # per reference step: leave evade once allowed
 reference_dt_s: 0.016666666666666666  # the step those probabilities are defined at
 stuck_evaluations: 3          # move evaluations at speed 0 before the stuck rule fires
 cruise_estimate_quirk: true   # reference bug in the braking-point estimate
-float_velocity_quirk: true    # reference's single-precision velocities hold some full-speed steps at 1/60 s
+float_velocity_quirk: true    # reference's single-precision motion: brakings can stop short of rest
 quadtree_wait_quirk: true     # reference's evade wait test sees only discs in quadtree leaves near the robot
 south_wall_quirk: true        # reference bug: y = 0 wall at bearing 3*pi/2 in gap seeking
 conflict_walls: false         # count walls in the conflict test (the reference does not)
