@@ -20,7 +20,8 @@ START = (25.0, 150.0)
 def lone_fleet(quirk: bool) -> k.Fleet:
     world = WorldConfig()
     params = fleet_params(world, MotionConfig(float_velocity_quirk=quirk), dt=None, seed=0)
-    return k.Fleet(params, np.array([START]), np.array([world.robot_radius]), np.zeros((0, 2)), np.zeros(0))
+    robots = k.Discs(np.array([START]), np.array([world.robot_radius]))
+    return k.Fleet(params, robots, k.Discs(np.zeros((0, 2)), np.zeros(0)))
 
 
 def step_once(fleet: k.Fleet):
