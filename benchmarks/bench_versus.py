@@ -1,8 +1,12 @@
 """Speed side by side in one run on one machine: this install, a baseline install and the Java reference loop.
 
 Machines here differ by 3x from one session to the next, so a speed claim is a ratio measured in one run.
-For each robot count and seed this bench times the simulation loop (the record's ``wall_seconds``) of the
-default ``ei-run`` configuration for ``--duration`` simulated seconds:
+For each robot count and seed this bench times a run of the default ``ei-run`` configuration for
+``--duration`` simulated seconds: ``Simulation.run()``, the loop and the summary record. The summary counts
+because where work happens moved between versions: session 4's main costed the learning telemetry in the
+summary, after the loop (2 ms of a 95-ms run at 20 robots, 14 ms of 460 at 100), today's costs it as the
+episodes stream in, inside the loop. The loop alone (the record's ``wall_seconds``) would bill one version
+for work the other does after it. The world build is excluded on both sides. It is timed:
 
 * in this interpreter's install;
 * in ``--baseline-python``, another interpreter with another install of ei_framework (for example the
@@ -49,17 +53,21 @@ overrides = [f"robots={robots}", f"seed={seed}", f"duration={duration}", f"windo
 with initialize_config_dir(config_dir=str(conf_dir()), version_base=None):
     cfg = compose("config", overrides=overrides)
 spec = specs_from_config(OmegaConf.to_container(cfg, resolve=True))[0]
+import time
 best = None
 for _ in range(repeats):
-    record = Simulation(spec).run()
-    if best is None or record["wall_seconds"] < best["wall_seconds"]:
+    sim = Simulation(spec)
+    started = time.perf_counter()
+    record = sim.run()
+    record["run_seconds"] = time.perf_counter() - started
+    if best is None or record["run_seconds"] < best["run_seconds"]:
         best = record
-print(json.dumps({k: best[k] for k in ("wall_seconds", "kernel_steps", "letters_placed")}))
+print(json.dumps({k: best[k] for k in ("run_seconds", "wall_seconds", "kernel_steps", "letters_placed")}))
 """
 
 
 def python_loop(python: str, robots: int, seed: int, duration: float, repeats: int) -> dict:
-    """The fastest of ``repeats`` loop timings of one configuration in the given interpreter."""
+    """The fastest of ``repeats`` run timings (loop and summary) of one configuration in that interpreter."""
     env = dict(os.environ, OPENBLAS_NUM_THREADS="1")
     out = subprocess.run(
         [python, "-c", WORKER, str(robots), str(seed), str(duration), str(repeats)],
@@ -121,8 +129,8 @@ def main() -> int:
             if args.java_command:
                 java.append(java_loop(args.java_command, robots, seed, args.repeats))
         med = statistics.median
-        rate = args.duration / med([r["wall_seconds"] for r in ours])
-        base_rate = args.duration / med([r["wall_seconds"] for r in base])
+        rate = args.duration / med([r["run_seconds"] for r in ours])
+        base_rate = args.duration / med([r["run_seconds"] for r in base])
         verdicts = ["PASS" if rate >= base_rate else "FAIL"]
         java_cells = ["-", "-", "-"]
         if java:

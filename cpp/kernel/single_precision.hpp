@@ -81,6 +81,8 @@ inline Vec2 speed_limited(const Vec2& target, double max_speed) {
 inline Vec2 accelerated(const Vec2& old, const Vec2& wanted, double dt, double max_accel) {
   const float ox = rounded(old.x()), oy = rounded(old.y());
   const float wx = rounded(wanted.x()), wy = rounded(wanted.y());
+  // Cruising at the target: a zero change has rate 0, within any limit (and spares two divisions).
+  if (wx == ox && wy == oy) return Vec2(wx, wy);
   // The change is a float difference; its rate over the double step is rounded to float.
   const double rate_x = rounded(rounded(wx - ox) / dt);
   const double rate_y = rounded(rounded(wy - oy) / dt);
