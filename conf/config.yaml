@@ -18,6 +18,7 @@ replications: 1       # seeds per job (they share one Hydra start-up)
 jobs: 1               # processes for the replications of this job (1 = in process)
 duration: 600.0       # simulated seconds per replication
 window: 300.0         # the last `window` seconds are the measurement window
+warmup: 0.0           # simulated seconds before `duration`, unmeasured: every statistic restarts at its end
 dt: reference         # reference: to the earliest robot or station event, in [1/60, 0.144] s; or a fixed step in seconds
 use_reflexes: true    # let the kernel apply fixed methods' answers itself (identical results, faster)
 use_kernel_learner: true  # let the kernel run stateless_q/multistate_q/random itself (identical results, faster)

@@ -53,7 +53,7 @@ def _render(spec: RunSpec, kind: str) -> dict[str, Any]:
 
     sim = Simulation(spec)
     if kind == "gif":
-        recorder = FrameRecorder.spread_over(spec.duration_s, max_frames=120)
+        recorder = FrameRecorder.spread_over(spec.end_s, max_frames=120)
         record = sim.run(observer=recorder)
         render_gif(recorder.frames, Path("run.gif"))
     else:

@@ -46,6 +46,7 @@ TOP_LEVEL_KEYS = frozenset(
         "jobs",
         "duration",
         "window",
+        "warmup",
         "dt",
         "use_reflexes",
         "use_kernel_learner",
@@ -272,6 +273,7 @@ def specs_from_config(cfg: dict[str, Any], *, outside_learner: bool = False) -> 
     jobs = _number(cfg, "jobs", int)
     duration = _number(cfg, "duration", float)
     window = _number(cfg, "window", float)
+    warmup = _number(cfg, "warmup", float)
     dt = time_step(cfg["dt"], world)
     _check_kernel_params(world, motion, dt)
     _check_state_space(state, world)
@@ -294,6 +296,10 @@ def specs_from_config(cfg: dict[str, Any], *, outside_learner: bool = False) -> 
         raise ConfigError(f"jobs={jobs} is invalid: must be >= 1")
     if not (math.isfinite(duration) and duration > 0):
         raise ConfigError(f"duration={duration} is invalid: must be a finite number of seconds > 0")
+    if not (math.isfinite(warmup) and warmup >= 0):
+        raise ConfigError(
+            f"warmup={warmup} is invalid: must be a finite number of seconds >= 0 (0: no warm-up)"
+        )
     if not (0 < window <= duration):
         raise ConfigError(f"window={window} is invalid: must be in (0, duration={duration}] seconds")
     if cfg["render"] not in RENDER_CHOICES:
@@ -316,6 +322,7 @@ def specs_from_config(cfg: dict[str, Any], *, outside_learner: bool = False) -> 
         seed=seed,
         duration_s=duration,
         window_s=window,
+        warmup_s=warmup,
         dt_s=dt,
         use_reflexes=cfg["use_reflexes"],
         use_kernel_learner=cfg["use_kernel_learner"],

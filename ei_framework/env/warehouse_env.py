@@ -86,7 +86,7 @@ class WarehouseEnv(AECEnv):  # type: ignore[misc]
         features = [_feature(c, spec.world) for c in spec.state]
         rule = ConeRule.of(fleet_params(spec.world, spec.motion, dt=spec.dt_s, seed=0))
         self._layout = ObservationLayout(
-            features, nearest_obstacles, rule, spec.world.max_velocity, spec.duration_s
+            features, nearest_obstacles, rule, spec.world.max_velocity, spec.end_s
         )
         self.observation_names = self._layout.names
         n_actions = len(spec.actions or (spec.method,))

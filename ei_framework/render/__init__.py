@@ -2,7 +2,7 @@
 
 Typical use::
 
-    recorder = FrameRecorder.spread_over(spec.duration_s, max_frames=120)
+    recorder = FrameRecorder.spread_over(spec.end_s, max_frames=120)
     sim.run(observer=recorder)
     render_png(sim, "final.png")
     render_gif(recorder.frames, "run.gif")

@@ -72,7 +72,7 @@ class Scene:
             robot_radius=config.robot_radius,
             bucket_radius=config.bucket_radius,
             bucket_capacity=config.bucket_capacity,
-            duration_s=sim.spec.duration_s,
+            duration_s=sim.spec.end_s,
             action_labels=tuple(action.describe() for action in sim.coordinator.actions),
             choice_rule="greedy" if sim.coordinator.kernel_learner else "latest",
         )

@@ -24,8 +24,11 @@ class RunSpec:
     Attributes:
         robots: Fleet size.
         seed: Seeds every random stream of the run (world, placement, kernel, plugins).
-        duration_s: Simulated seconds.
+        duration_s: Simulated seconds that are measured.
         window_s: The last ``window_s`` seconds are the measurement window.
+        warmup_s: Simulated seconds before the measured ``duration_s``. At their end every statistic starts
+            again from zero, as the reference's statistics reset does after its warm-up; the robots, the
+            stock and the learners carry on. 0 measures from the start.
         dt_s: A fixed kernel step in seconds, or None for the reference's time advance (each step runs to
             the earliest robot or station event, clamped to [1/60, 0.144] s for the default world).
         use_reflexes: Let the kernel apply fixed methods' answers itself (a speed-up; results are equal).
@@ -50,7 +53,13 @@ class RunSpec:
     seed: int = 0
     duration_s: float = 600.0
     window_s: float = 300.0
+    warmup_s: float = 0.0
     dt_s: float | None = None
     use_reflexes: bool = True
     use_kernel_learner: bool = True
     record: dict[str, Any] = field(default_factory=dict)  # the resolved config, echoed into results
+
+    @property
+    def end_s(self) -> float:
+        """When the run ends on the simulation clock: the warm-up, then the measured duration."""
+        return self.warmup_s + self.duration_s

@@ -102,9 +102,7 @@ class Simulation:
         self.shares = TimeShares(spec.robots)
         self.intervals = IntervalBook(spec.robots)
         self._agenda = StationAgenda(self._all_stations())
-        self.executor = TaskExecutor(
-            self.state, self.allocator.next_task, self._station_touched, self.shares
-        )
+        self.executor = TaskExecutor(self.state, self.allocator.next_task, self._station_touched, self.shares)
         choices = spec.actions or (spec.method,)
         methods = [_instance(METHODS, c, self.fleet, method_rng) for c in choices]
         features = [_instance(STATE_FEATURES, c, world) for c in spec.state]
@@ -127,13 +125,16 @@ class Simulation:
             use_kernel_learner=spec.use_kernel_learner,
             trace=trace_decisions,
         )
-        self.learning = LearningTelemetry(self.coordinator, spec.duration_s - spec.window_s)
+        self.learning = LearningTelemetry(self.coordinator, spec.end_s - spec.window_s)
         self.intervals.on_episodes = self.learning.add
         if self.coordinator.task_feature is not None:
             # The kernel learner reads the task feature from a value Python keeps current.
             self.executor.on_task_change = self.coordinator.task_changed
         self._station_wake = math.inf
         self._stations_dirty = True
+        # The counters at the end of the warm-up (the origin of every whole-run statistic) and at the opening
+        # of the measurement window; None until then.
+        self._baseline: dict[str, Any] | None = None
         self._window_snapshot: dict[str, Any] | None = None
         self._wall_seconds: float | None = None
 
@@ -158,7 +159,8 @@ class Simulation:
         """
         spec = self.spec
         fleet = self.fleet
-        end = spec.duration_s
+        warmup_end = spec.warmup_s
+        end = spec.end_s
         window_start = end - spec.window_s
         next_drain = LOG_DRAIN_INTERVAL_S
         step_finished = self.executor.step_finished
@@ -168,11 +170,14 @@ class Simulation:
         # asks for its first task while no station has a word or a bundle, and roams.
         self.executor.start(0.0)
         self.warehouse.settle()
+        if warmup_end <= 0.0:
+            self._baseline = self._counters(0.0)
         if window_start <= 0.0:
             self._open_window(0.0)
-        # The hard stops (end, window opening) cut a step; a station's next event ends one as a robot event
-        # does; log drains only take control back. They move only when reached, so they are recomputed there.
-        next_stop = min(end, window_start if self._window_snapshot is None else math.inf)
+        # The hard stops (end, warm-up end, window opening) cut a step, as the reference's separate update
+        # calls do; a station's next event ends one as a robot event does; log drains only take control back.
+        # They move only when reached, so they are recomputed there.
+        next_stop = self._next_stop(warmup_end, window_start, end)
         while True:
             if self._stations_dirty:
                 self._station_wake = self._agenda.next_time()
@@ -195,13 +200,15 @@ class Simulation:
             if reached >= next_drain:
                 self.intervals.record(fleet.drain_log())
                 next_drain += LOG_DRAIN_INTERVAL_S
+            if self._baseline is None and reached >= warmup_end:
+                self._end_warmup(now)
             if self._window_snapshot is None and reached >= window_start:
                 self._open_window(now)
             if observer is not None:
                 observer(self)
             if reached >= end:
                 break
-            next_stop = min(end, window_start if self._window_snapshot is None else math.inf)
+            next_stop = self._next_stop(warmup_end, window_start, end)
         self._wall_seconds = time.perf_counter() - started
         self.intervals.record(fleet.drain_log())
         self.shares.close(fleet.time)
@@ -232,17 +239,44 @@ class Simulation:
         self.warehouse.settle()
         self._stations_dirty = True
 
-    def _open_window(self, now: float) -> None:
-        self.intervals.record(self.fleet.drain_log())
-        self.intervals.restart(now)
-        self.shares.restart(now)
-        self._window_snapshot = {
+    def _next_stop(self, warmup_end: float, window_start: float, end: float) -> float:
+        stop = end
+        if self._baseline is None:
+            stop = min(stop, warmup_end)
+        if self._window_snapshot is None:
+            stop = min(stop, window_start)
+        return stop
+
+    def _counters(self, now: float) -> dict[str, Any]:
+        """Every counter the summary reports as a difference: at the warm-up's end and the window opening."""
+        return {
             "time": now,
             "letters_placed": self.warehouse.letters_placed,
             "words_completed": self.warehouse.words_completed,
             "collisions": np.asarray(self.fleet.collisions).sum(axis=0).copy(),
             "distance": float(np.sum(self.fleet.distance_travelled)),
+            "conflicts": self.intervals.total_decisions,
+            "python_decisions": self.coordinator.decisions,
+            "kernel_steps": int(self.fleet.steps_taken),
+            "dropped_requests": self._dropped_requests(),
         }
+
+    def _dropped_requests(self) -> int:
+        return int(sum(s.dropped_requests for s in self._all_stations()))
+
+    def _end_warmup(self, now: float) -> None:
+        """The reference's statistics reset: what follows is measured; robots, stock and learners carry on."""
+        self.intervals.record(self.fleet.drain_log())
+        self.intervals.restart(now)
+        self.shares.restart(now)
+        self.learning.start_at(now)
+        self._baseline = self._counters(now)
+
+    def _open_window(self, now: float) -> None:
+        self.intervals.record(self.fleet.drain_log())
+        self.intervals.restart(now)
+        self.shares.restart(now)
+        self._window_snapshot = self._counters(now)
 
     # ---- results
     def _label(self) -> str:
@@ -256,33 +290,42 @@ class Simulation:
         return label
 
     def _summary(self, wall_seconds: float) -> dict[str, Any]:
+        """The record: whole-run values count from the end of the warm-up, window values from its opening."""
         spec = self.spec
         fleet = self.fleet
         now = fleet.time
-        snap = self._window_snapshot or {}
-        collisions = np.asarray(fleet.collisions).sum(axis=0)
-        window_collisions = collisions - snap.get("collisions", 0)
+        current = self._counters(now)
+        base = self._baseline if self._baseline is not None else current
+        snap = self._window_snapshot if self._window_snapshot is not None else current
+        collisions = current["collisions"] - base["collisions"]
+        window_collisions = current["collisions"] - snap["collisions"]
         active = self.intervals.active_seconds(now)
         passive = self.intervals.passive_seconds(now)
         by_kind = self.intervals.conflicts_by_kind
+        origin = base["time"]
+        # A letter placed at the warm-up's last moment was counted before the reset, as the counters have it.
+        placed = [
+            t - origin
+            for station in self.warehouse.word_stations
+            for t in station.placement_times
+            if t > origin
+        ]
         return {
             "seed": spec.seed,
             "robots": spec.robots,
             "method": self._label(),
             "allocator": spec.allocator.name,
-            "letters_placed": self.warehouse.letters_placed,
-            "letters_placed_window": self.warehouse.letters_placed - snap.get("letters_placed", 0),
+            "letters_placed": current["letters_placed"] - base["letters_placed"],
+            "letters_placed_window": current["letters_placed"] - snap["letters_placed"],
             "letters_timeline_bin_s": TIMELINE_BIN_S,
-            "letters_timeline": letters_timeline(
-                [t for station in self.warehouse.word_stations for t in station.placement_times], now
-            ),
-            "words_completed": self.warehouse.words_completed,
-            "words_completed_window": self.warehouse.words_completed - snap.get("words_completed", 0),
+            "letters_timeline": letters_timeline(placed, now - origin),
+            "words_completed": current["words_completed"] - base["words_completed"],
+            "words_completed_window": current["words_completed"] - snap["words_completed"],
             "collisions": {k: int(v) for k, v in zip(("robot", "bucket", "wall"), collisions, strict=True)},
             "collisions_window": {
                 k: int(v) for k, v in zip(("robot", "bucket", "wall"), window_collisions, strict=True)
             },
-            "conflicts": self.intervals.total_decisions,
+            "conflicts": current["conflicts"] - base["conflicts"],
             "conflicts_window": {
                 "robot": int(by_kind[_kernel.ROBOT]),
                 "bucket": int(by_kind[_kernel.BUCKET]),
@@ -290,15 +333,16 @@ class Simulation:
                 "blocked": int(self.intervals.blocked.sum()),
             },
             "active_share_window": float(active.sum() / max(active.sum() + passive.sum(), 1e-12)),
-            "distance": float(np.sum(fleet.distance_travelled)),
-            "distance_window": float(np.sum(fleet.distance_travelled)) - snap.get("distance", 0.0),
+            "distance": current["distance"] - base["distance"],
+            "distance_window": current["distance"] - snap["distance"],
             "time_shares_window": self.shares.shares(),
-            "dropped_requests": int(sum(s.dropped_requests for s in self._all_stations())),
-            "python_decisions": self.coordinator.decisions,
+            "dropped_requests": current["dropped_requests"] - base["dropped_requests"],
+            "python_decisions": current["python_decisions"] - base["python_decisions"],
             "learning": self.learning.record(now),
-            "sim_seconds": now,
-            "window_seconds": now - snap.get("time", 0.0),
+            "sim_seconds": now - origin,
+            "warmup_seconds": origin,
+            "window_seconds": now - snap["time"],
             "wall_seconds": wall_seconds,
-            "kernel_steps": int(fleet.steps_taken),
+            "kernel_steps": current["kernel_steps"] - base["kernel_steps"],
             "config": spec.record,
         }

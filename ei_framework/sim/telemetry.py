@@ -79,6 +79,9 @@ class LearningTelemetry:
         self.coordinator = coordinator
         self.labels: tuple[str, ...] = coordinator.learner.actions.labels
         self.window_start_s = window_start_s
+        # Start of the measured period (the end of a warm-up): earlier episodes are not reported, and the
+        # timeline's bins count from here.
+        self.origin_s = 0.0
         self._open_bins: dict[int, list[_Episodes]] = {}
         self._bins: dict[int, dict[str, dict[str, float]]] = {}
         self._window: list[_Episodes] = []
@@ -95,7 +98,17 @@ class LearningTelemetry:
         """Cost and file the episodes of one chunk; close the bins no episode can still start in."""
         if len(robot):
             costs = np.asarray(self.coordinator.reward.costs(active, passive), dtype=np.float64)
-            actions = self._actions(robot, kernel_action)
+            actions = self._actions(robot, kernel_action)  # also for the warm-up's: they consume decisions
+            if self.origin_s > 0.0:
+                measured = time > self.origin_s
+                robot, time, costs, actions = (
+                    robot[measured],
+                    time[measured],
+                    costs[measured],
+                    actions[measured],
+                )
+                time = time - self.origin_s
+        if len(robot):
             bins = timeline_bin(time)
             # A chunk's episodes span a few bins; scanning that range avoids np.unique, whose first call in a
             # process imports numpy.ma (tens of milliseconds, a tenth of a short run).
@@ -108,11 +121,18 @@ class LearningTelemetry:
                 self._open_bins.setdefault(k, []).append((robot[mask], costs[mask], actions[mask]))
             # Events are stamped with the end of their step; one at exactly the window start belongs to the
             # step that ended as the window opened, as the summary's window counts have it.
-            in_window = time > self.window_start_s
+            in_window = time > self.window_start_s - self.origin_s
             if in_window.any():
                 self._window.append((robot[in_window], costs[in_window], actions[in_window]))
-        for k in [k for k in self._open_bins if (k + 1) * TIMELINE_BIN_S <= settled_s]:
+        for k in [k for k in self._open_bins if (k + 1) * TIMELINE_BIN_S <= settled_s - self.origin_s]:
             self._close(k)
+
+    def start_at(self, origin_s: float) -> None:
+        """Forget the episodes so far and count from ``origin_s`` (the end of a warm-up)."""
+        self.origin_s = origin_s
+        self._open_bins.clear()
+        self._bins.clear()
+        self._window.clear()
 
     def _actions(self, robot: npt.NDArray[np.int64], kernel_action: npt.NDArray[np.int16]) -> np.ndarray:
         coordinator = self.coordinator
@@ -146,7 +166,7 @@ class LearningTelemetry:
             costs, actions = np.zeros(0), np.zeros(0, dtype=np.int64)
         timeline = [
             {"t0_s": float(t0), "actions": self._bins.get(k, {})}
-            for k, t0 in enumerate(np.arange(0.0, end_s, TIMELINE_BIN_S))
+            for k, t0 in enumerate(np.arange(0.0, end_s - self.origin_s, TIMELINE_BIN_S))
         ]
         learner = coordinator.learner
         state = [coordinator.state_of(r) if learner.uses_state else 0 for r in range(learner.n_robots)]

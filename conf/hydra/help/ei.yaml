@@ -26,6 +26,7 @@ template: |-
     jobs=1             processes for this job's replications
     duration=600.0     simulated seconds per replication
     window=300.0       the last `window` seconds are the measurement window
+    warmup=0.0         unmeasured seconds before `duration` (statistics restart at its end)
     dt=reference       the reference's variable time step, or a fixed step in seconds
     render=none        none | png | gif: pictures of the first replication
     state=[]           state features of multistate_q: position, heading, task
