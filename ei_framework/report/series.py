@@ -174,8 +174,13 @@ def caption(series: list[Series], metric: str, error: str) -> str:
     counts = [len(values) for s in series for values in s.points.values()]
     seeds = sorted({seed for s in series for values in s.points.values() for seed, _ in values})
     parts = [f"Mean {metric} per point; error bars: {ERROR_TEXT[error]}."]
+    warmups = [s.settings.get("warmup") for s in series if _numeric(s.settings.get("warmup"))]
     if durations and windows:
-        parts.append(f"Runs of {_span(durations, ' s')}, measured over the last {_span(windows, ' s')}.")
+        warm = ""
+        if any(w > 0 for w in warmups):
+            warm = f" after an unmeasured warm-up of {_span(warmups, ' s')}"
+        last = _span(windows, " s")
+        parts.append(f"Runs of {_span(durations, ' s')}{warm}, measured over the last {last}.")
     per_point = f"{counts[0]}" if len(set(counts)) == 1 else f"{min(counts)}-{max(counts)}"
     parts.append(f"{per_point} seeds per point (seeds {seeds[0]}..{seeds[-1]}).")
     return " ".join(parts)

@@ -14,7 +14,15 @@ from ei_framework.results_file import write_jsonl_atomically
 
 
 def _record(
-    robots, seed, letters, duration=120.0, window=60.0, method="original", duration_ms=None, robot_hits=0
+    robots,
+    seed,
+    letters,
+    duration=120.0,
+    window=60.0,
+    method="original",
+    duration_ms=None,
+    robot_hits=0,
+    warmup=0.0,
 ):
     method_config = {"name": method} if duration_ms is None else {"name": method, "duration_ms": duration_ms}
     label = method if duration_ms is None else f"{method}({duration_ms}ms)"
@@ -32,6 +40,7 @@ def _record(
             "jobs": 1,
             "duration": duration,
             "window": window,
+            "warmup": warmup,
             "method": method_config,
             "world": {"gothru": False},
         },
@@ -99,6 +108,14 @@ def test_the_caption_says_duration_window_seeds_and_error_bars(tmp_path, capsys)
     assert points[30]["duration"] == "120.0" and points[30]["window"] == "60.0"
     assert points[30]["seeds"] == "[0, 1, 2]" and points[30]["method.name"] == "original"
     assert (tmp_path / "figure.png").stat().st_size > 10_000
+
+
+def test_the_caption_names_a_warm_up(tmp_path, capsys):
+    _job(tmp_path, "a", [_record(10, s, s, duration=600.0, window=300.0, warmup=400.0) for s in range(2)])
+    assert report([str(tmp_path)]) == 0
+    assert "Runs of 600 s after an unmeasured warm-up of 400 s, measured over the last 300 s." in (
+        capsys.readouterr().out
+    )
 
 
 def test_metric_and_x_choose_the_axes(tmp_path, capsys):
