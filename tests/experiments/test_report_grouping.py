@@ -138,9 +138,8 @@ def test_an_unknown_metric_or_x_is_refused_with_the_allowed_names(mixed, capsys)
     assert "--metric letters: not a numeric result of every run; allowed:" in err
     assert "letters_placed_window" in err and "collisions_window.robot" in err
     assert report([str(mixed), "--x", "method.name"]) == 2
-    assert "--x method.name: not a numeric setting of every run; allowed: duration, robots, warmup, window" in (
-        capsys.readouterr().err
-    )
+    allowed = "allowed: duration, robots, warmup, window"
+    assert f"--x method.name: not a numeric setting of every run; {allowed}" in capsys.readouterr().err
 
 
 def test_robot_ticks_are_the_integer_counts():
