@@ -106,6 +106,7 @@ Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const R
   heading_dir_.col(0).setOnes();
   single_precision_ = params_.float_velocity_quirk && params_.reference_steps;
   single_dir_ = heading_dir_;
+  single_target_memo_.setConstant(n, 5, std::numeric_limits<double>::quiet_NaN());  // matches nothing
   acceleration_until_ = Eigen::VectorXd::Constant(n, -std::numeric_limits<double>::infinity());
   target_speed_ = Eigen::VectorXd::Zero(n);
   frozen_until_ = Eigen::VectorXd::Constant(n, -std::numeric_limits<double>::infinity());

@@ -263,6 +263,7 @@ class Fleet {
   template <bool kSinglePrecision>
   Outcome integrate(int robot, bool& rejected);  ///< rejected: the move was illegal (the robot does not act)
   Vec2 limited_target(int robot) const;  ///< the target velocity within the speed limit
+  Vec2 single_limited_target(int robot) const;  ///< the same in single precision, remembered per robot
   Outcome finish_manoeuvre(int robot);
   Outcome run_task(int robot, bool suppress_conflicts);
   ObjectKind move_blocker(int robot, const Vec2& centre, std::int32_t* other) const;
@@ -301,6 +302,10 @@ class Fleet {
   // float_velocity_quirk with reference steps: velocities follow the reference's single-precision arithmetic.
   bool single_precision_ = false;
   Centres single_dir_;  // (cos, sin) of the heading as the reference stores it (single_precision_ only)
+  // single_precision_ only: per robot the target speed and direction last used and the limited target
+  // velocity made of them. Both change only when the robot decides, while every step of a moving robot
+  // needs the velocity, and making it takes eight single-precision round trips.
+  mutable Eigen::Matrix<double, Eigen::Dynamic, 5, Eigen::RowMajor> single_target_memo_;
   // single_precision_ only: when the robot's acceleration ends, as the reference fixes it whenever the target
   // changes (the rounded distance to the unlimited target over the acceleration). In double precision it is
   // the same moment whenever measured, so it is recomputed instead; in single precision it is not, and the

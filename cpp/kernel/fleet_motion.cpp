@@ -3,6 +3,8 @@
 #include "fleet.hpp"
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 namespace ei {
 
@@ -57,11 +59,31 @@ ObjectKind Fleet::move_blocker(int robot, const Vec2& centre, std::int32_t* othe
   return ObjectKind::kNone;
 }
 
+namespace {
+
+// Bit equality: a memo keyed by doubles must tell -0.0 from 0.0, which make targets of different signs.
+bool same_bits(double a, double b) {
+  std::uint64_t x = 0, y = 0;
+  std::memcpy(&x, &a, sizeof x);
+  std::memcpy(&y, &b, sizeof y);
+  return x == y;
+}
+
+}  // namespace
+
+Vec2 Fleet::single_limited_target(int robot) const {
+  const double speed = target_speed_[robot];
+  const double dx = single_dir_(robot, 0), dy = single_dir_(robot, 1);
+  auto memo = single_target_memo_.row(robot);
+  if (same_bits(memo[0], speed) && same_bits(memo[1], dx) && same_bits(memo[2], dy)) return Vec2(memo[3], memo[4]);
+  const Vec2 limited =
+      single_precision::speed_limited(single_precision::target(speed, Vec2(dx, dy)), params_.max_speed);
+  memo << speed, dx, dy, limited.x(), limited.y();
+  return limited;
+}
+
 Vec2 Fleet::limited_target(int robot) const {
-  if (single_precision_) {
-    const Vec2 target = single_precision::target(target_speed_[robot], row_of(single_dir_, robot));
-    return single_precision::speed_limited(target, params_.max_speed);
-  }
+  if (single_precision_) return single_limited_target(robot);
   Vec2 target = target_speed_[robot] * row_of(heading_dir_, robot);
   const double target_squared = target.squaredNorm();
   if (target_squared > params_.max_speed * params_.max_speed) target *= params_.max_speed / std::sqrt(target_squared);
@@ -106,9 +128,7 @@ Fleet::Outcome Fleet::integrate(int robot, bool& rejected) {
   const double dt = step_;
   Vec2 velocity = row_of(velocities_, robot);
   if constexpr (kSinglePrecision) {
-    const Vec2 target = single_precision::target(target_speed_[robot], row_of(single_dir_, robot));
-    velocity = single_precision::accelerated(velocity, single_precision::speed_limited(target, params_.max_speed), dt,
-                                             params_.max_accel);
+    velocity = single_precision::accelerated(velocity, single_limited_target(robot), dt, params_.max_accel);
   } else {
     velocity = accelerated_in_double(velocity, target_speed_[robot] * row_of(heading_dir_, robot), dt,
                                      params_.max_speed, params_.max_accel);
