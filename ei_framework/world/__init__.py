@@ -19,6 +19,7 @@ from ei_framework.world.orders import (
 from ei_framework.world.stations import DropReason, LetterStation, Transfer, WordStation
 from ei_framework.world.storage_grid import StorageGrid
 from ei_framework.world.warehouse import Warehouse, build_warehouse
+from ei_framework.world.waypoint_layout import WaypointKind, WaypointLayout
 
 __all__ = [
     "AvailableBundle",
@@ -32,6 +33,8 @@ __all__ = [
     "StorageSpots",
     "Transfer",
     "Warehouse",
+    "WaypointKind",
+    "WaypointLayout",
     "Word",
     "WordBacklog",
     "WordOrderManager",
