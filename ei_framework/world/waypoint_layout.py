@@ -8,8 +8,8 @@ are, and the allocator reads the spots and the station waypoints.
 
 Waypoint order: the grid nodes row by row (node ``(i, j)``, row i along y, column j along x, has index
 ``i * columns + j``), then per letter station its approach, centre and exit, then the same per word
-station. The order decides ties of the nearest-waypoint query, as the builder's iteration order does in
-the reference.
+station. The order decides ties of the nearest-waypoint query, which the reference breaks in a hash order
+that changes between JVM runs and cannot be matched.
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ IntArray = npt.NDArray[np.int64]
 BoolArray = npt.NDArray[np.bool_]
 
 MARGIN_ROBOT_RADII = 8
-"""The grid keeps this many robot radii of width free beside the two station radii, for the station lanes."""
+"""Width left beside the two station radii, in robot radii: the station queues and their joins lie there."""
 
 STORAGE_BLOCK_COLUMNS = 5
 """Every fifth column is a gap between storage blocks."""
