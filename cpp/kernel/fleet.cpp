@@ -126,6 +126,7 @@ Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const R
   frustration_ = Eigen::VectorXd::Zero(n);
   cruise_until_ = Eigen::VectorXd::Zero(n);
   stuck_count_.assign(static_cast<std::size_t>(n), 0);
+  revalidate_.assign(static_cast<std::size_t>(n), 0);
   man_heading_ = Eigen::VectorXd::Zero(n);
   man_speed_ = Eigen::VectorXd::Zero(n);
   man_end_ = Eigen::VectorXd::Zero(n);
@@ -365,7 +366,19 @@ bool Fleet::setdown(int robot) {
   carrying_[robot] = -1;
   bucket_carrier_[bucket] = -1;
   lists_.bucket_set_down(bucket);
+  mark_overlapped_carriers(bucket);
   return true;
+}
+
+void Fleet::mark_overlapped_carriers(int bucket) {
+  if (!params_.bucket_interaction) return;
+  const Vec2 stored = row_of(bucket_positions_, bucket);
+  for (int j = 0; j < robot_count(); ++j) {
+    const int carried = carrying_[j];
+    if (carried >= 0 && discs_overlap(row_of(bucket_positions_, carried), bucket_radii_[carried], stored,
+                                      bucket_radii_[bucket]))
+      revalidate_[static_cast<std::size_t>(j)] = 1;
+  }
 }
 
 void Fleet::place_bucket(int bucket, const Vec2& centre) {
@@ -376,6 +389,7 @@ void Fleet::place_bucket(int bucket, const Vec2& centre) {
   bucket_positions_.row(bucket) = centre.transpose();
   if (params_.quadtree_wait_quirk) bucket_tree_.moved(bucket, centre);
   lists_.bucket_placed();
+  mark_overlapped_carriers(bucket);
 }
 
 // ---------------------------------------------------------------- stepping

@@ -10,7 +10,8 @@
 //        b. move it: velocity follows the target velocity its last act set, within max speed and max
 //           accel * step, the Euler-integrated move is validated against walls, robots and (when carrying)
 //           buckets, and a rejected move freezes the robot for the collision penalty, counts the collision
-//           by cause and ends its turn;
+//           by cause and ends its turn; a robot at rest is validated where it stands when a setdown or a
+//           placement may have made that illegal (the reference validates every move, also a zero one);
 //        c. run its controller: the active manoeuvre if any, else its task command; a controller may
 //           raise an event (arrived, command done, conflict, blocked);
 //        d. a stopping event suspends the step right here and returns it to the caller, who may install
@@ -262,6 +263,12 @@ class Fleet {
   /// kSinglePrecision: the reference's single-precision arithmetic (single_precision.hpp).
   template <bool kSinglePrecision>
   Outcome integrate(int robot, bool& rejected);  ///< rejected: the move was illegal (the robot does not act)
+  /// The rejection of a move (or of standing still where the robot is): stop, freeze, count, raise.
+  Outcome reject_move(int robot, ObjectKind blocker, std::int32_t other, bool& rejected);
+  /// A robot at rest re-validated where it stands (see revalidate_).
+  Outcome stand(int robot, bool& rejected);
+  /// Marks the carriers whose bucket overlaps bucket `bucket` where it now lies, stored.
+  void mark_overlapped_carriers(int bucket);
   Vec2 limited_target(int robot) const;  ///< the target velocity within the speed limit
   Vec2 single_limited_target(int robot) const;  ///< the same in single precision, remembered per robot
   Outcome finish_manoeuvre(int robot);
@@ -322,6 +329,11 @@ class Fleet {
   std::vector<bool> detect_conflicts_;
   Eigen::VectorXd task_heading_, task_speed_, task_end_, frustration_, cruise_until_;
   std::vector<int> stuck_count_;  // consecutive move_to evaluations at speed 0 (reference section 7 step 4)
+  // The reference validates every move, also the zero move of a robot at rest, so a robot standing where it
+  // may no longer stand is rejected, step after step, and never acts. Only a setdown or a placement can make
+  // a resting robot's position illegal (a carried bucket overlapping one that becomes stored, as under
+  // GoThru); the robots it may have done this to are marked here and validated at rest until legal again.
+  std::vector<std::uint8_t> revalidate_;
   // manoeuvre state
   Eigen::VectorXd man_heading_, man_speed_, man_end_;
   Eigen::VectorXd aggression_;

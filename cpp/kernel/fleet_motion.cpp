@@ -123,7 +123,7 @@ Fleet::Outcome Fleet::integrate(int robot, bool& rejected) {
   // A robot at rest that is told to stay at rest: the common case of waiting robots, and a no-op below.
   if (target_speed_[robot] == 0.0 && velocities_(robot, 0) == 0.0 && velocities_(robot, 1) == 0.0) {
     set_row(velocities_, robot, Vec2::Zero());  // -0.0 becomes +0.0, as the full path does
-    return Outcome::kContinue;
+    return stand(robot, rejected);
   }
   const double dt = step_;
   Vec2 velocity = row_of(velocities_, robot);
@@ -135,7 +135,7 @@ Fleet::Outcome Fleet::integrate(int robot, bool& rejected) {
   }
   if (velocity.isZero(0.0)) {
     set_row(velocities_, robot, Vec2::Zero());
-    return Outcome::kContinue;
+    return stand(robot, rejected);
   }
   const Vec2 from = row_of(positions_, robot);
   Vec2 to;
@@ -147,23 +147,15 @@ Fleet::Outcome Fleet::integrate(int robot, bool& rejected) {
   std::int32_t other = -1;
   const ObjectKind blocker = move_blocker(robot, to, &other);
   if (blocker != ObjectKind::kNone) {
-    rejected = true;
     // The reference set that moment at the robot's last act, at the start of this step (in single precision
     // acceleration_until_ keeps it as it is).
     if constexpr (!kSinglePrecision) {
       interrupted_acceleration_end_[robot] =
           time_ - step_ + std::sqrt(acceleration_gap_squared(robot)) / params_.max_accel;
     }
-    set_row(velocities_, robot, Vec2::Zero());
-    target_speed_[robot] = 0.0;
-    frozen_until_[robot] = time_ + params_.collision_penalty;
-    const int cause = blocker == ObjectKind::kRobot ? 0 : blocker == ObjectKind::kBucket ? 1 : 2;
-    ++collisions_(robot, cause);
-    const Outcome outcome = raise(robot, EventKind::kCollided, blocker, other);
-    // Motion is this robot's last act of the step, so a stop here resumes with the next robot.
-    if (outcome == Outcome::kStop) suspended_ = -1;
-    return outcome;
+    return reject_move(robot, blocker, other, rejected);
   }
+  revalidate_[static_cast<std::size_t>(robot)] = 0;  // it stands where a move was just validated
   set_row(velocities_, robot, velocity);
   set_row(positions_, robot, to);
   if (params_.quadtree_wait_quirk) robot_tree_.moved(robot, to);
@@ -174,6 +166,33 @@ Fleet::Outcome Fleet::integrate(int robot, bool& rejected) {
     if (params_.quadtree_wait_quirk) bucket_tree_.moved(bucket, row_of(bucket_positions_, bucket));
   }
   return Outcome::kContinue;
+}
+
+Fleet::Outcome Fleet::reject_move(int robot, ObjectKind blocker, std::int32_t other, bool& rejected) {
+  rejected = true;
+  set_row(velocities_, robot, Vec2::Zero());
+  target_speed_[robot] = 0.0;
+  frozen_until_[robot] = time_ + params_.collision_penalty;
+  const int cause = blocker == ObjectKind::kRobot ? 0 : blocker == ObjectKind::kBucket ? 1 : 2;
+  ++collisions_(robot, cause);
+  const Outcome outcome = raise(robot, EventKind::kCollided, blocker, other);
+  // Motion is this robot's last act of the step, so a stop here resumes with the next robot.
+  if (outcome == Outcome::kStop) suspended_ = -1;
+  return outcome;
+}
+
+// The reference moves a robot at rest by nothing and validates that too: standing where a bucket was set
+// down onto its carried one is a collision at every step, and the robot never acts until the spot is free.
+Fleet::Outcome Fleet::stand(int robot, bool& rejected) {
+  std::uint8_t& mark = revalidate_[static_cast<std::size_t>(robot)];
+  if (!mark) return Outcome::kContinue;
+  std::int32_t other = -1;
+  const ObjectKind blocker = move_blocker(robot, row_of(positions_, robot), &other);
+  if (blocker == ObjectKind::kNone) {
+    mark = 0;
+    return Outcome::kContinue;
+  }
+  return reject_move(robot, blocker, other, rejected);
 }
 
 template Fleet::Outcome Fleet::integrate<false>(int, bool&);
