@@ -79,6 +79,32 @@ def test_goal_off_the_map_raises_blocked_after_the_stuck_time():
     assert event[0] == pytest.approx(4 * DT)
 
 
+def test_carrier_under_a_bucket_set_down_on_its_own_is_rejected_every_step_until_it_is_free():
+    # GoThru: two carriers whose buckets overlap, which carried buckets may. Robot 1 sets its bucket down,
+    # so robot 0 now stands with its bucket on a stored one. The reference validates every move, also the
+    # zero move of a robot at rest, so robot 0 never acts: no conflict with the bucket 5 units ahead, no
+    # stuck rule, only a bucket collision each time its penalty ends (moves 1, 31, 61, ... at dt = 1/60).
+    fleet = fleet_of([[50.0, 50.0], [55.0, 50.0]], [[50.0, 50.0], [55.0, 50.0]], robot_interaction=False)
+    assert fleet.pickup(0, 0, 2.5) and fleet.pickup(1, 1, 2.5)
+    assert fleet.setdown(1)
+    fleet.move_to(0, 50.0, 150.0)
+    assert fleet.advance(160 * DT) is None
+    log = fleet.drain_log()
+    assert log[["robot", "kind", "other_kind", "other"]].tolist() == [(0, k.COLLIDED, k.BUCKET, 1)] * 6
+    assert log["time"].tolist() == pytest.approx([m * DT for m in (1, 31, 61, 91, 121, 151)])
+    assert fleet.positions[0].tolist() == [50.0, 50.0]
+    assert fleet.headings[0] == 0.0  # it never acted: an act would have turned it to the goal
+    assert fleet.collisions[0].tolist() == [0, 6, 0]
+    # Once the stored bucket is elsewhere the robot stands legally again. Its penalty ends at step 181, where
+    # it acts at rest and wanting no speed yet turns north, sets off at step 182 and moves from step 183:
+    # 18 accelerating moves by step 200, 100 DT^2 (1 + ... + 18) in all.
+    fleet.place_bucket(1, 150.0, 150.0)
+    assert fleet.advance(200 * DT) is None
+    assert fleet.collisions[0].tolist() == [0, 6, 0]
+    assert fleet.headings[0] == pytest.approx(math.pi / 2)
+    assert fleet.positions[0, 1] == pytest.approx(50.0 + 100 * DT * DT * 171)
+
+
 # ------------------------------------------------------------------ a short busy run
 
 
