@@ -264,19 +264,20 @@ class Simulation:
     def _dropped_requests(self) -> int:
         return int(sum(s.dropped_requests for s in self._all_stations()))
 
+    def _restart_counts(self, now: float) -> dict[str, Any]:
+        """Restart the interval books and time shares at ``now``; the counters there, to subtract later."""
+        self.intervals.record(self.fleet.drain_log())
+        self.intervals.restart(now)
+        self.shares.restart(now)
+        return self._counters(now)
+
     def _end_warmup(self, now: float) -> None:
         """The reference's statistics reset: what follows is measured; robots, stock and learners carry on."""
-        self.intervals.record(self.fleet.drain_log())
-        self.intervals.restart(now)
-        self.shares.restart(now)
-        self.learning.start_at(now)
-        self._baseline = self._counters(now)
+        self._baseline = self._restart_counts(now)
+        self.learning.start_at(now)  # after the drain: the warm-up's last episodes are forgotten too
 
     def _open_window(self, now: float) -> None:
-        self.intervals.record(self.fleet.drain_log())
-        self.intervals.restart(now)
-        self.shares.restart(now)
-        self._window_snapshot = self._counters(now)
+        self._window_snapshot = self._restart_counts(now)
 
     # ---- results
     def _label(self) -> str:
