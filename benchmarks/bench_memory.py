@@ -142,8 +142,10 @@ def main() -> None:
         print(json.dumps(soak_child(overrides, duration)))
         return
 
-    print("| case | simulated s | RSS at 600 s (MB) | peak RSS (MB) | peak / RSS at 600 s | within 1.2x "
-          "| loop wall s | same tables as whole-run reference |")
+    print(
+        "| case | simulated s | RSS at 600 s (MB) | peak RSS (MB) | peak / RSS at 600 s | within 1.2x "
+        "| loop wall s | same tables as whole-run reference |"
+    )
     print("| --- | ---: | ---: | ---: | ---: | --- | ---: | --- |")
     for name, (overrides, duration) in CASES.items():
         duration = max(2 * SETTLED_S, duration * args.scale)

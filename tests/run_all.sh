@@ -26,8 +26,9 @@ install_gtest() {
   apt-get install -y -q libgtest-dev || { apt-get update -q && apt-get install -y -q libgtest-dev; }
 }
 
-echo "== ruff check"
+echo "== ruff check, ruff format --check"
 ruff check . || failed+=(ruff)
+ruff format --check . || failed+=(ruff-format)
 
 # The pytest script, unlike `python -m pytest`, does not put the current directory first on sys.path,
 # and pytest's --import-mode=append (pyproject.toml) puts the repository root, which the tests package

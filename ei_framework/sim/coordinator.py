@@ -235,4 +235,3 @@ def _kernel_feature(spec: KernelFeature) -> _kernel.StateFeature:
     if isinstance(spec, KernelHeading):
         return _kernel.StateFeature.heading(spec.bins)
     return _kernel.StateFeature.task(spec.values)
-

@@ -144,14 +144,14 @@ def test_csv_text_a_spreadsheet_would_run_is_escaped_and_numbers_are_not(tmp_pat
     from ei_framework.report.table import write_csv
 
     rows = [
-        {"label": "=HYPERLINK(\"http://x\")", "robots": 10, "delta": -1.5, "note": "+cmd", "at": "@SUM(A1)"},
+        {"label": '=HYPERLINK("http://x")', "robots": 10, "delta": -1.5, "note": "+cmd", "at": "@SUM(A1)"},
         {"label": "original", "robots": 20, "delta": 2.0, "note": "-x", "at": "\tTAB"},
     ]
     path = tmp_path / "results.csv"
     write_csv(rows, path)
     with path.open(newline="") as source:
         read = list(csv.DictReader(source))
-    assert [r["label"] for r in read] == ["'=HYPERLINK(\"http://x\")", "original"]
+    assert [r["label"] for r in read] == ['\'=HYPERLINK("http://x")', "original"]
     assert [r["note"] for r in read] == ["'+cmd", "'-x"]
     assert [r["at"] for r in read] == ["'@SUM(A1)", "'\tTAB"]
     assert [r["delta"] for r in read] == ["-1.5", "2.0"]  # numbers stay numbers

@@ -104,8 +104,11 @@ def episodes_of(log, n_robots, cuts):
     found = []
 
     def listen(robot, time, active, passive, action, settled):
-        found.extend(zip(robot.tolist(), time.tolist(), active.tolist(), passive.tolist(), action.tolist(),
-                         strict=True))
+        found.extend(
+            zip(
+                robot.tolist(), time.tolist(), active.tolist(), passive.tolist(), action.tolist(), strict=True
+            )
+        )
         settled_at.append(settled)
 
     settled_at: list[float] = []
