@@ -86,6 +86,27 @@ class Inventory:
         self._counts[bucket, letter] += n_letters
         self._totals[bucket] += n_letters
 
+    def add_bundles(self, buckets: list[int], letters: list[Letter], n_letters: int) -> None:
+        """Put ``n_letters`` copies of ``letters[i]`` into ``buckets[i]`` for every i, all or none.
+
+        Raises:
+            ValueError: A bucket would overflow, the lists differ in length, or n_letters < 1.
+        """
+        if n_letters < 1:
+            raise ValueError(f"n_letters={n_letters} is invalid: must be >= 1")
+        if len(buckets) != len(letters):
+            raise ValueError(f"{len(buckets)} buckets for {len(letters)} letters: the lists must pair up")
+        index = np.asarray(buckets, dtype=np.int64)
+        added = np.bincount(index, minlength=self.n_buckets) * n_letters
+        over = np.flatnonzero(self._totals + added > self.capacity)
+        if over.size:
+            bucket = int(over[0])
+            raise ValueError(
+                f"bucket {bucket} has room for {self.room(bucket)} letters, not {int(added[bucket])}"
+            )
+        np.add.at(self._counts, (index, np.asarray(letters, dtype=np.int64)), n_letters)
+        self._totals += added
+
     def remove(self, bucket: int, letter: Letter) -> None:
         """Take one copy of a letter out of a bucket (to a word station).
 
@@ -116,6 +137,12 @@ def initial_inventory(config: WorldConfig, dictionary: Dictionary, rng: np.rando
     inventory = Inventory(config.n_buckets, config.bucket_capacity)
     characters = dictionary.character_law()
     colours = colour_law(config)
+    bundle = config.bundle_size
+    # Loads are kept in a Python list and the counts filled in one numpy call at the end: the draws must
+    # come one at a time, in the reference's order, but per-bundle numpy indexing cost more than they do.
+    loads = [0] * config.n_buckets
+    placed_buckets: list[int] = []
+    placed_letters: list[int] = []
     with_room = list(range(config.n_buckets))
     for _ in range(initial_bundle_count(config)):
         if not with_room:
@@ -123,9 +150,12 @@ def initial_inventory(config: WorldConfig, dictionary: Dictionary, rng: np.rando
         letter = bundle_letter(characters, colours, rng)
         slot = int(rng.integers(len(with_room)))
         bucket = with_room[slot]
-        inventory.add(bucket, letter, config.bundle_size)
-        if not inventory.has_room_for(bucket, config.bundle_size):
+        placed_buckets.append(bucket)
+        placed_letters.append(letter)
+        loads[bucket] += bundle
+        if config.bucket_capacity - loads[bucket] < bundle:
             # Swap-remove keeps the draw uniform over the remaining buckets at O(1) cost.
             with_room[slot] = with_room[-1]
             with_room.pop()
+    inventory.add_bundles(placed_buckets, placed_letters, bundle)
     return inventory

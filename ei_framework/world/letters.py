@@ -7,6 +7,7 @@ All randomness comes from a ``numpy.random.Generator`` passed in, so a seeded ru
 
 from __future__ import annotations
 
+from bisect import bisect_right
 from collections.abc import Sequence
 
 import numpy as np
@@ -95,6 +96,10 @@ class CumulativeLaw:
             table = table / table.sum()
         self._cumulative = np.cumsum(table)
         self._cumulative.flags.writeable = False
+        # draw_one bisects this list: a scalar draw through numpy arrays costs several microseconds, and
+        # the initial inventory makes some 1 400 of them per run. bisect_right on the same doubles finds
+        # what searchsorted(side="right") finds.
+        self._cumulative_list = self._cumulative.tolist()
 
     @property
     def n_outcomes(self) -> int:
@@ -114,8 +119,8 @@ class CumulativeLaw:
         return np.minimum(outcomes, self.n_outcomes - 1)
 
     def draw_one(self, rng: np.random.Generator) -> int:
-        """Draw one outcome."""
-        return int(self.draw(rng, 1)[0])
+        """Draw one outcome: the same uniform, and so the same outcome, as ``draw(rng, 1)[0]``."""
+        return min(bisect_right(self._cumulative_list, rng.random()), len(self._cumulative_list) - 1)
 
 
 def word_letters(word: str, colours: CumulativeLaw, rng: np.random.Generator) -> tuple[Letter, ...]:

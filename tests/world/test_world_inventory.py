@@ -73,3 +73,18 @@ def test_add_and_remove_check_capacity_and_presence():
     assert list(inv.buckets_holding(e3)) == [0]
     assert inv.letters_in(0) == [e3]
     assert not inv.counts.flags.writeable
+
+
+def test_add_bundles_adds_every_pair_or_nothing():
+    inv = Inventory(3, capacity=8)
+    e3, a0 = encode("e", 3), encode("a", 0)
+    inv.add_bundles([0, 2, 0], [e3, a0, a0], 4)
+    assert (inv.count(0, e3), inv.count(0, a0), inv.count(2, a0), inv.load(0), inv.load(1)) == (4, 4, 4, 8, 0)
+    # Bucket 2 holds 4; two more bundles of 4 overflow it, so neither is added, nor the one for bucket 1.
+    with pytest.raises(ValueError, match="bucket 2 has room for 4 letters, not 8"):
+        inv.add_bundles([1, 2, 2], [e3, e3, e3], 4)
+    assert (inv.load(1), inv.load(2), inv.total_letters()) == (0, 4, 12)
+    with pytest.raises(ValueError, match="must pair up"):
+        inv.add_bundles([1], [e3, a0], 4)
+    with pytest.raises(ValueError, match="n_letters=0"):
+        inv.add_bundles([1], [e3], 0)

@@ -98,3 +98,23 @@ def test_draws_are_deterministic_given_the_generator():
     a = law.draw(np.random.default_rng(3), 100)
     b = law.draw(np.random.default_rng(3), 100)
     assert (a == b).all()
+
+
+def test_draw_one_is_the_first_of_a_vector_draw_and_handles_the_edges():
+    # Boundaries by hand: u exactly on a cumulative value belongs to the next outcome (side="right"), and a
+    # table summing below 1 puts the shortfall on the last outcome.
+    law = CumulativeLaw([0.25, 0.25, 0.25])
+
+    class Fixed:
+        def __init__(self, u):
+            self.u = u
+
+        def random(self, size=None):
+            return self.u if size is None else np.full(size, self.u)
+
+    expected = {0.0: 0, 0.2499: 0, 0.25: 1, 0.5: 2, 0.7499: 2, 0.75: 2, 0.9999: 2}
+    assert {u: law.draw_one(Fixed(u)) for u in expected} == expected
+    # Against the vector path, draw for draw, over the reference colour table (sums to 1.001).
+    colours = colour_law(WorldConfig())
+    one, many = np.random.default_rng(11), np.random.default_rng(11)
+    assert [colours.draw_one(one) for _ in range(2000)] == colours.draw(many, 2000).tolist()
