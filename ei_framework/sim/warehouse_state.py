@@ -204,11 +204,15 @@ class WarehouseState:
         x is drawn before y, as in the reference.
         """
         r = self.config.robot_radius
-        low = np.array([r, r])
-        high = np.array([self.config.map_width - r, self.config.map_height - r])
-        if near is not None:
-            centre = np.asarray(near, dtype=np.float64)
-            low, high = np.maximum(low, centre - within), np.minimum(high, centre + within)
+        if near is None:
+            # The common case without arrays: a roam is drawn at nearly every task of a crowded run.
+            return Roam(
+                float(rng.uniform(r, self.config.map_width - r)),
+                float(rng.uniform(r, self.config.map_height - r)),
+            )
+        centre = np.asarray(near, dtype=np.float64)
+        low = np.maximum(np.array([r, r]), centre - within)
+        high = np.minimum(np.array([self.config.map_width - r, self.config.map_height - r]), centre + within)
         x = float(rng.uniform(low[0], high[0]))
         y = float(rng.uniform(low[1], high[1]))
         return Roam(x, y)
