@@ -65,6 +65,8 @@ FEATURE_POSITION: Final[int]
 FEATURE_HEADING: Final[int]
 FEATURE_TASK: Final[int]
 
+NO_WAYPOINT: Final[int]  # -1: what WaypointGraph.next_waypoint returns when it finds no step
+
 Event = tuple[float, int, int, int, int]
 """(time_s, robot, kind, other_kind, other) as returned by :meth:`Fleet.advance`."""
 
@@ -534,3 +536,64 @@ def evaluate_dynamic_window(
     Candidates: rest first, then each heading from 0 with its speeds ascending; the first best score wins.
     Walls always count. Checks for signals every 1024 candidates, so Ctrl-C interrupts a long evaluation.
     """
+
+class WaypointGraph:
+    """The greedy world's waypoint graph and route search (``docs/greedy-world.md`` sections 3 and 4).
+
+    Built once from a layout's arrays (:func:`ei_framework.world.waypoint_graph.waypoint_graph` passes them
+    from a ``WaypointLayout``); the arrays are checked and copied, and bad ones raise ``ValueError`` naming
+    the argument. It keeps each waypoint's count of robots whose current waypoint it is, the crowding that
+    the search penalises. The search runs in single precision, as the reference's, and breaks ties between
+    open nodes of equal cost plus estimate by a random priority over waypoints drawn from ``seed`` (the
+    reference's tie order is a JVM hash order that cannot be reproduced).
+    """
+
+    def __init__(
+        self,
+        positions: npt.NDArray[np.float64],  # (N, 2), map units
+        out_offsets: npt.NDArray[
+            np.integer
+        ],  # (N + 1,): w's out-edges are [out_offsets[w], out_offsets[w + 1])
+        edge_target: npt.NDArray[np.integer],  # (E,): heads, no self-loop, no repeated head in a row
+        edge_weight: npt.NDArray[np.float64],  # (E,), map units, >= 0
+        is_storage: npt.NDArray[np.bool_],  # (N,): storage spots
+        *,
+        crowding_penalty: float = 40.0,  # map units per robot on a waypoint: 5 robot diameters at radius 4
+        max_expansions: int = 1000,
+        seed: int = 0,
+    ) -> None: ...
+    def next_waypoint(self, current: int, destination: int, carrying: bool) -> int:
+        """The first waypoint after ``current`` on the route the search finds to ``destination``.
+
+        Best-first on cost plus estimate, the estimate being the straight line to ``destination`` plus
+        ``crowding_penalty`` per robot on the node (none at ``destination``); an open node is replaced when
+        its old cost plus estimate exceeds the new cost; with ``carrying``, storage spots other than
+        ``destination`` are never entered. Returns ``current`` when it is ``destination``, and
+        ``NO_WAYPOINT`` when ``destination`` is unreachable (or ``max_expansions`` is 0); after
+        ``max_expansions`` expansions, the first step towards the node taken next. ValueError if an index is
+        not a waypoint.
+        """
+    def nearest(self, x: float, y: float) -> int:
+        """The waypoint nearest to (x, y), the first in waypoint order on a tie; ValueError if not finite."""
+    def add_robot(self, waypoint: int) -> None:
+        """One more robot has ``waypoint`` as its current waypoint."""
+    def remove_robot(self, waypoint: int) -> None:
+        """One robot fewer; ValueError if the count is 0."""
+    def set_robot_count(self, waypoint: int, count: int) -> None:
+        """Set the count (>= 0)."""
+    def clear_robot_counts(self) -> None: ...
+    def is_storage(self, waypoint: int) -> bool: ...
+    @property
+    def robot_counts(self) -> npt.NDArray[np.int32]: ...  # (N,), read-only view
+    @property
+    def tie_priority(self) -> npt.NDArray[np.int32]: ...  # (N,), a permutation; the lower is taken first
+    @property
+    def waypoint_count(self) -> int: ...
+    @property
+    def edge_count(self) -> int: ...
+    @property
+    def crowding_penalty(self) -> float: ...  # map units per robot
+    @property
+    def max_expansions(self) -> int: ...
+    @property
+    def seed(self) -> int: ...

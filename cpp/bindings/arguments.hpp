@@ -21,6 +21,7 @@ namespace py = pybind11;
 void bind_geometry(py::module_& m);
 void bind_learning(py::module_& m);
 void bind_fleet(py::module_& m);
+void bind_waypoints(py::module_& m);
 
 [[noreturn]] inline void bad(const std::string& message) { throw py::value_error(message); }
 

@@ -7,4 +7,5 @@ PYBIND11_MODULE(_kernel, m) {
   ei_bind::bind_geometry(m);
   ei_bind::bind_learning(m);
   ei_bind::bind_fleet(m);
+  ei_bind::bind_waypoints(m);
 }

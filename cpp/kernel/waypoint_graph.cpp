@@ -155,10 +155,10 @@ int WaypointGraph::first_step(int node) const {
   return step;
 }
 
-int WaypointGraph::next_waypoint(int from, int destination, bool carrying) {
-  check_waypoint(from, "from");
+int WaypointGraph::next_waypoint(int current, int destination, bool carrying) {
+  check_waypoint(current, "current");
   check_waypoint(destination, "destination");
-  if (from == destination) return from;
+  if (current == destination) return current;
 
   if (++epoch_ == 0) {  // wrapped: forget every mark, which would otherwise look current again
     std::fill(seen_.begin(), seen_.end(), 0);
@@ -166,7 +166,7 @@ int WaypointGraph::next_waypoint(int from, int destination, bool carrying) {
   }
   heap_.clear();
   next_stamp_ = 0;
-  open(from, 0.0f, distance(from, destination), kNoWaypoint);
+  open(current, 0.0f, distance(current, destination), kNoWaypoint);
   int expansions = 0;
   while (!heap_.empty()) {
     std::pop_heap(heap_.begin(), heap_.end(), taken_later);

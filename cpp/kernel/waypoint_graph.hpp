@@ -57,12 +57,12 @@ class WaypointGraph {
                 const std::vector<std::uint8_t>& is_storage, double crowding_penalty = kDefaultCrowdingPenalty,
                 int max_expansions = kDefaultMaxExpansions, std::uint64_t seed = 0);
 
-  /// @brief The first waypoint after `from` on the route the search finds to `destination`.
+  /// @brief The first waypoint after `current` on the route the search finds to `destination`.
   /// @param carrying  whether the robot carries a bucket (then storage spots but the destination are skipped)
-  /// @return the next waypoint, an out-neighbour of `from`; `from` itself when from == destination (already
+  /// @return the next waypoint, an out-neighbour of `current`; `current` itself when it is `destination` (already
   ///   there; the reference returns nothing, but its driver never asks); kNoWaypoint when `destination` cannot
   ///   be reached, or when max_expansions is 0 (the cap is met at the start itself)
-  int next_waypoint(int from, int destination, bool carrying);
+  int next_waypoint(int current, int destination, bool carrying);
 
   /// @brief The waypoint nearest to (x, y): the first strictly nearer in waypoint order, lengths compared in
   /// double precision (as WaypointLayout.nearest_waypoint does).
