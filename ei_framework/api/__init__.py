@@ -2,7 +2,8 @@
 
 Built-in plugins (the ``ei_plugins`` package) and outside packages use exactly this module; see
 ``docs/plugins.md``. What a plugin sees of a running simulation is typed here too: the views
-(:class:`StateView`, :class:`AllocatorView`), the tasks an allocator returns and the world's parameters.
+(:class:`StateView`, :class:`AllocatorView`, :class:`WaypointView`), the tasks an allocator returns and the
+world's parameters.
 """
 
 from ei_framework.api.allocation import TaskAllocator
@@ -30,6 +31,7 @@ from ei_framework.api.view import (
     StateView,
     StationView,
     StorageView,
+    WaypointView,
     WordManagerView,
 )
 from ei_framework.world.config import WorldConfig
@@ -86,6 +88,7 @@ __all__ = [
     "Task",
     "TaskAllocator",
     "TaskKind",
+    "WaypointView",
     "WordManagerView",
     "WorldConfig",
     "build_params",

@@ -94,7 +94,11 @@ class StorageView(Protocol):
     """The storage spots and which are free."""
 
     def free_spots(self) -> list[int]:
-        """Free spots, oldest first (the reference stores a returning bucket at the oldest)."""
+        """Free spots in the world's order.
+
+        The simple world lists them oldest first (its reference stores a returning bucket at the oldest);
+        the greedy world in spot order, which decides ties of its closest free spot.
+        """
         ...
 
     def position(self, spot: int, /) -> FloatArray:
@@ -230,4 +234,96 @@ class AllocatorView(StateView, Protocol):
 
     def roam(self, rng: np.random.Generator, near: npt.ArrayLike | None = None, within: float = ...) -> Roam:
         """A point to get out of the way: uniform where a robot centre fits, within ``within`` of ``near``."""
+        ...
+
+    # ---- giving back: allocators that keep the reference greedy world's books (docs/greedy-world.md 8.7)
+    def requeue_request(self, request_index: int, /) -> OpenRequest:
+        """Move ``open_requests[request_index]`` to the end of the list, unclaimed; returns it.
+
+        The greedy reference takes the request it chose off the list and appends it again when it cannot
+        serve it now, so each failed search rotates that request to the back.
+        """
+        ...
+
+    def give_back_request(self, request: OpenRequest, /) -> None:
+        """Offer a claimed request again (an aborted task's), at the end of the list."""
+        ...
+
+    def give_back_bundle(self, bundle: AvailableBundle, /) -> None:
+        """Offer a claimed bundle again, at the end of the list."""
+        ...
+
+    def release_bucket(self, bucket: int, /) -> None:
+        """A claimed bucket is idle again (set down, or its pickup failed), at the back of the idle order."""
+        ...
+
+    def release_spot(self, bucket: int, /) -> int:
+        """Free the storage spot a bucket holds; returns the spot.
+
+        The simple world's core calls it when a station task ends; the greedy world's allocator calls it
+        at the pickup, when the reference frees the spot.
+        """
+        ...
+
+
+@runtime_checkable
+class WaypointView(Protocol):
+    """What an allocator reads of the waypoint graph, in worlds that have one (``docs/greedy-world.md``).
+
+    The greedy reference's estimates measure straight lines between waypoints and count robots per
+    waypoint, so an allocator after it needs these facts beside the :class:`AllocatorView`; the
+    simple world has no graph and does not provide them. Waypoints, spots, buckets and stations are
+    indices (spots as in :class:`StorageView`).
+    """
+
+    def current_waypoint(self, robot: int, /) -> int | None:
+        """The waypoint the robot drives to or stands at; None during a free move and before its first route.
+
+        Why: a carried bucket's delivery is scored from it and is no candidate without one (8.3), and a
+        letter-station trip with the carried bucket measures its leg from it (8.4).
+        """
+        ...
+
+    def robots_at_waypoint(self, waypoint: int, /) -> int:
+        """Robots whose current waypoint is ``waypoint`` (driving to it or standing at it).
+
+        Why: the queue estimate of a station grows with the square of this count at its centre (8.3, 8.4).
+        """
+        ...
+
+    def waypoint_position(self, waypoint: int, /) -> FloatArray:
+        """Position of a waypoint, map units, shape (2,).
+
+        Why: the estimates' legs run between waypoints (bucket, spot, station centre), not between the
+        objects' centres, which stand only near them (8.3-8.5).
+        """
+        ...
+
+    def spot_waypoint(self, spot: int, /) -> int:
+        """The waypoint of a storage spot.
+
+        Why: storing on the way measures robot to spot and spot to the next bucket at this waypoint (8.3),
+        and the closest free spot is the one whose waypoint is nearest the robot (8.5).
+        """
+        ...
+
+    def bucket_waypoint(self, bucket: int, /) -> int:
+        """The waypoint a bucket stands on in storage; ValueError for a bucket that is not in storage.
+
+        Why: an idle bucket's legs, to the robot and to a station, start there (8.3, 8.4).
+        """
+        ...
+
+    def word_station_waypoint(self, station: int, /) -> int:
+        """The centre waypoint of a word station.
+
+        Why: a delivery's leg ends there and its queue is counted there (8.3).
+        """
+        ...
+
+    def letter_station_waypoint(self, station: int, /) -> int:
+        """The centre waypoint of a letter station.
+
+        Why: a letter-station trip's leg ends there and its queue is counted there (8.4).
+        """
         ...

@@ -17,7 +17,7 @@ from ei_framework import _kernel
 from ei_framework.api.tasks import DeliverLetter, FetchBundle, Roam, StoreBucket, Task
 from ei_framework.world.inventory import Inventory
 from ei_framework.world.layout import StorageSpots
-from ei_framework.world.orders import LetterManager, WordOrderManager
+from ei_framework.world.orders import AvailableBundle, LetterManager, OpenRequest, WordOrderManager
 from ei_framework.world.stations import LetterStation, WordStation
 from ei_framework.world.warehouse import Warehouse
 
@@ -188,6 +188,22 @@ class WarehouseState:
         self.bucket_busy[bucket] = False
         self._idle_since[bucket] = self._releases
         self._releases += 1
+
+    def requeue_request(self, request_index: int) -> OpenRequest:
+        """Move an open request to the end of the list, unclaimed (the greedy reference's give-back)."""
+        return self.warehouse.word_manager.requeue_open_request(request_index)
+
+    def give_back_request(self, request: OpenRequest) -> None:
+        """Offer a claimed request again, at the end of the list."""
+        self.warehouse.word_manager.append_open_request(request)
+
+    def give_back_bundle(self, bundle: AvailableBundle) -> None:
+        """Offer a claimed bundle again, at the end of the list."""
+        self.warehouse.letter_manager.append_available(bundle)
+
+    def release_spot(self, bucket: int) -> int:
+        """Free the storage spot a bucket holds (the executor's release at the end of a station task)."""
+        return self.warehouse.storage.release(bucket)
 
     def roam(
         self,

@@ -179,6 +179,10 @@ class LetterManager:
         """Offer again a bundle whose task was aborted, first in the list, as the reference does."""
         self._available.insert(0, bundle)
 
+    def append_available(self, bundle: AvailableBundle) -> None:
+        """Offer a bundle again at the end of the list, as the greedy reference gives bundles back."""
+        self._available.append(bundle)
+
 
 def reference_insert_position(rng: np.random.Generator, length: int) -> int:
     """Where the reference inserts a new entry into a list of ``length`` entries.
@@ -246,6 +250,18 @@ class WordOrderManager:
         self._open.insert(0, request)
         self._open_letter_list.insert(0, request.letter)
         self._open_letters[request.letter] += 1
+
+    def append_open_request(self, request: OpenRequest) -> None:
+        """Reopen a request at the end of the list, as the greedy reference gives requests back."""
+        self._open.append(request)
+        self._open_letter_list.append(request.letter)
+        self._open_letters[request.letter] += 1
+
+    def requeue_open_request(self, index: int) -> OpenRequest:
+        """Move an open request to the end of the list (the greedy reference's take and give back)."""
+        request = self.take_open_request(index)
+        self.append_open_request(request)
+        return request
 
     def update(self) -> int:
         """One reference step: each word station with room gets the backlog head word.

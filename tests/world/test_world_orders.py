@@ -181,3 +181,22 @@ def test_settle_fills_every_station():
 def test_backlog_rejects_empty_size():
     with pytest.raises(ValueError, match="number_of_words"):
         WordBacklog(parse_words(b"a\n"), ONE_COLOUR, 0, np.random.default_rng())
+
+
+def test_the_greedy_give_backs_append_at_the_end():
+    # The greedy reference gives requests and bundles back at the end of their lists (its failed searches
+    # rotate a request there); the simple world's return_* put them first.
+    orders, letters, *_ = _world(n_word=1, words=b"ab\n")
+    orders.update()
+    first, second = orders.open_requests
+    assert orders.requeue_open_request(0) == first
+    assert orders.open_requests == [second, first]
+    taken = orders.take_open_request(1)
+    assert not orders.is_requested(taken.letter)
+    orders.append_open_request(taken)
+    assert orders.open_requests == [second, first] and orders.first_request_for(taken.letter) == 1
+    letters.on_new_word((A0, B0))
+    letters.update()
+    bundle = letters.take_available(0)
+    letters.append_available(bundle)
+    assert letters.available[-1] == bundle
