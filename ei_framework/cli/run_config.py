@@ -234,6 +234,21 @@ def _check_kernel_params(world: WorldConfig, motion: MotionConfig, dt: float | N
         raise ConfigError(f"{key}={value!r} is invalid: the kernel refuses it ({error})") from None
 
 
+def _check_allocator_world(allocator: PluginChoice) -> None:
+    """Refuse an allocator that reads a waypoint graph: no world config builds one yet.
+
+    ``world=greedy`` (issue 12, ``docs/greedy-world.md``) is the world that will provide it; until then such
+    an allocator could only fail mid-run or fall back silently, so it is refused here.
+    """
+    if not ALLOCATORS.get(allocator.name).needs_waypoints:
+        return
+    usable = [name for name, cls in ALLOCATORS.items() if not cls.needs_waypoints]
+    raise ConfigError(
+        f"allocator={allocator.name} needs world=greedy, the waypoint-graph world, which does not exist yet; "
+        f"allowed allocators with this world: {', '.join(usable)}"
+    )
+
+
 def _world(values: dict[str, Any]) -> WorldConfig:
     try:
         return WorldConfig.from_mapping(values)
@@ -255,6 +270,7 @@ def specs_from_config(cfg: dict[str, Any], *, outside_learner: bool = False) -> 
     world = _world(dict(cfg["world"]))
     motion = MotionConfig.from_mapping(dict(cfg["motion"]))
     allocator = _plugin(cfg, "allocator", ALLOCATORS)
+    _check_allocator_world(allocator)
     method = _plugin(cfg, "method", METHODS)
     learner = _plugin(cfg, "learner", LEARNERS)
     reward = _plugin(cfg, "reward", REWARDS)

@@ -1,0 +1,76 @@
+"""greedy_reference as a plugin: listed with its parameters, configured from Params, and refused before
+any simulation until a world with a waypoint graph (world=greedy) exists."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+
+import pytest
+from hydra import compose, initialize_config_dir
+from omegaconf import OmegaConf
+
+from ei_framework.api import ALLOCATORS, ConfigError, WaypointView, build_params
+from ei_framework.cli.conf_dir import conf_dir
+from ei_framework.cli.plugins_list import main as ei_plugins
+from ei_framework.cli.run_config import specs_from_config
+from ei_framework.sim.simulation import Simulation
+from tests.allocators.greedy_scene import FakeView, Scene
+from tests.sim.simkit import make_spec
+
+PARAMS = {
+    "queue_gap_robot_diameters": 5.0,
+    "queue_power": 2.0,
+    "random_move_robot_radii": 1.0,
+    "random_move_margin_robot_radii": 8.0,
+    "lose_request_on_failed_pickup": True,
+}
+
+
+def composed(*overrides: str) -> dict:
+    with initialize_config_dir(config_dir=str(conf_dir()), version_base="1.3"):
+        cfg = compose("config", overrides=list(overrides))
+    plain = OmegaConf.to_container(cfg, resolve=True)
+    plain.pop("hydra", None)
+    return plain
+
+
+def test_ei_plugins_lists_it_with_its_parameters(capsys):
+    assert ei_plugins(["--json", "--kind", "allocator"]) == 0
+    (entry,) = [
+        e for e in json.loads(capsys.readouterr().out)["allocator"] if e["name"] == "greedy_reference"
+    ]
+    assert {p["name"]: p["default"] for p in entry["params"]} == PARAMS
+    assert entry["class"] == "ei_plugins.allocators.greedy_reference.GreedyReference"
+    assert entry["doc"].startswith("The reference greedy world's allocator")
+
+
+def test_its_config_node_is_generated_from_params():
+    node = composed("allocator=greedy_reference", "allocator.queue_power=1")["allocator"]
+    assert node == {"name": "greedy_reference", **PARAMS, "queue_power": 1}
+    assert dataclasses.asdict(ALLOCATORS.get("greedy_reference").Params()) == PARAMS
+
+
+def test_a_run_refuses_it_before_anything_is_simulated():
+    with pytest.raises(ConfigError, match=r"allocator=greedy_reference needs world=greedy") as caught:
+        specs_from_config(composed("allocator=greedy_reference"))
+    assert "does not exist yet" in str(caught.value)
+    assert "allowed allocators with this world: greedy, simple" in str(caught.value)
+
+
+def test_a_spec_built_by_hand_is_refused_when_the_allocator_is_made():
+    # The simple world's state is an AllocatorView but no WaypointView.
+    with pytest.raises(ConfigError, match="needs world=greedy"):
+        Simulation(make_spec(allocator="greedy_reference", robots=2, duration_s=1.0, window_s=1.0))
+
+
+def test_the_fake_greedy_view_is_both_views():
+    view = FakeView(Scene(robots=[(100.0, 100.0)], spots=[(145.0, 150.0)], buckets=[0]))
+    assert isinstance(view, WaypointView)
+
+
+@pytest.mark.parametrize("key", [k for k, v in PARAMS.items() if not isinstance(v, bool)])
+def test_bad_parameters_are_refused_by_their_key(key):
+    cls = ALLOCATORS.get("greedy_reference")
+    with pytest.raises(ConfigError, match=rf"allocator\.{key}=-1.0: must be a finite number >= 0"):
+        build_params(cls, "allocator", {key: -1.0})
