@@ -295,13 +295,17 @@ def test_with_every_bucket_full_the_trip_fails_and_nothing_is_taken():
     assert view.letter_manager.items == [bundle("a", 0)] and view.claims == []
 
 
-@pytest.mark.parametrize(("robots", "index"), [(0, 1), (2, 0)])
-def test_a_carried_bucket_with_room_takes_the_bundle_best_from_the_current_waypoint(robots, index):
+@pytest.mark.parametrize(("robots", "on_waypoint", "index"), [(0, True, 1), (2, True, 0), (2, False, 1)])
+def test_a_carried_bucket_with_room_takes_the_bundle_best_from_the_current_waypoint(
+    robots, on_waypoint, index
+):
     # Current waypoint (45, 190): to station 0 hypot(40, 40)/50 = 1.13137, to station 1 hypot(40, 140)/50 =
     # 2.91204. With 2 robots at station 0: max(1.13137, 3.44) = 3.44 > 2.91204, so station 1.
+    # With no current waypoint (the reference would fail) the legs start at the robot's centre (95, 200):
+    # station 1 is hypot(90, 150)/50 = 3.49857 > 3.44, so station 0 again.
     view = letter_scene(robots)
     view.give(0, 2)
-    view.current[0] = view.aisle(0)
+    view.current[0] = view.aisle(0) if on_waypoint else None
     bundles = [bundle("a", 1), bundle("b", 0)]
     view.set_bundles(*bundles)
     assert allocator_for(view).next_task(0) == FetchBundle(2, bundles[index])

@@ -10,7 +10,7 @@ import pytest
 from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
-from ei_framework.api import ALLOCATORS, ConfigError, WaypointView, build_params
+from ei_framework.api import ALLOCATORS, AllocatorView, ConfigError, WaypointView, build_params
 from ei_framework.cli.conf_dir import conf_dir
 from ei_framework.cli.plugins_list import main as ei_plugins
 from ei_framework.cli.run_config import specs_from_config
@@ -66,7 +66,7 @@ def test_a_spec_built_by_hand_is_refused_when_the_allocator_is_made():
 
 def test_the_fake_greedy_view_is_both_views():
     view = FakeView(Scene(robots=[(100.0, 100.0)], spots=[(145.0, 150.0)], buckets=[0]))
-    assert isinstance(view, WaypointView)
+    assert isinstance(view, AllocatorView) and isinstance(view, WaypointView)
 
 
 @pytest.mark.parametrize("key", [k for k, v in PARAMS.items() if not isinstance(v, bool)])
