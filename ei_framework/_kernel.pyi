@@ -40,6 +40,7 @@ TASK_IDLE: Final[int]
 TASK_MOVE_TO: Final[int]
 TASK_DRIVE: Final[int]
 TASK_HOLD: Final[int]
+TASK_ROUTE_TO: Final[int]
 MANOEUVRE_NONE: Final[int]
 MANOEUVRE_EVADE: Final[int]
 MANOEUVRE_DRIVE: Final[int]
@@ -175,7 +176,21 @@ class FleetParams:
     bucket_interaction: bool  # False with robot_interaction False = nothing interacts but walls
     seed: int
     stop_mask: int  # bit k set = event kind k stops advance(); others are only logged
+    # The move rules (cpp/kernel/move_rules.hpp): defaults are the simple world's, use_driver_rules() sets the
+    # greedy world's driver (docs/greedy-world.md sections 5-6).
+    walls_alone_make_gap: bool  # best evade: walls alone give a gap direction (driver)
+    arrival_first: bool  # arrival tested before the conflict test and the stuck rule
+    commitment_evade_test_only: bool  # during a commitment, moving or not, only the evade test runs
+    evade_test_needs_sight: bool  # conflict test and stuck rule only with something within the look-ahead
+    lookahead_floor_radii: float  # look-ahead radius at least this many robot radii (simple 3, driver 2.3)
+    horizon_floor: float  # s, look-ahead horizon at least this (simple 0.001, driver 0.05)
+    stale_horizon_quirk: bool  # with nothing pending the horizon is the last one computed (NaN path)
+    scaled_cruise_estimate: bool  # cruise estimate with frustrated acceleration, goal shortened by tolerance
+    evade_renews_commitment: bool  # evade commits for (sqrt(2ar + v^2) - v) / 2a at each proceed
+    evade_exit_resnaps: bool  # leaving evade re-snaps the current waypoint to the nearest (with a graph)
     def __init__(self) -> None: ...
+    def use_driver_rules(self) -> None:
+        """Set the greedy world's driver: every move rule above and walls_alone_make_gap."""
 
 class Fleet:
     """All robots and buckets of one world, stepped together.
@@ -195,6 +210,21 @@ class Fleet:
         """Stand still for a duration (s, may be inf); COMMAND_DONE at the end."""
     def idle(self, robot: int) -> None:
         """Clear the task command; the robot brakes and stands, raising nothing."""
+    def route_to(self, robot: int, destination: int, detect_conflicts: bool = True) -> None:
+        """Drive along the waypoint graph to waypoint ``destination``; ARRIVED only there.
+
+        The robot's current waypoint (snapped to the nearest when it has none) is its target; at each
+        arrival there, within tolerance and at rest, the graph's next_waypoint gives the next one.
+        ValueError without a graph or for a destination out of range.
+        """
+    def set_waypoint_graph(
+        self, graph: WaypointGraph | None, positions: npt.NDArray[np.float64] | None = None
+    ) -> None:
+        """Attach ``graph`` (None detaches), with its waypoint positions (W, 2) as it was built with.
+
+        Clears every robot's current waypoint; from then on the fleet keeps ``graph.robot_counts`` for its
+        robots, and a move_to leaves the robot's waypoint. ValueError while a robot has a route_to command.
+        """
 
     # Manoeuvres: coordination overrides; when one ends MANOEUVRE_DONE is logged and the task resumes.
     def begin_evade(self, robot: int, commit: float) -> None: ...
@@ -308,6 +338,10 @@ class Fleet:
     def robot_radii(self) -> npt.NDArray[np.float64]: ...  # (N,), map units
     @property
     def bucket_radii(self) -> npt.NDArray[np.float64]: ...  # (M,), map units
+    @property
+    def current_waypoints(self) -> npt.NDArray[np.int32]: ...  # (N,), waypoint driven to or stood at, or -1
+    @property
+    def route_destinations(self) -> npt.NDArray[np.int32]: ...  # (N,), route_to destination, or -1
 
 class MapRect:
     """The map: [0, width] x [0, height], map units; both finite and > 0 (ValueError otherwise)."""

@@ -131,6 +131,7 @@ void bind_fleet(py::module_& m) {
   m.attr("TASK_MOVE_TO") = static_cast<int>(ei::TaskKind::kMoveTo);
   m.attr("TASK_DRIVE") = static_cast<int>(ei::TaskKind::kDrive);
   m.attr("TASK_HOLD") = static_cast<int>(ei::TaskKind::kHold);
+  m.attr("TASK_ROUTE_TO") = static_cast<int>(ei::TaskKind::kRouteTo);
   m.attr("MANOEUVRE_NONE") = static_cast<int>(ei::ManoeuvreKind::kNone);
   m.attr("MANOEUVRE_EVADE") = static_cast<int>(ei::ManoeuvreKind::kEvade);
   m.attr("MANOEUVRE_DRIVE") = static_cast<int>(ei::ManoeuvreKind::kDrive);
@@ -168,6 +169,25 @@ void bind_fleet(py::module_& m) {
   nested_field(params, "cone_walls", &ei::FleetParams::cone, &ei::ConeRule::walls);
   nested_field(params, "evade_radius", &ei::FleetParams::best_evade, &ei::BestEvadeOptions::radius);
   nested_field(params, "south_wall_quirk", &ei::FleetParams::best_evade, &ei::BestEvadeOptions::south_wall_quirk);
+  nested_field(params, "walls_alone_make_gap", &ei::FleetParams::best_evade,
+               &ei::BestEvadeOptions::walls_alone_make_gap);
+  nested_field(params, "arrival_first", &ei::FleetParams::move_rules, &ei::MoveRules::arrival_first);
+  nested_field(params, "commitment_evade_test_only", &ei::FleetParams::move_rules,
+               &ei::MoveRules::commitment_evade_test_only);
+  nested_field(params, "evade_test_needs_sight", &ei::FleetParams::move_rules, &ei::MoveRules::evade_test_needs_sight);
+  nested_field(params, "lookahead_floor_radii", &ei::FleetParams::move_rules, &ei::MoveRules::lookahead_floor_radii);
+  nested_field(params, "horizon_floor", &ei::FleetParams::move_rules, &ei::MoveRules::horizon_floor);
+  nested_field(params, "stale_horizon_quirk", &ei::FleetParams::move_rules, &ei::MoveRules::stale_horizon_quirk);
+  nested_field(params, "scaled_cruise_estimate", &ei::FleetParams::move_rules,
+               &ei::MoveRules::scaled_cruise_estimate);
+  nested_field(params, "evade_renews_commitment", &ei::FleetParams::move_rules,
+               &ei::MoveRules::evade_renews_commitment);
+  nested_field(params, "evade_exit_resnaps", &ei::FleetParams::move_rules, &ei::MoveRules::evade_exit_resnaps);
+  // The greedy world's driver in one call: its move rules and its walls-alone gap seeking.
+  params.def("use_driver_rules", [](ei::FleetParams& p) {
+    p.move_rules = ei::MoveRules::driver();
+    p.best_evade.walls_alone_make_gap = true;
+  });
 
   py::class_<ei::Fleet> fleet(m, "Fleet");
   fleet
@@ -182,6 +202,21 @@ void bind_fleet(py::module_& m) {
       .def("drive", &ei::Fleet::drive, py::arg("robot"), py::arg("heading"), py::arg("speed"), py::arg("duration"))
       .def("hold", &ei::Fleet::hold, py::arg("robot"), py::arg("duration"))
       .def("idle", &ei::Fleet::idle, py::arg("robot"))
+      .def("route_to", &ei::Fleet::route_to, py::arg("robot"), py::arg("destination"),
+           py::arg("detect_conflicts") = true)
+      .def(
+          "set_waypoint_graph",
+          [](ei::Fleet& f, ei::WaypointGraph* graph, const py::handle& positions) {
+            if (graph == nullptr) {
+              f.set_waypoint_graph(nullptr, ei::Centres(0, 2));
+              return;
+            }
+            if (positions.is_none()) bad("set_waypoint_graph needs the graph's waypoint positions");
+            const FloatArray xy = float_array(positions, "positions", 2);
+            f.set_waypoint_graph(graph, as_centres(xy));
+          },
+          // The fleet keeps a pointer to the graph: the graph lives at least as long as the fleet.
+          py::arg("graph").none(true), py::arg("positions") = py::none(), py::keep_alive<1, 2>())
       .def("begin_evade", &ei::Fleet::begin_evade, py::arg("robot"), py::arg("commit"))
       .def("begin_drive", &ei::Fleet::begin_drive, py::arg("robot"), py::arg("heading"), py::arg("speed"),
            py::arg("duration"))
@@ -290,6 +325,8 @@ void bind_fleet(py::module_& m) {
   state_view(fleet, "bucket_carriers", &ei::Fleet::bucket_carriers);
   state_view(fleet, "robot_radii", &ei::Fleet::robot_radii);
   state_view(fleet, "bucket_radii", &ei::Fleet::bucket_radii);
+  state_view(fleet, "current_waypoints", &ei::Fleet::current_waypoints);
+  state_view(fleet, "route_destinations", &ei::Fleet::route_destinations);
 }
 
 }  // namespace ei_bind

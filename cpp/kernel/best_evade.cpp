@@ -78,8 +78,8 @@ double lowest_cost_gap_bisector_sorted(const GapObstacle* sorted, std::size_t co
 
 double best_evade_heading(const Vec2& p, double current_heading, const CentresRef& neighbour_centres,
                           const RadiiRef& neighbour_radii, const MapRect& map, const BestEvadeOptions& options) {
-  // Reference: with no neighbours the heading is kept, walls notwithstanding.
-  if (neighbour_centres.rows() == 0) return current_heading;
+  // Reference: with no neighbours the heading is kept, walls notwithstanding (unless walls alone make a gap).
+  if (neighbour_centres.rows() == 0 && !options.walls_alone_make_gap) return current_heading;
   std::vector<GapObstacle> obstacles;
   obstacles.reserve(neighbour_centres.rows() + 4);
   for (Eigen::Index j = 0; j < neighbour_centres.rows(); ++j) {

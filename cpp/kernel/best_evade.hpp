@@ -21,6 +21,10 @@ struct BestEvadeOptions {
   /// Reproduce the reference quirk: the y = 0 wall sits at bearing 3*pi/2 instead of -pi/2, which can yield a
   /// negative gap that then wins. False gives the clean behaviour (bearings all in (-pi, pi]).
   bool south_wall_quirk = true;
+  /// Walls within the radius are enough to produce a gap direction: the heading is kept only when nothing at
+  /// all is near (the greedy world's driver, docs/greedy-world.md section 6). The reference's simple world
+  /// keeps the heading whenever no robot (or, while carrying, bucket) is near, whatever the walls.
+  bool walls_alone_make_gap = false;
 };
 
 /// Wall pseudo-obstacles for a robot at `p`: every wall closer than options.radius becomes one.

@@ -46,6 +46,10 @@ const FleetParams& validated(const FleetParams& p) {
           "evade_exit_probability must be in (0, 1] (0 would trap robots in evade forever)");
   require(finite(p.reference_dt) && p.reference_dt > 0.0, "reference_dt must be > 0");
   require(p.stuck_evaluations >= 0, "stuck_evaluations must be >= 0");
+  require(finite(p.move_rules.lookahead_floor_radii) && p.move_rules.lookahead_floor_radii >= 0.0,
+          "lookahead_floor_radii must be a finite number >= 0 (robot radii)");
+  require(finite(p.move_rules.horizon_floor) && p.move_rules.horizon_floor >= 0.0,
+          "horizon_floor must be a finite number >= 0 (seconds)");
   require(p.stop_mask < (1u << kEventKinds), "stop_mask has bits beyond the event kinds");
   return p;
 }
@@ -126,6 +130,9 @@ Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const R
   frustration_ = Eigen::VectorXd::Zero(n);
   cruise_until_ = Eigen::VectorXd::Zero(n);
   stuck_count_.assign(static_cast<std::size_t>(n), 0);
+  current_waypoint_ = Int32Vector::Constant(n, -1);
+  route_destination_ = Int32Vector::Constant(n, -1);
+  last_min_until_ = Eigen::VectorXd::Zero(n);  // the reference's field starts at 0: in the past
   revalidate_.assign(static_cast<std::size_t>(n), 0);
   man_heading_ = Eigen::VectorXd::Zero(n);
   man_speed_ = Eigen::VectorXd::Zero(n);
@@ -163,6 +170,9 @@ void Fleet::move_to(int robot, const Vec2& goal, bool detect_conflicts) {
   check_robot(robot);
   require(goal.allFinite(), "move_to goal must be finite");
   task_kind_[robot] = static_cast<std::int8_t>(TaskKind::kMoveTo);
+  // A move to a point leaves the robot's waypoint (docs/greedy-world.md section 5); none without a graph.
+  if (current_waypoint_[robot] >= 0) set_current_waypoint(robot, -1);
+  route_destination_[robot] = -1;
   goal_.row(robot) = goal.transpose();
   detect_conflicts_[static_cast<std::size_t>(robot)] = detect_conflicts;
   frustration_[robot] = 0.0;
@@ -175,6 +185,7 @@ void Fleet::drive(int robot, double heading, double speed, double duration) {
   require(finite(speed) && speed >= 0.0, "drive speed must be finite and >= 0");
   require(!std::isnan(duration) && duration >= 0.0, "drive duration must be >= 0");
   task_kind_[robot] = static_cast<std::int8_t>(TaskKind::kDrive);
+  route_destination_[robot] = -1;
   task_heading_[robot] = heading;
   task_speed_[robot] = speed;
   task_end_[robot] = time_ + duration;
@@ -184,12 +195,14 @@ void Fleet::hold(int robot, double duration) {
   check_robot(robot);
   require(!std::isnan(duration) && duration >= 0.0, "hold duration must be >= 0 (inf allowed)");
   task_kind_[robot] = static_cast<std::int8_t>(TaskKind::kHold);
+  route_destination_[robot] = -1;
   task_end_[robot] = time_ + duration;
 }
 
 void Fleet::idle(int robot) {
   check_robot(robot);
   task_kind_[robot] = static_cast<std::int8_t>(TaskKind::kIdle);
+  route_destination_[robot] = -1;
 }
 
 void Fleet::clear_manoeuvre_state(int robot) {
@@ -202,7 +215,11 @@ void Fleet::begin_evade(int robot, double commit) {
   check_robot(robot);
   require(finite(commit) && commit >= 0.0, "evade commit must be finite and >= 0");
   manoeuvre_kind_[robot] = static_cast<std::int8_t>(ManoeuvreKind::kEvade);
+  // The driver's stuck rule may fire during a commitment; its evade (no commitment of its own) then waits
+  // for that commitment to end, as the reference's evade state does.
+  const double committed_until = cruise_until_[robot];
   clear_manoeuvre_state(robot);
+  if (commit == 0.0 && params_.move_rules.commitment_evade_test_only) cruise_until_[robot] = committed_until;
   if (commit > 0.0) {
     // Reference section 7 step 3: turn to the best gap, full speed, drive blindly for the commitment.
     point(robot, best_evade_heading_of(robot));
@@ -438,6 +455,7 @@ Fleet::Outcome Fleet::run_turns() {
       if (suspended_skip_controller_) continue;
       begin_turn(i);
       if (run_controller(i) == Outcome::kStop) return Outcome::kStop;
+      if (params_.move_rules.stale_horizon_quirk) pending_event_minimum(i);
       continue;
     }
     if (frozen_until_[i] > time_ + kTimeSlack) continue;
@@ -453,6 +471,7 @@ Fleet::Outcome Fleet::run_turns() {
     }
     begin_turn(i);
     if (run_controller(i) == Outcome::kStop) return Outcome::kStop;
+    if (params_.move_rules.stale_horizon_quirk) pending_event_minimum(i);
   }
   return Outcome::kContinue;
 }

@@ -27,6 +27,7 @@
 #include "best_evade.hpp"
 #include "conflicts.hpp"
 #include "geometry.hpp"
+#include "move_rules.hpp"
 #include "neighbour_lists.hpp"
 #include "reference_quadtree.hpp"
 #include "random.hpp"
@@ -34,6 +35,7 @@
 #include "single_precision.hpp"
 #include "state_features.hpp"
 #include "tabular_learner.hpp"
+#include "waypoint_graph.hpp"
 
 #include <array>
 #include <cstdint>
@@ -45,7 +47,7 @@ namespace ei {
 
 /// Event kinds; the numeric values are part of the Python API.
 enum class EventKind : std::int8_t {
-  kArrived = 0,        ///< a move_to command reached its goal at rest (the task command is now idle)
+  kArrived = 0,        ///< a move_to reached its goal, or a route_to its destination, at rest (now idle)
   kCommandDone = 1,    ///< a drive or hold task command ran its duration out (the task command is now idle)
   kConflict = 2,       ///< a move_to's forward-cone test found an obstacle closer than the look-ahead
   kBlocked = 3,        ///< a move_to stood still for longer than the stuck time (reference section 7 step 4)
@@ -68,7 +70,7 @@ struct Event {
 };
 
 /// Task commands: what a robot is doing for the warehouse.
-enum class TaskKind : std::int8_t { kIdle = 0, kMoveTo = 1, kDrive = 2, kHold = 3 };
+enum class TaskKind : std::int8_t { kIdle = 0, kMoveTo = 1, kDrive = 2, kHold = 3, kRouteTo = 4 };
 /// Manoeuvres: temporary overrides of the task command for coordination; when one ends the task resumes.
 enum class ManoeuvreKind : std::int8_t { kNone = 0, kEvade = 1, kDrive = 2, kHold = 3, kProceed = 4 };
 
@@ -87,6 +89,7 @@ struct FleetParams {
   double arrival_tolerance = 2.5 / 3.0; ///< map units (reference: tolerance / 3)
   ConeRule cone;                        ///< conflict test of move_to
   BestEvadeOptions best_evade;          ///< gap seeking used by evade
+  MoveRules move_rules;                 ///< the simple world's move controller, or the greedy world's driver
   /// Probabilities of the reference, drawn once per evade evaluation. With reference_steps they are used as
   /// they are; a fixed dt converts them to rates defined at reference_dt, so that halving dt leaves the
   /// per-second behaviour unchanged: p(dt) = 1 - (1 - p_ref)^(dt / reference_dt).
@@ -129,6 +132,19 @@ class Fleet {
   void drive(int robot, double heading, double speed, double duration);
   void hold(int robot, double duration);  ///< duration may be +infinity
   void idle(int robot);                   ///< clears the task command (robot brakes and stands)
+
+  // ---- waypoint routes (the greedy world, docs/greedy-world.md sections 3-6) ----
+  /// Attach a waypoint graph (nullptr detaches it). The fleet does not own it; it must outlive the fleet or be
+  /// detached first. Every robot's current waypoint is cleared (leaving the old graph's counts), and from then
+  /// on the fleet keeps the graph's robot counts for its robots. `positions` are the graph's waypoint
+  /// positions, N x 2, the very ones it was built with (WaypointGraph does not expose them). Throws while a
+  /// robot has a route_to command.
+  void set_waypoint_graph(WaypointGraph* graph, const CentresRef& positions);
+  /// Drive along the graph to waypoint `destination`, one waypoint at a time: the robot's current waypoint is
+  /// kept (it is snapped to the nearest waypoint when missing), each arrival at it, within tolerance and at
+  /// rest, asks the graph for the next one, and kArrived is raised only at the destination. Needs a graph.
+  void route_to(int robot, int destination, bool detect_conflicts = true);
+  const WaypointGraph* waypoint_graph() const { return graph_; }
 
   void begin_evade(int robot, double commit);
   void begin_drive(int robot, double heading, double speed, double duration);
@@ -216,6 +232,10 @@ class Fleet {
   const Eigen::VectorXd& aggression() const { return aggression_; }  ///< latest draws, NaN before the first
   const Eigen::VectorXd& frustrations() const { return frustration_; }  ///< move_to frustration, in [0, 1)
   const Eigen::VectorXd& bucket_radii() const { return bucket_radii_; }
+  /// Per robot the waypoint it drives to or stands at (-1 = none; always -1 without a graph).
+  const Int32Vector& current_waypoints() const { return current_waypoint_; }
+  /// Per robot the destination of its route_to command (-1 = none, also for every other command).
+  const Int32Vector& route_destinations() const { return route_destination_; }
 
  private:
   enum class Outcome { kContinue, kStop };
@@ -254,6 +274,15 @@ class Fleet {
   Event end_turn();  ///< a stopping event ends the running turn: returns pending_
   Outcome run_controller(int robot);
   Outcome controller_move_to(int robot, bool suppress_conflicts);
+  /// The conflict test and the stuck rule; true when one decided (the evaluation ends with `outcome`).
+  bool evade_test(int robot, double speed, bool suppress_conflicts, Outcome& outcome);
+  /// At the move's target, at rest: the task is done (kArrived), or a route goes on to its next waypoint.
+  Outcome arrive(int robot);
+  /// The radius within which the move controller looks for anything before testing for conflicts.
+  double lookahead_radius(int robot, double speed);
+  /// With stale_horizon_quirk: the reference's minimum pending event time, refreshed when anything is pending.
+  double pending_event_minimum(int robot);
+  void set_current_waypoint(int robot, int waypoint);
   Outcome controller_evade(int robot);
   Outcome raise(int robot, EventKind kind, ObjectKind other_kind, std::int32_t other);
   Outcome decide(int robot, EventKind trigger, const Obstacle& obstacle);
@@ -271,7 +300,8 @@ class Fleet {
   void mark_overlapped_carriers(int bucket);
   Vec2 limited_target(int robot) const;  ///< the target velocity within the speed limit
   Vec2 single_limited_target(int robot) const;  ///< the same in single precision, remembered per robot
-  Outcome finish_manoeuvre(int robot);
+  /// keep_commitment: the commitment the manoeuvre set lasts on into the task (MoveRules::evade_renews_commitment).
+  Outcome finish_manoeuvre(int robot, bool keep_commitment = false);
   Outcome run_task(int robot, bool suppress_conflicts);
   ObjectKind move_blocker(int robot, const Vec2& centre, std::int32_t* other) const;
   // Inline for the same reason; only the failure (building the message) is out of line.
@@ -329,6 +359,13 @@ class Fleet {
   std::vector<bool> detect_conflicts_;
   Eigen::VectorXd task_heading_, task_speed_, task_end_, frustration_, cruise_until_;
   std::vector<int> stuck_count_;  // consecutive move_to evaluations at speed 0 (reference section 7 step 4)
+  // Waypoint routes: the attached graph (not owned), its waypoint positions, and per robot its current
+  // waypoint and its route's destination (-1 = none).
+  WaypointGraph* graph_ = nullptr;
+  Centres graph_positions_;
+  Int32Vector current_waypoint_, route_destination_;
+  // stale_horizon_quirk: per robot the reference's last minimum pending event time (its minUntil).
+  Eigen::VectorXd last_min_until_;
   // The reference validates every move, also the zero move of a robot at rest, so a robot standing where it
   // may no longer stand is rejected, step after step, and never acts. Only a setdown or a placement can make
   // a resting robot's position illegal (a carried bucket overlapping one that becomes stored, as under

@@ -47,9 +47,11 @@ Fleet::Outcome Fleet::run_controller(int robot) {
   return run_task(robot, false);
 }
 
-Fleet::Outcome Fleet::finish_manoeuvre(int robot) {
+Fleet::Outcome Fleet::finish_manoeuvre(int robot, bool keep_commitment) {
   manoeuvre_kind_[robot] = static_cast<std::int8_t>(ManoeuvreKind::kNone);
+  const double committed_until = cruise_until_[robot];
   clear_manoeuvre_state(robot);
+  if (keep_commitment) cruise_until_[robot] = committed_until;
   last_resume_[robot] = time_;
   if (raise(robot, EventKind::kManoeuvreDone, ObjectKind::kNone, -1) == Outcome::kStop) return Outcome::kStop;
   // The reference pops the evade state and lets the interrupted move act in the same step.
@@ -59,6 +61,7 @@ Fleet::Outcome Fleet::finish_manoeuvre(int robot) {
 Fleet::Outcome Fleet::run_task(int robot, bool suppress_conflicts) {
   switch (static_cast<TaskKind>(task_kind_[robot])) {
     case TaskKind::kMoveTo:
+    case TaskKind::kRouteTo:
       return controller_move_to(robot, suppress_conflicts);
     case TaskKind::kDrive:
       if (time_ >= task_end_[robot] - kTimeSlack) {
@@ -87,8 +90,10 @@ Fleet::Outcome Fleet::run_task(int robot, bool suppress_conflicts) {
   return Outcome::kContinue;
 }
 
-// Reference section 7, evaluated every unblocked step.
+// Reference section 7, evaluated every unblocked step; with the driver's rules (MoveRules), the greedy
+// world's move of docs/greedy-world.md section 5, whose steps are named "driver n" below.
 Fleet::Outcome Fleet::controller_move_to(int robot, bool suppress_conflicts) {
+  const MoveRules& rules = params_.move_rules;
   const double t = time_;
   const Vec2 p = row_of(positions_, robot);
   const Vec2 velocity = row_of(velocities_, robot);
@@ -97,36 +102,27 @@ Fleet::Outcome Fleet::controller_move_to(int robot, bool suppress_conflicts) {
   const double radius = robot_radii_[robot];
   const double a = params_.max_accel;
 
-  // 1-2: a moving robot keeps its commitment while nothing is in sight of where it can be by its next event.
-  if (speed > 0.0 && cruise_until_[robot] > t + kTimeSlack) {
-    const double accelerating_until = acceleration_end(robot);
-    double next = cruise_until_[robot];
-    if (accelerating_until > t + kTimeSlack) next = std::min(next, accelerating_until);
-    const double horizon = std::max(next - t, 0.001);
-    const double look = std::max(3.0 * radius, std::max(speed, target_speed_[robot]) * horizon + 2.0 * radius);
-    if (!anything_visible(robot, look)) return Outcome::kContinue;
-  }
-
-  // 3: conflict test.
-  if (detect_conflicts_[static_cast<std::size_t>(robot)] && !suppress_conflicts) {
-    const Obstacle obstacle = cone_obstacle_of(robot);
-    if (obstacle.kind != ObjectKind::kNone) {
-      frustration_[robot] = 0.0;
-      return decide(robot, EventKind::kConflict, obstacle);
+  const bool committed = cruise_until_[robot] > t + kTimeSlack;
+  if (rules.commitment_evade_test_only) {
+    // Driver 1: during a commitment, moving or not, only the evade test runs.
+    if (committed) {
+      Outcome outcome = Outcome::kContinue;
+      evade_test(robot, speed, suppress_conflicts, outcome);
+      return outcome;
     }
+  } else if (speed > 0.0 && committed) {
+    // 1-2: a moving robot keeps its commitment while nothing is in sight of where it can be by its next event.
+    if (!anything_visible(robot, lookahead_radius(robot, speed))) return Outcome::kContinue;
   }
 
-  // 4: stuck rule. The count is the robot's: it outlives moves and evades, and firing does not reset it, so
-  // a robot that still cannot move is stuck again at its next evaluation.
-  int& stuck = stuck_count_[static_cast<std::size_t>(robot)];
-  if (speed > 0.0) {
-    stuck = 0;
-  } else if (++stuck > params_.stuck_evaluations) {
-    frustration_[robot] = 0.0;
-    return decide(robot, EventKind::kBlocked, Obstacle{});
+  // Driver 2-3: a route drives to the robot's current waypoint, snapped to the nearest one when missing. The
+  // target stays that waypoint's position after the waypoint is cleared (the evade wait test reads it).
+  if (graph_ != nullptr) {
+    if (current_waypoint_[robot] < 0 && task_kind_[robot] == static_cast<std::int8_t>(TaskKind::kRouteTo))
+      set_current_waypoint(robot, graph_->nearest(p.x(), p.y()));
+    const int current = current_waypoint_[robot];
+    if (current >= 0) goal_.row(robot) = graph_positions_.row(current);
   }
-
-  // 5: arrival.
   const Vec2 goal = row_of(goal_, robot);
   const Vec2 to_goal = goal - p;
   const double distance = single_precision_ ? single_precision::length(Vec2(single_precision::rounded(goal.x()) -
@@ -134,13 +130,15 @@ Fleet::Outcome Fleet::controller_move_to(int robot, bool suppress_conflicts) {
                                                                             single_precision::rounded(goal.y()) -
                                                                                 single_precision::rounded(p.y())))
                                             : to_goal.norm();
-  if (distance < params_.arrival_tolerance && speed == 0.0) {
-    task_kind_[robot] = static_cast<std::int8_t>(TaskKind::kIdle);
-    target_speed_[robot] = 0.0;
-    target_changed(robot);
-    frustration_[robot] = 0.0;
-    return raise(robot, EventKind::kArrived, ObjectKind::kNone, -1);
-  }
+  const bool at_goal = distance < params_.arrival_tolerance && speed == 0.0;
+
+  // Driver 4: arrival first.
+  if (rules.arrival_first && at_goal) return arrive(robot);
+  // 3-4 (driver 5): conflict test and stuck rule.
+  Outcome outcome = Outcome::kContinue;
+  if (evade_test(robot, speed, suppress_conflicts, outcome)) return outcome;
+  // 5: arrival.
+  if (at_goal) return arrive(robot);
 
   // 6: aiming. A robot off its line, or whose disc would leave the map at the aimed-at point, turns to the
   // goal; if moving it brakes, committed until at rest, and a robot at rest sets off along the new heading
@@ -175,27 +173,70 @@ Fleet::Outcome Fleet::controller_move_to(int robot, bool suppress_conflicts) {
   // braking fit into the distance left (at full speed both are 0: no commitment, braking is checked every
   // evaluation); otherwise to the switching time of a triangular speed profile along the heading's dominant
   // axis, which the reference's formula puts in the past (no commitment) when that component is negative.
-  const double cruise = params_.max_speed * std::max(1.0 - frustration_[robot], 1.0 / 128.0);
+  // The driver estimates both with the frustrated acceleration (the body still accelerates at a), and the
+  // profile with the goal shortened by the tolerance, which within the tolerance takes the square root of a
+  // negative number: the commitment is NaN, which never holds (and see MoveRules::stale_horizon_quirk).
+  const double factor = std::max(1.0 - frustration_[robot], 1.0 / 128.0);
+  const double cruise = params_.max_speed * factor;
   target_speed_[robot] = cruise;
   target_changed(robot);
-  const double accel_time = acceleration_end(robot) - t;
-  const double accel_distance = speed * accel_time + 0.5 * a * accel_time * accel_time;
+  const double estimate_accel = rules.scaled_cruise_estimate ? a * factor : a;
+  const double accel_end_time = acceleration_end(robot) - t;
+  const double accel_time = rules.scaled_cruise_estimate ? accel_end_time / factor : accel_end_time;
+  const double accel_distance = speed * accel_time + 0.5 * estimate_accel * accel_time * accel_time;
   // The reference estimates the braking distance with the acceleration time (quirk); the clean estimate
   // uses the braking time cruise / a. Both agree when starting from rest.
-  const double decel_time = params_.cruise_estimate_quirk ? accel_time : cruise / a;
-  const double brake_distance = 0.5 * a * decel_time * decel_time;
+  const double decel_time = params_.cruise_estimate_quirk ? accel_time : cruise / estimate_accel;
+  const double brake_distance = 0.5 * estimate_accel * decel_time * decel_time;
   if (accel_distance + brake_distance <= distance) {
-    cruise_until_[robot] = t + accel_time;
+    cruise_until_[robot] = t + accel_end_time;
   } else {
     const Vec2 dir = single_precision_ ? row_of(single_dir_, robot) : heading_vec;
     const bool along_x = std::abs(dir.x()) > std::abs(dir.y());
     const double component = along_x ? dir.x() : dir.y();
     const double axis_speed = along_x ? velocity.x() : velocity.y();
-    const double axis_accel = a * component;
-    const double root = std::sqrt(2.0 * axis_accel * distance * component + axis_speed * axis_speed);
+    const double axis_accel = estimate_accel * component;
+    const double goal_left = rules.scaled_cruise_estimate ? distance - params_.arrival_tolerance : distance;
+    const double root = std::sqrt(2.0 * axis_accel * goal_left * component + axis_speed * axis_speed);
     cruise_until_[robot] = t + M_SQRT2 * (root - M_SQRT2 * axis_speed) / (2.0 * axis_accel);
   }
   return Outcome::kContinue;
+}
+
+// The conflict test and the stuck rule (reference section 7 steps 3-4; the driver's evade test, greedy-world
+// section 5 step 5, runs them only with something within the look-ahead).
+bool Fleet::evade_test(int robot, double speed, bool suppress_conflicts, Outcome& outcome) {
+  bool blind = false;  // a NaN look-ahead: the reference finds nothing at all, so no conflict either
+  if (params_.move_rules.evade_test_needs_sight) {
+    const double look = lookahead_radius(robot, speed);
+    if (std::isnan(look)) {
+      blind = true;
+    } else if (!anything_visible(robot, look)) {
+      return false;
+    }
+  }
+
+  // 3: conflict test.
+  if (!blind && detect_conflicts_[static_cast<std::size_t>(robot)] && !suppress_conflicts) {
+    const Obstacle obstacle = cone_obstacle_of(robot);
+    if (obstacle.kind != ObjectKind::kNone) {
+      frustration_[robot] = 0.0;
+      outcome = decide(robot, EventKind::kConflict, obstacle);
+      return true;
+    }
+  }
+
+  // 4: stuck rule. The count is the robot's: it outlives moves and evades, and firing does not reset it, so
+  // a robot that still cannot move is stuck again at its next evaluation.
+  int& stuck = stuck_count_[static_cast<std::size_t>(robot)];
+  if (speed > 0.0) {
+    stuck = 0;
+  } else if (++stuck > params_.stuck_evaluations) {
+    frustration_[robot] = 0.0;
+    outcome = decide(robot, EventKind::kBlocked, Obstacle{});
+    return true;
+  }
+  return false;
 }
 
 Fleet::Outcome Fleet::decide(int robot, EventKind trigger, const Obstacle& obstacle) {
@@ -277,16 +318,30 @@ void Fleet::apply_reflex(int robot, const Reflex& reflex, const Obstacle& obstac
   }
 }
 
-// Reference section 9, evaluated every unblocked step.
+// Reference section 9, evaluated every unblocked step; with the driver's rules, greedy-world section 6.
 Fleet::Outcome Fleet::controller_evade(int robot) {
   if (time_ < cruise_until_[robot] - kTimeSlack) return Outcome::kContinue;
-  const bool moving_to = task_kind_[robot] == static_cast<std::int8_t>(TaskKind::kMoveTo);
+  const MoveRules& rules = params_.move_rules;
+  const auto task = static_cast<TaskKind>(task_kind_[robot]);
+  const bool moving_to = task == TaskKind::kMoveTo || task == TaskKind::kRouteTo;
   const bool target_free = !moving_to || evade_goal_free(robot);
   if (!target_free && random_.bernoulli(wait_probability_)) return Outcome::kContinue;
   target_speed_[robot] = params_.max_speed;
   target_changed(robot);
+  if (rules.evade_renews_commitment) {
+    const double a = params_.max_accel, v = params_.max_speed;
+    cruise_until_[robot] = time_ + (std::sqrt(2.0 * a * robot_radii_[robot] + v * v) - v) / (2.0 * a);
+  }
   point(robot, best_evade_heading_of(robot));
-  if (random_.bernoulli(exit_probability_)) return finish_manoeuvre(robot);
+  if (random_.bernoulli(exit_probability_)) {
+    // The driver takes up the route from the waypoint nearest to where the evade has left it, which may lie
+    // behind it or across a one-way edge, and gives a move to a point a waypoint too (section 6).
+    if (rules.evade_exit_resnaps && graph_ != nullptr && moving_to) {
+      const Vec2 p = row_of(positions_, robot);
+      set_current_waypoint(robot, graph_->nearest(p.x(), p.y()));
+    }
+    return finish_manoeuvre(robot, rules.evade_renews_commitment);
+  }
   return Outcome::kContinue;
 }
 

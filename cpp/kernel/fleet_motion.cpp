@@ -173,6 +173,9 @@ Fleet::Outcome Fleet::reject_move(int robot, ObjectKind blocker, std::int32_t ot
   set_row(velocities_, robot, Vec2::Zero());
   target_speed_[robot] = 0.0;
   frozen_until_[robot] = time_ + params_.collision_penalty;
+  // The reference's minimum pending time, refreshed at every step start while the robot is blocked, is then
+  // at most the end of the block: in the past when the robot acts again.
+  if (params_.move_rules.stale_horizon_quirk) last_min_until_[robot] = frozen_until_[robot];
   const int cause = blocker == ObjectKind::kRobot ? 0 : blocker == ObjectKind::kBucket ? 1 : 2;
   ++collisions_(robot, cause);
   const Outcome outcome = raise(robot, EventKind::kCollided, blocker, other);

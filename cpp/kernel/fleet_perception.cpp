@@ -126,8 +126,9 @@ double Fleet::best_evade_heading_of(int robot) const {
       return false;
     });
   }
-  // Reference: with no neighbours the heading is kept, walls notwithstanding.
-  if (ranked.empty()) return headings_[robot];
+  // Reference: with no neighbours the heading is kept, walls notwithstanding (unless walls alone make a gap;
+  // with no walls either, the gap search below keeps it).
+  if (ranked.empty() && !params_.best_evade.walls_alone_make_gap) return headings_[robot];
   GapObstacle walls[4];
   const std::size_t wall_count = wall_pseudo_obstacles(p, params_.map, params_.best_evade, walls);
   for (std::size_t w = 0; w < wall_count; ++w) ranked.push_back({walls[w], 2, static_cast<std::int32_t>(w)});
