@@ -353,6 +353,68 @@ TEST(DriverRules, EvadeRenewsItsCommitmentAndTheMoveKeepsIt) {
   }
 }
 
+TEST(DriverRules, TheCruiseEstimateShortensTheTriangleByTheTolerance) {
+  // Reference steps show a commitment as a step end. A robot at rest facing a goal 5 east acts first at
+  // max_step = 0.144 s; accelerating to 50 and braking take 25 > 5, so it commits to the switching time of
+  // the triangular profile, sqrt(2) sqrt(2 a d) / (2 a) later, with d = 5 (simple) or 5 - 2.5/3 (driver, at
+  // f = 0 the acceleration is a). The next step ends at max_step again (0.288), the one after that exactly
+  // at the commitment's end.
+  for (const bool driver : {false, true}) {
+    const double d = driver ? 5.0 - 2.5 / 3.0 : 5.0;
+    const double end = 0.144 + M_SQRT2 * std::sqrt(2.0 * 100.0 * d) / 200.0;
+    ASSERT_GT(end, 0.288 + 1.0 / 60.0);
+    for (const double margin : {-1e-6, 1e-6}) {
+      FleetParams p = driver ? driver_params() : FleetParams{};
+      p.reference_steps = true;
+      p.float_velocity_quirk = false;
+      Fleet f = make_fleet(p, {{100.0, 150.0}});
+      f.move_to(0, Vec2(105.0, 150.0));
+      EXPECT_FALSE(f.advance(end + margin).has_value());
+      // Two max steps, then either the cut at `end - 1e-6`, or the step to `end` and the cut after it.
+      EXPECT_EQ(f.steps_taken(), margin < 0.0 ? 3u : 4u) << "driver " << driver << ", margin " << margin;
+    }
+  }
+}
+
+TEST(DriverRules, ANaNCommitmentLeavesAStaleInfiniteHorizonThatCountsTowardsTheStuckRule) {
+  // The path behind GoThruAll's stuck evades (docs/greedy-world.md, "Stuck evades with nothing in sight"),
+  // staged with reference steps in double precision. A drive manoeuvre brings the robot to (195, 150) at 8
+  // units/s heading east, 0.5 short of waypoint W (195.5, 150) on its route to N (198, 150). The move then
+  // finds no braking needed (8^2 / 2a = 0.32 < 0.5) and a triangle with the goal shortened to 0.5 - 2.5/3 < 0:
+  // sqrt(2 a (-1/3) + 64) is NaN, so no commitment. The next step (0.144 s) would take it past x = 196 into
+  // the east wall: rejected, at rest, target 0. After the penalty it arrives at W and routes on to N, still
+  // with the NaN commitment: nothing else pending, so the horizon is infinite and the look-ahead 0 * inf,
+  // NaN, which sees nothing and lets the stuck rule count. N cannot hold the robot's disc, so it stands there
+  // for good with target 0 and nothing pending: the stale horizon stays infinite and the fourth evaluation
+  // is BLOCKED. With a fresh horizon (the floor) the lone robot never counts.
+  const std::vector<Vec2> points{{195.5, 150.0}, {198.0, 150.0}};
+  constexpr int kW = 0, kN = 1;
+  for (const bool stale : {true, false}) {
+    Graph g = make_graph(points, {{kW, kN}, {kN, kW}});
+    FleetParams p = driver_params();
+    p.reference_steps = true;
+    p.float_velocity_quirk = false;
+    p.move_rules.stale_horizon_quirk = stale;
+    Fleet f = make_fleet(p, {{191.0, 150.0}});
+    f.set_waypoint_graph(&g.graph, g.positions);
+    f.route_to(0, kN);
+    f.begin_drive(0, 0.0, 8.0, 0.5);
+    const auto event = f.advance(10.0);
+    const std::vector<Event> log = f.drain_log();
+    EXPECT_EQ(test::count_events(log, EventKind::kCollided), 1) << "stale " << stale;
+    EXPECT_EQ(f.collisions()(0, 2), 1);  // the wall
+    EXPECT_EQ(f.current_waypoints()[0], kN);
+    if (stale) {
+      ASSERT_TRUE(event.has_value());
+      EXPECT_EQ(event->kind, EventKind::kBlocked);
+      // Collision at 0.5 + 0.144, penalty to 1.144 (arrival at W), then four evaluations 0.144 apart.
+      EXPECT_NEAR(event->time, 0.644 + 0.5 + 4 * 0.144, 1e-9);
+    } else {
+      EXPECT_FALSE(event.has_value());
+    }
+  }
+}
+
 TEST(DriverRules, WallsAloneMakeAGap) {
   // 5 from the west wall with nothing else near: the simple world keeps the heading, the driver turns away
   // from the wall (the one gap is the full circle from the wall's bearing pi, bisected at 2 pi = 0).
@@ -360,6 +422,12 @@ TEST(DriverRules, WallsAloneMakeAGap) {
     Fleet f = make_fleet(driver ? driver_params() : FleetParams{}, {{5.0, 150.0}});
     f.set_heading(0, M_PI / 2);
     EXPECT_NEAR(f.best_evade_heading_of(0), driver ? 0.0 : M_PI / 2, 1e-12);
+    // The free function agrees.
+    BestEvadeOptions options;
+    options.radius = 9.2;
+    options.walls_alone_make_gap = driver;
+    const double heading = best_evade_heading(Vec2(5.0, 150.0), M_PI / 2, Centres(0, 2), Radii(0), MapRect{}, options);
+    EXPECT_NEAR(heading, driver ? 0.0 : M_PI / 2, 1e-12);
   }
 }
 
