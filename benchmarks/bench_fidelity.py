@@ -1,9 +1,14 @@
 """Fidelity benchmark: our simulator beside the Java Alphabet Soup reference, per world and fleet size.
 
-Table 1 runs OUR simulator for every (world, robot count) point over ``--seeds`` seeds and puts its means
-beside the Java reference's, read from ``benchmarks/reference/java_simple_world.csv`` (columns world, robots,
-seed, delivered_300, delivered_600, words_600, collisions_wall, collisions_robot, collisions_bucket,
+Table 1 runs OUR simulator for every (world, robot count) point and puts its means beside the Java
+reference's, read from ``benchmarks/reference/java_simple_world.csv`` (columns world, robots, seed,
+delivered_300, delivered_600, words_600, collisions_wall, collisions_robot, collisions_bucket,
 collisions_total, conflicts, stuck_evades, pressed_at_end, loop_wall_s). Points the CSV lacks print "-".
+
+* Seeds: by default each point runs the seed numbers the Java table holds for it (seeds 1-200 where the
+  spread of a count needs them, 1-10 elsewhere; 1-10 for a point without Java rows), so both sides of a
+  row average the same seed numbers and the same number of runs. ``--seeds``/``--first-seed`` instead run
+  the one range they give at every point. Each row prints n (ours / Java).
 
 * Worlds: ``original`` (the default world), ``gothru`` (``world.gothru=true``: robots pass through each
   other, reference section 11) and ``gothru_all`` (``world.no_interaction=true``: nothing interacts but the
@@ -31,13 +36,16 @@ Verdicts (PASS/FAIL; "-" without Java data, and such points are not counted):
 * delivered: |ours - Java| <= 10 % of Java, or <= 2 standard errors of the difference,
   sqrt(sd_o^2/n_o + sd_j^2/n_j) (the second test needs >= 2 runs on each side);
 * collisions by cause (wall, robot, bucket): the means within 25 % of Java's, or both means below 20
-  collisions per run (counts that small are noise, and a ratio of them says nothing);
+  collisions per run (counts that small are noise, and a ratio of them says nothing). The medians are
+  printed beside the means for information: a few robot pairs locked for the rest of a run make a heavy
+  tail that moves a mean far more than a median;
 * lone-robot legs: leg time within 5 % of Java's.
 
 Conflicts, stuck evades, words and robots pressed at the end are information only.
 
 Usage: nice -n 5 python benchmarks/bench_fidelity.py [--worlds original,gothru] [--robots 10,30,100]
        [--seeds 10] [--first-seed 1] [--jobs 2] [--override dt=reference] [--dt 0.01] [--no-legs]
+       (without --seeds and --first-seed: the Java table's seeds per point)
 """
 
 from __future__ import annotations
@@ -109,6 +117,10 @@ TINY_COLLISIONS = 20.0  # per run: both means below this are noise, judged PASS
 LEG_TOLERANCE = 0.05  # fraction of Java's leg time
 PRESSED_GAP = 0.5  # map units between a robot's disc and the nearest wall
 PRESSED_WINDOW_S = 5.0  # a wall collision this close to the end counts as pressing
+DEFAULT_SEEDS = range(1, 11)  # a point without Java rows, and the --first-seed/--seeds defaults
+# Java's loop seconds come from these seeds only: they are the table's timing measurement, while the
+# further seeds of a point were run later for their counts alone, with counters and beside other jobs.
+JAVA_TIMED_SEEDS = range(1, 11)
 
 LEG_DISTANCES = (9.0, 30.0, 100.0, 150.0)  # map units
 HEADING_CASES = ("toward", "perpendicular")
@@ -237,18 +249,32 @@ def composed_config(world: str, overrides: Sequence[str], point: Sequence[str] =
     return {str(k): v for k, v in plain.items()}
 
 
+def seed_ranges(seeds: Sequence[int]) -> list[range]:
+    """Sorted distinct seeds as runs of consecutive numbers: [1, 2, 3, 7, 8] -> [range(1, 4), range(7, 9)]."""
+    ranges: list[range] = []
+    for seed in sorted(set(seeds)):
+        if ranges and ranges[-1].stop == seed:
+            ranges[-1] = range(ranges[-1].start, seed + 1)
+        else:
+            ranges.append(range(seed, seed + 1))
+    return ranges
+
+
 def point_specs(
-    world: str, robots: int, first_seed: int, seeds: int, duration_s: float, overrides: Sequence[str]
+    world: str, robots: int, seeds: Sequence[int], duration_s: float, overrides: Sequence[str]
 ) -> list[RunSpec]:
-    """The RunSpecs of one point, seeds first_seed .. first_seed + seeds - 1, composed as ``ei-run`` does."""
-    point = [
-        f"robots={robots}",
-        f"seed={first_seed}",
-        f"replications={seeds}",
-        f"duration={duration_s}",
-        f"window={duration_s / 2}",
-    ]
-    return specs_from_config(composed_config(world, overrides, point))
+    """The RunSpecs of one point, one per seed, composed as ``ei-run`` does (one job per run of seeds)."""
+    specs: list[RunSpec] = []
+    for run in seed_ranges(seeds):
+        point = [
+            f"robots={robots}",
+            f"seed={run.start}",
+            f"replications={len(run)}",
+            f"duration={duration_s}",
+            f"window={duration_s / 2}",
+        ]
+        specs += specs_from_config(composed_config(world, overrides, point))
+    return specs
 
 
 def run_all(specs: Sequence[tuple[str, RunSpec]], pool: ProcessPoolExecutor | None) -> list[RunResult]:
@@ -277,7 +303,7 @@ def sample(values: Iterable[float]) -> Sample:
 
 
 JavaPoints = dict[tuple[str, int], dict[str, list[float]]]
-"""(world, robots) -> column -> one value per Java run."""
+"""(world, robots) -> column -> one value per Java run (``seed`` included, as a float like the rest)."""
 
 
 def csv_rows(path: Path, columns: Sequence[str]) -> list[dict[str, str]]:
@@ -298,9 +324,17 @@ def read_java_world(path: Path) -> JavaPoints:
     for row in csv_rows(path, JAVA_COLUMNS):
         key = (row["world"].strip(), int(row["robots"]))
         columns = points.setdefault(key, defaultdict(list))
-        for column in JAVA_COLUMNS[3:]:
+        for column in JAVA_COLUMNS[2:]:
             columns[column].append(float(row[column]))
     return points
+
+
+def java_seeds(java: JavaPoints, world: str, robots: int) -> list[int]:
+    """The seed numbers of the point's Java runs, sorted; DEFAULT_SEEDS for a point without Java rows."""
+    theirs = java.get((world, robots))
+    if not theirs:
+        return list(DEFAULT_SEEDS)
+    return sorted({int(s) for s in theirs["seed"]})
 
 
 def read_java_legs(path: Path) -> dict[tuple[float, str], tuple[float, float]]:
@@ -377,18 +411,31 @@ def fmt_beside(ours: float, java: float | None) -> str:
     return f"{ours:.1f} / {java:.1f} ({fmt_ratio(ours, java)})"
 
 
+def fmt_medians(ours: float, java: float | None) -> str:
+    """``ours / Java`` of two medians (whole or half counts), "-" for Java without data."""
+
+    def count(x: float) -> str:
+        return f"{x:.1f}".removesuffix(".0")
+
+    return f"{count(ours)} / {'-' if java is None else count(java)}"
+
+
 TABLE1_HEADER = (
     "world",
     "robots",
+    "n ours / Java",
     "delivered, ours",
     "delivered, Java",
     "ours / Java",
     "delivered",
     "wall coll. ours / Java (ratio)",
+    "wall median ours / Java",
     "wall",
     "robot coll. ours / Java (ratio)",
+    "robot median ours / Java",
     "robot",
     "bucket coll. ours / Java (ratio)",
+    "bucket median ours / Java",
     "bucket",
     "conflicts ours / Java (ratio)",
     "stuck evades ours / Java",
@@ -409,12 +456,16 @@ def fidelity_rows(results: Sequence[RunResult], java: JavaPoints) -> list[tuple[
         def java_mean(column: str, theirs: dict[str, list[float]] | None = theirs) -> float | None:
             return statistics.fmean(theirs[column]) if theirs else None
 
+        def java_median(column: str, theirs: dict[str, list[float]] | None = theirs) -> float | None:
+            return statistics.median(theirs[column]) if theirs else None
+
         ours = sample(r.delivered for r in runs)
         java_delivered = sample(theirs["delivered_600"]) if theirs else None
         verdicts = [delivered_verdict(ours, java_delivered)]
         cells = [
             world,
             str(robots),
+            f"{len(runs)} / {len(theirs['seed']) if theirs else '-'}",
             fmt_sample(ours),
             fmt_sample(java_delivered),
             fmt_ratio(ours.mean, java_delivered.mean if java_delivered else None),
@@ -424,7 +475,12 @@ def fidelity_rows(results: Sequence[RunResult], java: JavaPoints) -> list[tuple[
             mine = statistics.fmean(r.collisions[cause] for r in runs)
             java_cause = java_mean(f"collisions_{cause}")
             verdicts.append(collision_verdict(mine, java_cause))
-            cells += [fmt_beside(mine, java_cause), verdicts[-1]]
+            median = statistics.median(r.collisions[cause] for r in runs)
+            cells += [
+                fmt_beside(mine, java_cause),
+                fmt_medians(median, java_median(f"collisions_{cause}")),
+                verdicts[-1],
+            ]
         cells += [
             fmt_beside(statistics.fmean(r.conflicts for r in runs), java_mean("conflicts")),
             fmt_beside(statistics.fmean(r.stuck_evades for r in runs), java_mean("stuck_evades")),
@@ -568,14 +624,19 @@ def measure_legs(
 def wall_table(results: Sequence[RunResult], elapsed: dict[str, float], java: JavaPoints) -> list[str]:
     """Per world: our runs' loop seconds and the bench's elapsed time, beside Java's loop seconds.
 
-    Java's mean is over the points we ran only, so the two means describe the same fleet sizes.
+    Java's mean is over the points we ran only, so the two means describe the same fleet sizes, and over
+    its JAVA_TIMED_SEEDS runs only, the ones measured for their time.
     """
     rows = []
     for world, seconds in elapsed.items():
         mine = [r for r in results if r.world == world]
         points = {r.robots for r in mine}
         theirs = [
-            s for (w, n), cols in java.items() if w == world and n in points for s in cols["loop_wall_s"]
+            s
+            for (w, n), cols in java.items()
+            if w == world and n in points
+            for seed, s in zip(cols["seed"], cols["loop_wall_s"], strict=True)
+            if int(seed) in JAVA_TIMED_SEEDS
         ]
         ours_mean = statistics.fmean(r.loop_wall_s for r in mine)
         java_mean = statistics.fmean(theirs) if theirs else None
@@ -624,8 +685,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--worlds", default=",".join(WORLDS), help=f"comma list of {', '.join(WORLDS)}")
     parser.add_argument("--robots", type=int_list, default=list(ROBOTS), help="comma list of fleet sizes")
-    parser.add_argument("--seeds", type=int, default=10, help="runs per point (default 10)")
-    parser.add_argument("--first-seed", type=int, default=1, help="seeds first-seed .. +seeds-1 (default 1)")
+    parser.add_argument(
+        "--seeds",
+        type=int,
+        help=f"runs per point, the same at every point (default: the Java table's seeds of each point; "
+        f"with --first-seed alone, {len(DEFAULT_SEEDS)})",
+    )
+    parser.add_argument(
+        "--first-seed", type=int, help=f"seeds first-seed .. +seeds-1 (default {DEFAULT_SEEDS.start})"
+    )
     parser.add_argument("--duration", type=float, default=600.0, help="simulated s per run (Java's: 600)")
     parser.add_argument("--jobs", type=int, default=2, help="worker processes (default 2; 1 = in process)")
     parser.add_argument(
@@ -640,9 +708,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     unknown = [w for w in worlds if w not in WORLDS]
     if unknown:
         parser.error(f"unknown worlds {unknown}; allowed: {', '.join(WORLDS)}")
-    if args.seeds < 1 or args.jobs < 1 or not args.robots:
+    if (args.seeds is not None and args.seeds < 1) or args.jobs < 1 or not args.robots:
         parser.error("--seeds and --jobs must be >= 1 and --robots non-empty")
+    if args.first_seed is not None and args.first_seed < 0:
+        parser.error("--first-seed must be >= 0")
     check_overrides(args.override)
+    java = read_java_world(args.java_csv)
+    same_seeds: list[int] | None = None  # None: each point runs its Java seeds
+    if args.seeds is not None or args.first_seed is not None:
+        first = DEFAULT_SEEDS.start if args.first_seed is None else args.first_seed
+        same_seeds = list(range(first, first + (len(DEFAULT_SEEDS) if args.seeds is None else args.seeds)))
 
     started = time.perf_counter()
     load_before = os.getloadavg()[0]
@@ -653,7 +728,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                 w: [
                     (w, s)
                     for n in args.robots
-                    for s in point_specs(w, n, args.first_seed, args.seeds, args.duration, args.override)
+                    for s in point_specs(
+                        w, n, same_seeds or java_seeds(java, w, n), args.duration, args.override
+                    )
                 ]
                 for w in worlds
             }
@@ -663,7 +740,6 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"bench_fidelity: configuration error: {error}", file=sys.stderr)
         return 2
 
-    java = read_java_world(args.java_csv)
     results: list[RunResult] = []
     elapsed: dict[str, float] = {}
     pool = ProcessPoolExecutor(max_workers=args.jobs) if args.jobs > 1 else None
@@ -677,11 +753,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         if pool is not None:
             pool.shutdown()
 
-    seeds = f"{args.first_seed}..{args.first_seed + args.seeds - 1}"
+    if same_seeds is None:
+        seeds = "the Java table's seeds of each point (n per row; 1-10 without Java rows)"
+    else:
+        seeds = f"seeds {same_seeds[0]}..{same_seeds[-1]} at every point"
     overrides = " ".join(args.override) or "none"
     print(
-        f"Fidelity benchmark: ours beside the Java reference, {args.duration:g} s runs, seeds {seeds} per "
-        f"point, dt = {base['dt']!r} (as composed), overrides: {overrides}."
+        f"Fidelity benchmark: ours beside the Java reference, {args.duration:g} s runs, {seeds}, "
+        f"dt = {base['dt']!r} (as composed), overrides: {overrides}."
     )
     if not java:
         print(f"No Java data ({args.java_csv} not found): every Java column is empty.")
@@ -696,9 +775,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         f"delivered_600), mean ± sd (n runs). PASS if |ours - Java| <= {DELIVERED_TOLERANCE:.0%} of Java or "
         f"<= {DELIVERED_STANDARD_ERRORS:g} standard errors of the difference. Collisions by cause: per-run "
         f"means, PASS if within {COLLISION_TOLERANCE:.0%} of Java, or if both are below {TINY_COLLISIONS:g} "
-        "per run (tiny counts on both sides count as PASS). Conflicts (forward-cone conflicts, not stuck "
-        f"evades), stuck evades, words and robots pressed at the end (disc within {PRESSED_GAP:g} of a wall "
-        f"and a wall collision in the last {PRESSED_WINDOW_S:g} s) are information only. '-' = no Java data."
+        "per run (tiny counts on both sides count as PASS); their medians are information. Conflicts "
+        "(forward-cone conflicts, not stuck evades), stuck evades, words and robots pressed at the end (disc "
+        f"within {PRESSED_GAP:g} of a wall and a wall collision in the last {PRESSED_WINDOW_S:g} s) are "
+        "information only. '-' = no Java data."
     )
 
     if not args.no_legs:
@@ -710,7 +790,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             "(north)."
         )
         print()
-        legs = measure_legs(leg_spec.world, leg_spec.motion, dt, args.first_seed)
+        leg_seed = DEFAULT_SEEDS.start if args.first_seed is None else args.first_seed
+        legs = measure_legs(leg_spec.world, leg_spec.motion, dt, leg_seed)
         leg_lines, (leg_passed, leg_failed) = legs_table(legs, read_java_legs(args.java_legs_csv))
         print("\n".join(leg_lines))
         passed, failed = passed + leg_passed, failed + leg_failed

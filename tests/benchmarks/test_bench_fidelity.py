@@ -90,28 +90,33 @@ def test_table_against_the_fake_fixture():
     ]
     lines, counts = bench.fidelity_table(results, java)
     original, gothru = lines[2].split(" | "), lines[3].split(" | ")
+    assert original[2] == "2 / 2"  # runs, ours / Java
     # Delivered: ours 93 +- 4.24, Java (100, 120) 110 +- 14.14. 17 apart is 15 % of 110, but
     # 2 SE = 2 sqrt(18/2 + 200/2) = 20.9 >= 17: PASS.
-    assert original[2:6] == ["93.0 ± 4.2 (n=2)", "110.0 ± 14.1 (n=2)", "0.85", "PASS"]
+    assert original[3:7] == ["93.0 ± 4.2 (n=2)", "110.0 ± 14.1 (n=2)", "0.85", "PASS"]
     # Wall 16 vs 11: 45 % off, but both below 20 per run: PASS. Robot 165 vs 120: 37.5 % off: FAIL.
-    # Bucket 240 vs 200: 20 % off: PASS.
-    assert original[6:12] == [
+    # Bucket 240 vs 200: 20 % off: PASS. The medians of two runs are their means.
+    assert original[7:16] == [
         "16.0 / 11.0 (1.45)",
+        "16 / 11",
         "PASS",
         "165.0 / 120.0 (1.38)",
+        "165 / 120",
         "FAIL",
         "240.0 / 200.0 (1.20)",
+        "240 / 200",
         "PASS",
     ]
-    assert original[12:16] == [
+    assert original[16:20] == [
         "0.0 / 310.0 (0.00)",
         "0.0 / 4.0 (0.00)",
         "0.0 / 0.5 (0.00)",
         "0.0 / 0.0 (n/a) |",
     ]
     # No Java rows for GoThru: its Java cells and verdicts are "-" and count neither way.
-    assert gothru[3:6] == ["-", "-", "-"]
-    assert gothru[6:8] == ["1.0 / -", "-"]
+    assert gothru[2] == "1 / -"
+    assert gothru[4:7] == ["-", "-", "-"]
+    assert gothru[7:10] == ["1.0 / -", "1 / -", "-"]
     assert counts == (3, 1)
     assert lines[-1].startswith("Table 1: PASS 3, FAIL 1")
     assert "1 points with Java data, 1 without" in lines[-1]
@@ -134,6 +139,37 @@ def test_legs_table_against_the_fake_fixture():
     assert "no arrival" in lines[5]
 
 
+def test_medians_beside_means_on_a_heavy_tail():
+    """Three runs with one locked pair: the mean follows the tail, the median does not."""
+    java = bench.read_java_world(FAKE_WORLD_CSV)
+    results = [
+        _result("original", 5, s, delivered=110, wall=0, robot=robot, bucket=200)
+        for s, robot in ((1, 100), (2, 110), (3, 2000))
+    ]
+    cells, verdicts = bench.fidelity_rows(results, java)[0]
+    # Robot: mean 736.7 against Java's 120 (FAIL, the verdict reads the mean); medians 110 and 120.
+    assert cells[10:13] == ["736.7 / 120.0 (6.14)", "110 / 120", "FAIL"]
+    assert verdicts[2] == "FAIL"
+
+
+def test_each_point_runs_the_java_tables_seeds():
+    java = bench.read_java_world(FAKE_WORLD_CSV)
+    assert bench.java_seeds(java, "original", 5) == [1, 2]
+    assert bench.java_seeds(java, "original", 10) == [1]
+    assert bench.java_seeds(java, "gothru", 5) == list(range(1, 11))  # no Java rows: the default seeds
+    assert bench.seed_ranges([8, 1, 2, 3, 7, 2]) == [range(1, 4), range(7, 9)]
+    with initialize_config_dir(config_dir=str(conf_dir()), version_base="1.3"):
+        specs = bench.point_specs("original", 5, [1, 2, 3, 7, 8], 60.0, [])
+    assert [s.seed for s in specs] == [1, 2, 3, 7, 8]
+
+
+def test_java_loop_seconds_from_the_timed_seeds_only():
+    java = {("original", 5): {"seed": [1.0, 10.0, 11.0], "loop_wall_s": [1.0, 3.0, 50.0]}}
+    results = [_result("original", 5, 1, delivered=1, wall=0, robot=0, bucket=0)]
+    row = bench.wall_table(results, {"original": 1.0}, java)[2].split(" | ")
+    assert row[4:6] == ["2", "2.000"]  # seeds 1 and 10; seed 11's 50 s is left out
+
+
 def test_lone_robot_legs_arrive_in_whole_steps():
     with initialize_config_dir(config_dir=str(conf_dir()), version_base="1.3"):
         spec = bench.specs_from_config(bench.composed_config("original", []))[0]
@@ -149,8 +185,8 @@ def test_lone_robot_legs_arrive_in_whole_steps():
 
 def test_composed_runs_take_the_configs_dt_and_overrides():
     with initialize_config_dir(config_dir=str(conf_dir()), version_base="1.3"):
-        default = bench.point_specs("gothru", 5, 1, 2, 60.0, [])
-        varied = bench.point_specs("gothru_all", 5, 1, 2, 60.0, ["dt=0.01"])
+        default = bench.point_specs("gothru", 5, [1, 2], 60.0, [])
+        varied = bench.point_specs("gothru_all", 5, [1, 2], 60.0, ["dt=0.01"])
     assert [s.seed for s in default] == [1, 2]
     assert default[0].dt_s is None and default[0].record["dt"] == "reference"
     assert default[0].world.gothru and not default[0].world.no_interaction
@@ -175,6 +211,7 @@ def test_tiny_grid_end_to_end(capsys):
         ["| gothru_all", "2"],
     ]
     assert "(n=2)" in rows[0]
-    robots_and_buckets = rows[2].split(" | ")[8:12]
-    assert robots_and_buckets == ["0.0 / -", "-", "0.0 / -", "-"]  # GoThruAll: nothing but walls collides
+    robots_and_buckets = rows[2].split(" | ")[10:16]
+    # GoThruAll: nothing but walls collides
+    assert robots_and_buckets == ["0.0 / -", "0 / -", "-", "0.0 / -", "0 / -", "-"]
     assert out.rstrip().splitlines()[-1].startswith("PASS ")
