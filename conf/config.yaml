@@ -1,15 +1,17 @@
 # ei-run: one Hydra job = one point of an experiment (a config), run for `replications` seeds.
 defaults:
-  - world: alphabet_soup
   - motion: reference
   - allocator: simple
   - method: original
   - learner: fixed
   - actions: none
   - reward: ei
+  - _self_
+  # After _self_ and the other groups: world=greedy sets its motion, allocator and warm-up (the command line
+  # still overrides them).
+  - world: alphabet_soup
   - override hydra/job_logging: ei   # plain console messages; the same, time-stamped, in run.log
   - override hydra/help: ei          # ei-run --help describes this app's keys and groups
-  - _self_
 
 state: []            # state features of multistate_q: any of position, heading, task (or {name: ..., params})
 robots: 20            # fleet size

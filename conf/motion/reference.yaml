@@ -11,3 +11,14 @@ float_velocity_quirk: true    # reference's single-precision motion: brakings ca
 quadtree_wait_quirk: true     # reference's evade wait test sees only discs in quadtree leaves near the robot
 south_wall_quirk: true        # reference bug: y = 0 wall at bearing 3*pi/2 in gap seeking
 conflict_walls: false         # count walls in the conflict test (the reference does not)
+# The greedy world's driver rules (conf/motion/greedy.yaml), here the simple example's.
+arrival_first: false
+commitment_evade_test_only: false
+evade_test_needs_sight: false
+lookahead_floor_radii: 3.0
+horizon_floor_s: 0.001
+stale_horizon_quirk: false
+scaled_cruise_estimate: false
+evade_renews_commitment: false
+evade_exit_resnaps: false
+walls_alone_make_gap: false

@@ -40,3 +40,6 @@ release_robot_on_unservable_request: false  # true reports refused station reque
 # Interaction switches (paper section 4.4).
 gothru: false           # robots neither block nor perceive each other; buckets still collide
 no_interaction: false   # nothing interacts (robots and buckets pass through everything but walls)
+
+# Which world: storage_grid (this one, the simple example) or waypoints (the greedy world, world=greedy).
+layout: storage_grid

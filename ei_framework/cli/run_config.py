@@ -29,6 +29,7 @@ from ei_framework.cli.conf_dir import conf_dir
 from ei_framework.sim.motion import MotionConfig, fleet_params
 from ei_framework.sim.run_spec import PluginChoice, RunSpec
 from ei_framework.world.config import WorldConfig
+from ei_framework.world.waypoint_layout import WaypointLayout
 
 TOP_LEVEL_KEYS = frozenset(
     {
@@ -234,19 +235,40 @@ def _check_kernel_params(world: WorldConfig, motion: MotionConfig, dt: float | N
         raise ConfigError(f"{key}={value!r} is invalid: the kernel refuses it ({error})") from None
 
 
-def _check_allocator_world(allocator: PluginChoice) -> None:
-    """Refuse an allocator that reads a waypoint graph: no world config builds one yet.
+def _check_allocator_world(allocator: PluginChoice, world: WorldConfig) -> None:
+    """Refuse an allocator that does not fit the world's books.
 
-    ``world=greedy`` (issue 12, ``docs/greedy-world.md``) is the world that will provide it; until then such
-    an allocator could only fail mid-run or fall back silently, so it is refused here.
+    An allocator that reads a waypoint graph (``needs_waypoints``) has one only in the greedy world
+    (``world.layout=waypoints``, ``world=greedy``). That world's core leaves the storage books to its
+    allocator at the robots' events (``docs/greedy-world.md`` 8.7), which only such an allocator keeps;
+    the simple world's allocators would never free a spot there. Either mismatch could only fail mid-run.
     """
-    if not ALLOCATORS.get(allocator.name).needs_waypoints:
+    needs = ALLOCATORS.get(allocator.name).needs_waypoints
+    greedy = world.layout == "waypoints"
+    if needs == greedy:
         return
-    usable = [name for name, cls in ALLOCATORS.items() if not cls.needs_waypoints]
+    usable = [name for name, cls in ALLOCATORS.items() if cls.needs_waypoints == greedy]
+    if needs:
+        reason = "reads a waypoint graph, which only world=greedy (world.layout=waypoints) has"
+    else:
+        reason = (
+            "keeps the simple world's storage books, and world.layout=waypoints (world=greedy) leaves "
+            "them to an allocator that reads its waypoint graph"
+        )
     raise ConfigError(
-        f"allocator={allocator.name} needs world=greedy, the waypoint-graph world, which does not exist yet; "
-        f"allowed allocators with this world: {', '.join(usable)}"
+        f"allocator={allocator.name} does not fit world.layout={world.layout}: it {reason}; allowed "
+        f"allocators with world.layout={world.layout}: {', '.join(usable)}"
     )
+
+
+def _check_waypoint_layout(world: WorldConfig) -> None:
+    """Build the greedy world's layout now, so that a map it cannot route fails before the run, by key."""
+    if world.layout != "waypoints":
+        return
+    try:
+        WaypointLayout.from_config(world)
+    except ValueError as error:
+        raise ConfigError(f"world.{error} (world.layout=waypoints)") from None
 
 
 def _world(values: dict[str, Any]) -> WorldConfig:
@@ -269,8 +291,9 @@ def specs_from_config(cfg: dict[str, Any], *, outside_learner: bool = False) -> 
         )
     world = _world(dict(cfg["world"]))
     motion = MotionConfig.from_mapping(dict(cfg["motion"]))
+    _check_waypoint_layout(world)
     allocator = _plugin(cfg, "allocator", ALLOCATORS)
-    _check_allocator_world(allocator)
+    _check_allocator_world(allocator, world)
     method = _plugin(cfg, "method", METHODS)
     learner = _plugin(cfg, "learner", LEARNERS)
     reward = _plugin(cfg, "reward", REWARDS)

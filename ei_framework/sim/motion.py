@@ -43,6 +43,22 @@ class MotionConfig:
             false tests every disc.
         south_wall_quirk: Reproduce the reference's y = 0 wall bearing of 3*pi/2 in gap seeking.
         conflict_walls: Count walls in the conflict test (the reference does not).
+
+    The greedy world's driver (``docs/greedy-world.md`` sections 5-6; ``conf/motion/greedy.yaml``) changes
+    the move controller's rules; the defaults are the simple example's:
+
+        arrival_first: Test arrival (at rest on the target) before the conflict test and the stuck rule.
+        commitment_evade_test_only: During a commitment, moving or not, run only the evade test.
+        evade_test_needs_sight: Run the conflict test and the stuck rule only with something within the
+            look-ahead radius.
+        lookahead_floor_radii: The look-ahead radius is at least this many robot radii (simple 3, driver 2.3).
+        horizon_floor_s: The look-ahead horizon is at least this, seconds (simple 0.001, driver 0.05).
+        stale_horizon_quirk: With nothing pending the horizon is the last one computed (the NaN path).
+        scaled_cruise_estimate: The cruise commitment estimate uses the frustrated acceleration and a goal
+            shortened by the arrival tolerance.
+        evade_renews_commitment: Evade commits anew, for the time to cover a radius, at each step it drives.
+        evade_exit_resnaps: Leaving evade snaps the robot's current waypoint to the nearest (waypoint worlds).
+        walls_alone_make_gap: Gap seeking turns for walls alone, with no robot or bucket near.
     """
 
     cone_half_angle_rad: float = math.pi / 4 + 0.5
@@ -57,6 +73,16 @@ class MotionConfig:
     quadtree_wait_quirk: bool = True
     south_wall_quirk: bool = True
     conflict_walls: bool = False
+    arrival_first: bool = False
+    commitment_evade_test_only: bool = False
+    evade_test_needs_sight: bool = False
+    lookahead_floor_radii: float = 3.0
+    horizon_floor_s: float = 0.001
+    stale_horizon_quirk: bool = False
+    scaled_cruise_estimate: bool = False
+    evade_renews_commitment: bool = False
+    evade_exit_resnaps: bool = False
+    walls_alone_make_gap: bool = False
 
     @classmethod
     def from_mapping(cls, values: dict[str, Any]) -> MotionConfig:
@@ -94,6 +120,8 @@ class MotionConfig:
             ("evade_exit_probability", 0.0 < self.evade_exit_probability <= 1.0, "(0, 1]"),
             ("reference_dt_s", self.reference_dt_s > 0.0, "> 0"),
             ("stuck_evaluations", self.stuck_evaluations >= 0, ">= 0"),
+            ("lookahead_floor_radii", self.lookahead_floor_radii >= 0.0, ">= 0"),
+            ("horizon_floor_s", self.horizon_floor_s >= 0.0, ">= 0"),
         ]
         for key, ok, allowed in checks:
             if not ok:
@@ -141,5 +169,15 @@ def fleet_params(
     params.quadtree_wait_quirk = motion.quadtree_wait_quirk
     params.robot_interaction = not (world.gothru or world.no_interaction)
     params.bucket_interaction = not world.no_interaction
+    params.arrival_first = motion.arrival_first
+    params.commitment_evade_test_only = motion.commitment_evade_test_only
+    params.evade_test_needs_sight = motion.evade_test_needs_sight
+    params.lookahead_floor_radii = motion.lookahead_floor_radii
+    params.horizon_floor = motion.horizon_floor_s
+    params.stale_horizon_quirk = motion.stale_horizon_quirk
+    params.scaled_cruise_estimate = motion.scaled_cruise_estimate
+    params.evade_renews_commitment = motion.evade_renews_commitment
+    params.evade_exit_resnaps = motion.evade_exit_resnaps
+    params.walls_alone_make_gap = motion.walls_alone_make_gap
     params.seed = seed
     return params

@@ -28,17 +28,19 @@ from ei_framework.api import (
 from ei_framework.api.coordination import Conflict
 from ei_framework.api.learning import Learner
 from ei_framework.sim.coordinator import Coordinator
+from ei_framework.sim.greedy_state import GreedyState
 from ei_framework.sim.intervals import IntervalBook
 from ei_framework.sim.motion import fleet_params
 from ei_framework.sim.run_spec import PluginChoice, RunSpec
 from ei_framework.sim.station_agenda import StationAgenda
-from ei_framework.sim.task_executor import TaskExecutor
+from ei_framework.sim.task_executor import GreedyTaskExecutor, TaskExecutor
 from ei_framework.sim.telemetry import TIMELINE_BIN_S, LearningTelemetry, letters_timeline
 from ei_framework.sim.time_shares import TimeShares
 from ei_framework.sim.warehouse_state import WarehouseState
 from ei_framework.world.layout import initial_robot_positions
 from ei_framework.world.stations import Station
-from ei_framework.world.warehouse import build_warehouse
+from ei_framework.world.warehouse import build_greedy_warehouse, build_warehouse
+from ei_framework.world.waypoint_graph import waypoint_graph
 
 LOG_DRAIN_INTERVAL_S = 120.0
 """Simulated seconds between bulk reads of the kernel log: bounds its memory (about 10 MB at 1000 robots)
@@ -70,15 +72,31 @@ class Simulation:
         """
         self.spec = spec
         world = spec.world
-        streams = np.random.SeedSequence(spec.seed).spawn(5)
-        world_rng, place_rng, allocator_rng, method_rng, learner_rng = (
+        # The sixth stream (the greedy world's initial bucket spots) leaves the first five as they were.
+        streams = np.random.SeedSequence(spec.seed).spawn(6)
+        world_rng, place_rng, allocator_rng, method_rng, learner_rng, spot_rng = (
             np.random.default_rng(s) for s in streams
         )
-        kernel_seed = int(np.random.SeedSequence(spec.seed).generate_state(2, dtype=np.uint64)[1])
-
-        self.warehouse = build_warehouse(world, world_rng)
+        # The kernel's seed and the waypoint search's tie priority (greedy world): words of one state.
+        kernel_seed, graph_seed = (
+            int(v) for v in np.random.SeedSequence(spec.seed).generate_state(3, dtype=np.uint64)[1:]
+        )
+        greedy = world.layout == "waypoints"
+        if greedy:
+            self.warehouse = build_greedy_warehouse(world, world_rng, spot_rng)
+        else:
+            self.warehouse = build_warehouse(world, world_rng)
+        # Section 2.8: the simple world's rule around the greedy world's stations and stored buckets.
+        around = (
+            {
+                "stations": np.array([s.xy for s in self._all_stations()]),
+                "buckets": self.warehouse.bucket_positions,
+            }
+            if greedy
+            else {}
+        )
         try:
-            robots = initial_robot_positions(world, spec.robots, place_rng)
+            robots = initial_robot_positions(world, spec.robots, place_rng, **around)
         except ValueError as error:
             raise ConfigError(f"robots={spec.robots}: the map has no room for them ({error})") from None
         params = fleet_params(
@@ -95,14 +113,29 @@ class Simulation:
                 np.full(world.n_buckets, world.bucket_radius),
             ),
         )
-        self.state = WarehouseState(self.warehouse, self.fleet)
+        self.graph: _kernel.WaypointGraph | None = None
+        if greedy:
+            layout = self.warehouse.waypoints
+            assert layout is not None  # build_greedy_warehouse sets it
+            self.graph = waypoint_graph(layout, world.robot_radius, graph_seed)
+            self.fleet.set_waypoint_graph(self.graph, layout.positions)
+            self.state: WarehouseState = GreedyState(self.warehouse, self.fleet, self.graph)
+        else:
+            self.state = WarehouseState(self.warehouse, self.fleet)
         view: AllocatorView = self.state  # all the allocator and the state features see of the run
         allocator_cls = ALLOCATORS.get(spec.allocator.name)
         self.allocator = allocator_cls(_params(allocator_cls, spec.allocator), view, allocator_rng)
         self.shares = TimeShares(spec.robots)
         self.intervals = IntervalBook(spec.robots)
         self._agenda = StationAgenda(self._all_stations())
-        self.executor = TaskExecutor(self.state, self.allocator.next_task, self._station_touched, self.shares)
+        if isinstance(self.state, GreedyState):
+            self.executor: TaskExecutor = GreedyTaskExecutor(
+                self.state, self.allocator, self._station_touched, self.shares
+            )
+        else:
+            self.executor = TaskExecutor(
+                self.state, self.allocator.next_task, self._station_touched, self.shares
+            )
         choices = spec.actions or (spec.method,)
         methods = [_instance(METHODS, c, self.fleet, method_rng) for c in choices]
         features = [_instance(STATE_FEATURES, c, world) for c in spec.state]

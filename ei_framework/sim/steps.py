@@ -4,6 +4,9 @@ Tasks themselves are public (:mod:`ei_framework.api.tasks`: allocators return th
 executor's business. The expansion follows the reference's BucketbotExample (alphabet-soup reference,
 section 6): a station trip is drive to the bucket, pick it up, drive to the approach point on the station's
 +y side, drive to the centre, have the station transfer, and leave to the exit point on the -y side.
+The greedy world's trips route along its waypoint graph instead (``docs/greedy-world.md`` section 7): route
+to the bucket's spot, pick it up, route to the station's centre waypoint, have the station transfer; its
+graph's one-way queue makes the approach and the exit.
 """
 
 from __future__ import annotations
@@ -33,6 +36,14 @@ class MoveStep:
 
     x: float
     y: float
+    kind: StepKind = StepKind.MOVE
+
+
+@dataclass(frozen=True)
+class RouteStep:
+    """Route along the waypoint graph to waypoint ``waypoint``, stopping at every waypoint on the way."""
+
+    waypoint: int
     kind: StepKind = StepKind.MOVE
 
 
@@ -70,4 +81,4 @@ class BundleTransferStep:
     kind: StepKind = StepKind.TRANSFER
 
 
-Step = MoveStep | PickupStep | SetdownStep | WordTransferStep | BundleTransferStep
+Step = MoveStep | RouteStep | PickupStep | SetdownStep | WordTransferStep | BundleTransferStep

@@ -3,6 +3,9 @@
 This is the reference's BucketbotExample state queue (alphabet-soup reference, section 6), driven by
 events instead of being polled every step: ARRIVED and COMMAND_DONE end a step, a station transfer ends a
 parked robot's wait, and an empty queue asks the allocator for the next task.
+
+:class:`GreedyTaskExecutor` runs the greedy world's tasks (``docs/greedy-world.md`` section 7) on the same
+loop: its trips route along the waypoint graph, and its allocator keeps the books at the robots' events.
 """
 
 from __future__ import annotations
@@ -15,11 +18,14 @@ import numpy as np
 import numpy.typing as npt
 
 from ei_framework import _kernel
+from ei_framework.api.allocation import TaskAllocator
 from ei_framework.api.tasks import DeliverLetter, FetchBundle, Roam, StoreBucket, Task
+from ei_framework.sim.greedy_state import GreedyState
 from ei_framework.sim.steps import (
     BundleTransferStep,
     MoveStep,
     PickupStep,
+    RouteStep,
     SetdownStep,
     Step,
     WordTransferStep,
@@ -31,7 +37,7 @@ from ei_framework.world.stations import Station
 Point = tuple[float, float]
 """A map position (x, y), map units."""
 
-_KERNEL_ENDED_STEPS = (PickupStep, SetdownStep, MoveStep)
+_KERNEL_ENDED_STEPS = (PickupStep, SetdownStep, MoveStep, RouteStep)
 """Steps whose kernel command's end ends them (a tuple: ``A | B`` would build a union at every event)."""
 
 
@@ -65,6 +71,8 @@ class TaskExecutor:
         # scalars at every task start.
         self._word_trips = [self._trip_points(xy) for xy in state.word_station_xy]
         self._letter_trips = [self._trip_points(xy) for xy in state.letter_station_xy]
+        # The greedy driver aborts a transfer without a bucket; the simple world's never meets one.
+        self._abort_empty_transfers = False
 
     def start(self, now: float) -> None:
         """Give every robot its first task."""
@@ -110,6 +118,13 @@ class TaskExecutor:
         self.steps[robot].clear()
         self._begin_next_task(robot, now)
 
+    def _picked_up(self, robot: int, bucket: int) -> None:
+        """A pickup succeeded (the simple world keeps the bucket's spot until its station task ends)."""
+
+    def _set_down(self, robot: int, bucket: int, spot: int) -> None:
+        """The carried bucket now stands on its reserved spot."""
+        self.state.warehouse.storage.store(bucket, spot)  # type: ignore[union-attr]  # the simple books
+
     def _finish_task(self, robot: int, now: float) -> None:
         task = self.tasks[robot]
         storage = self.state.warehouse.storage
@@ -152,8 +167,11 @@ class TaskExecutor:
         fleet = self.fleet
         if isinstance(step, MoveStep):
             fleet.move_to(robot, step.x, step.y)
+        elif isinstance(step, RouteStep):
+            fleet.route_to(robot, step.waypoint)
         elif isinstance(step, PickupStep):
             if fleet.pickup(robot, step.bucket, self.config.tolerance):
+                self._picked_up(robot, step.bucket)
                 fleet.hold(robot, self.config.bucket_pickup_setdown_time)
             else:
                 # The reference aborts the task when the robot cannot snap onto the bucket (another robot
@@ -163,10 +181,13 @@ class TaskExecutor:
             bucket = self.state.carried_bucket(robot)
             if not fleet.setdown(robot):
                 raise RuntimeError(f"robot {robot} could not set bucket {bucket} down at rest")
-            self.state.warehouse.storage.store(bucket, step.spot)
+            self._set_down(robot, bucket, step.spot)
             fleet.hold(robot, self.config.bucket_pickup_setdown_time)
         else:
             bucket = self.state.carried_bucket(robot)
+            if bucket < 0 and self._abort_empty_transfers:
+                self._abort_task(robot, now)
+                return
             stations = (
                 self.state.warehouse.word_stations
                 if isinstance(step, WordTransferStep)
@@ -177,6 +198,70 @@ class TaskExecutor:
             station.request(robot, bucket, step.letter, fleet.bucket_positions[bucket], now)
             fleet.hold(robot, math.inf)
             self._on_station_request(station)
+
+
+class GreedyTaskExecutor(TaskExecutor):
+    """The greedy world's tasks (``docs/greedy-world.md`` section 7) and its allocator's bookkeeping.
+
+    A station trip is [route to the bucket's spot waypoint, pickup, route to the station's centre
+    waypoint, transfer] (the pickup legs only when the robot does not carry the bucket already), a store
+    is [route to the spot waypoint, set down], a random small move a free ``move_to``. The allocator keeps
+    the books of section 8.7 through its event hooks: ``bucket_picked_up`` after a pickup,
+    ``bucket_set_down`` after a set-down, ``task_aborted`` for a failed pickup or a transfer without a
+    bucket (then the robot asks for its next task at once, as the reference's idle state does).
+    """
+
+    def __init__(
+        self,
+        state: GreedyState,
+        allocator: TaskAllocator,
+        on_station_request: Callable[[Station], None],
+        shares: TimeShares,
+    ) -> None:
+        super().__init__(state, allocator.next_task, on_station_request, shares)
+        self.greedy = state
+        self.allocator = allocator
+        self._abort_empty_transfers = True
+
+    def _expand(self, robot: int, task: Task) -> list[Step]:
+        state = self.greedy
+        if isinstance(task, Roam):
+            return [MoveStep(task.x, task.y)]
+        if isinstance(task, StoreBucket):
+            return [RouteStep(state.spot_waypoint(task.spot)), SetdownStep(task.spot)]
+        steps: list[Step] = []
+        if state.carried_bucket(robot) != task.bucket:
+            steps += [RouteStep(state.bucket_waypoint(task.bucket)), PickupStep(task.bucket)]
+        if isinstance(task, DeliverLetter):
+            centre = state.word_station_waypoint(task.request.station)
+            transfer: Step = WordTransferStep(task.request.station, task.request.letter)
+        else:
+            centre = state.letter_station_waypoint(task.bundle.station)
+            transfer = BundleTransferStep(task.bundle.station, task.bundle.letter)
+        return [*steps, RouteStep(centre), transfer]
+
+    def _finish_task(self, robot: int, now: float) -> None:
+        # The allocator freed the spot at the pickup and idled the bucket at its set-down.
+        self.tasks[robot] = None
+        if self.on_task_change is not None:
+            self.on_task_change(robot)
+
+    def _abort_task(self, robot: int, now: float) -> None:
+        task = self.tasks[robot]
+        if task is None:
+            raise RuntimeError(f"robot {robot} aborted no task")
+        self.pickups_aborted += isinstance(self.current[robot], PickupStep)
+        self.allocator.task_aborted(robot, task)
+        self.tasks[robot] = None
+        self.steps[robot].clear()
+        self._begin_next_task(robot, now)
+
+    def _picked_up(self, robot: int, bucket: int) -> None:
+        self.allocator.bucket_picked_up(robot, bucket)
+
+    def _set_down(self, robot: int, bucket: int, spot: int) -> None:
+        self.greedy.storage.set_down(bucket, spot)
+        self.allocator.bucket_set_down(robot, bucket, spot)
 
 
 def kernel_event_ends_step(kind: int) -> bool:

@@ -42,6 +42,10 @@ spin for hours before the first step (10 000 word stations, or a word station ca
 minutes for a 5-s run here; 1 000 took seconds). The limits are over a hundred times the reference's values
 and leave room for ``layout.scaled`` worlds (1 000 robots: 350 word stations)."""
 
+LAYOUTS = ("storage_grid", "waypoints")
+"""The two worlds of the reference: the simple example's free-space storage grid, and the greedy world's
+waypoint graph (``docs/greedy-world.md``), whose robots route from waypoint to waypoint."""
+
 MAX_STORAGE_LETTERS = 1_000_000
 """Largest ``n_buckets * bucket_capacity``: the initial stock is placed one bundle at a time (10^6 letters
 took 6 s here, 10^7 over a minute); the reference has 3 536."""
@@ -88,6 +92,9 @@ class WorldConfig:
             buckets still collide with other buckets.
         no_interaction: Nothing interacts: robots and buckets pass through each other; only the map
             edges still bound the robots.
+        layout: ``storage_grid``, the simple example's world (buckets in a grid, robots drive freely), or
+            ``waypoints``, the greedy world's (buckets on the spots of a waypoint graph, robots route along
+            its one-way aisles; ``docs/greedy-world.md``).
     """
 
     map_width: float = 200.0
@@ -118,6 +125,7 @@ class WorldConfig:
     release_robot_on_unservable_request: bool = False
     gothru: bool = False
     no_interaction: bool = False
+    layout: str = "storage_grid"
 
     @classmethod
     def from_mapping(cls, values: Mapping[str, Any]) -> WorldConfig:
@@ -221,6 +229,7 @@ class WorldConfig:
             self.initial_inventory,
             "a fraction in [0, 1]",
         )
+        _require(self.layout in LAYOUTS, "layout", self.layout, f"one of {', '.join(LAYOUTS)}")
         self._validate_colours()
         self._validate_geometry()
         return self

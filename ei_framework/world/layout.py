@@ -48,22 +48,31 @@ def initial_bucket_positions(config: WorldConfig) -> FloatArray:
 
 
 def initial_robot_positions(
-    config: WorldConfig, n_robots: int, rng: np.random.Generator, max_attempts_per_robot: int = 10_000
+    config: WorldConfig,
+    n_robots: int,
+    rng: np.random.Generator,
+    max_attempts_per_robot: int = 10_000,
+    *,
+    stations: FloatArray | None = None,
+    buckets: FloatArray | None = None,
 ) -> FloatArray:
     """Uniformly random robot start positions, shape (n_robots, 2), as the reference places robots.
 
     Each robot's disc lies inside the map and is clear of every station disc, every stored bucket disc
     and every robot placed before it (touching counts as overlap, as in the collision test), so the
     first step starts without collisions. Rejection sampling keeps the positions uniform over the
-    free area.
+    free area. ``stations`` and ``buckets`` (centres, shape (n, 2)) default to the simple world's; the greedy
+    world passes its own (``docs/greedy-world.md`` section 2.8: the same rule around its stored buckets).
 
     Raises:
         ValueError: A robot found no free position within ``max_attempts_per_robot`` draws (the map is
             too crowded for that many robots).
     """
     r = config.robot_radius
-    stations = np.vstack((letter_station_positions(config), word_station_positions(config)))
-    buckets = initial_bucket_positions(config)
+    if stations is None:
+        stations = np.vstack((letter_station_positions(config), word_station_positions(config)))
+    if buckets is None:
+        buckets = initial_bucket_positions(config)
     centres = np.vstack((stations, buckets))
     clearances = np.concatenate(
         (np.full(len(stations), r + config.station_radius), np.full(len(buckets), r + config.bucket_radius))

@@ -13,6 +13,7 @@ import numpy.typing as npt
 
 from ei_framework.world.config import WorldConfig
 from ei_framework.world.dictionary import Dictionary, load_dictionary
+from ei_framework.world.greedy_storage import GreedyStorage
 from ei_framework.world.inventory import Inventory, initial_inventory
 from ei_framework.world.layout import (
     StorageSpots,
@@ -23,6 +24,7 @@ from ei_framework.world.layout import (
 from ei_framework.world.letters import colour_law
 from ei_framework.world.orders import LetterManager, WordBacklog, WordOrderManager, settle
 from ei_framework.world.stations import LetterStation, WordStation
+from ei_framework.world.waypoint_layout import WaypointLayout
 
 
 @dataclass
@@ -33,25 +35,28 @@ class Warehouse:
         config: The validated world parameters.
         inventory: Letters per bucket.
         bucket_positions: Initial bucket centres, map units, shape (n_buckets, 2); motion is the kernel's.
-        storage: Storage spots and their free FIFO.
+        storage: Storage spots: the simple world's grid cells and their free FIFO, or the greedy world's
+            waypoint spots and their books.
         word_stations: Pick stations, by index.
         letter_stations: Replenishment stations, by index.
         backlog: Waiting words.
         word_manager: Assigns words, holds open letter requests.
         letter_manager: Orders bundles, holds available bundles.
         initial_letters: Letters in the buckets at start, for the conservation ledger.
+        waypoints: The greedy world's waypoint layout; None in the simple world.
     """
 
     config: WorldConfig
     inventory: Inventory
     bucket_positions: npt.NDArray[np.float64]
-    storage: StorageSpots
+    storage: StorageSpots | GreedyStorage
     word_stations: list[WordStation]
     letter_stations: list[LetterStation]
     backlog: WordBacklog
     word_manager: WordOrderManager
     letter_manager: LetterManager
     initial_letters: int
+    waypoints: WaypointLayout | None = None
 
     def settle(self) -> int:
         """Let the managers react to a state change (see :func:`ei_framework.world.orders.settle`)."""
@@ -91,22 +96,70 @@ def build_warehouse(
     the robots' first task requests find no word and no bundle. Call :meth:`Warehouse.settle` to run them.
     """
     config.validate()
+    return _assemble(
+        config,
+        rng,
+        dictionary,
+        word_station_positions(config),
+        letter_station_positions(config),
+        initial_bucket_positions(config),
+        StorageSpots(config),
+    )
+
+
+def build_greedy_warehouse(
+    config: WorldConfig,
+    rng: np.random.Generator,
+    spot_rng: np.random.Generator,
+    dictionary: Dictionary | None = None,
+) -> Warehouse:
+    """The greedy world's warehouse (``docs/greedy-world.md`` sections 2 and 8.1), as :func:`build_warehouse`.
+
+    Its buckets stand on storage spots of the waypoint layout, drawn from ``spot_rng`` (section 2.7: the
+    reference's are in a hash order that no seed reproduces), and its stations sit at the layout's station
+    centres. ``rng`` makes the same draws as in the simple world: stock, then backlog.
+
+    Raises:
+        ValueError: The config is invalid or has no routable waypoint layout.
+    """
+    config.validate()
+    layout = WaypointLayout.from_config(config)
+    bucket_waypoints = layout.initial_bucket_spots(config.n_buckets, spot_rng)
+    warehouse = _assemble(
+        config,
+        rng,
+        dictionary,
+        layout.positions[layout.word_queues[:, 1]],
+        layout.positions[layout.letter_queues[:, 1]],
+        np.array(layout.positions[bucket_waypoints]),
+        GreedyStorage.from_layout(layout, bucket_waypoints),
+    )
+    warehouse.waypoints = layout
+    return warehouse
+
+
+def _assemble(
+    config: WorldConfig,
+    rng: np.random.Generator,
+    dictionary: Dictionary | None,
+    word_xy: npt.NDArray[np.float64],
+    letter_xy: npt.NDArray[np.float64],
+    bucket_xy: npt.NDArray[np.float64],
+    storage: StorageSpots | GreedyStorage,
+) -> Warehouse:
+    """Stock, stations, backlog and managers around given positions and storage (the draws of ``rng``)."""
     words = load_dictionary() if dictionary is None else dictionary
     inventory = initial_inventory(config, words, rng)
-    word_stations = [
-        WordStation(i, xy, config, inventory) for i, xy in enumerate(word_station_positions(config))
-    ]
-    letter_stations = [
-        LetterStation(i, xy, config, inventory) for i, xy in enumerate(letter_station_positions(config))
-    ]
+    word_stations = [WordStation(i, xy, config, inventory) for i, xy in enumerate(word_xy)]
+    letter_stations = [LetterStation(i, xy, config, inventory) for i, xy in enumerate(letter_xy)]
     backlog = WordBacklog(words, colour_law(config), config.number_of_words, rng)
     letter_manager = LetterManager(letter_stations, config.bundle_size, rng)
     word_manager = WordOrderManager(backlog, word_stations, letter_manager, rng)
     return Warehouse(
         config,
         inventory,
-        initial_bucket_positions(config),
-        StorageSpots(config),
+        bucket_xy,
+        storage,
         word_stations,
         letter_stations,
         backlog,
