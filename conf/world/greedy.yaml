@@ -6,6 +6,7 @@ defaults:
   - alphabet_soup@world     # every world key as in the simple example ...
   - override /motion: greedy
   - override /allocator: greedy_reference
+  - override /method: original_driver   # its conflict commitment, 0.0372 s
   - _self_
 
 world:

@@ -1,5 +1,6 @@
-"""greedy_reference as a plugin: listed with its parameters, configured from Params, and refused before
-any simulation until a world with a waypoint graph (world=greedy) exists."""
+"""greedy_reference as a plugin: listed with its parameters, configured from Params, the default of
+world=greedy, and refused before any simulation on a world without a waypoint graph (and the simple world's
+allocators on the greedy world)."""
 
 from __future__ import annotations
 
@@ -51,11 +52,35 @@ def test_its_config_node_is_generated_from_params():
     assert dataclasses.asdict(ALLOCATORS.get("greedy_reference").Params()) == PARAMS
 
 
-def test_a_run_refuses_it_before_anything_is_simulated():
-    with pytest.raises(ConfigError, match=r"allocator=greedy_reference needs world=greedy") as caught:
+def test_a_run_refuses_it_on_the_simple_world_before_anything_is_simulated():
+    with pytest.raises(
+        ConfigError, match=r"allocator=greedy_reference does not fit world.layout=storage_grid"
+    ):
         specs_from_config(composed("allocator=greedy_reference"))
-    assert "does not exist yet" in str(caught.value)
-    assert "allowed allocators with this world: greedy, simple" in str(caught.value)
+    with pytest.raises(ConfigError) as caught:
+        specs_from_config(composed("allocator=greedy_reference"))
+    assert "only world=greedy (world.layout=waypoints) has" in str(caught.value)
+    assert "allowed allocators with world.layout=storage_grid: greedy, simple" in str(caught.value)
+
+
+@pytest.mark.parametrize("allocator", ["simple", "greedy"])
+def test_the_greedy_world_refuses_the_simple_worlds_allocators(allocator):
+    with pytest.raises(ConfigError) as caught:
+        specs_from_config(composed("world=greedy", f"allocator={allocator}"))
+    message = str(caught.value)
+    assert message.startswith(f"allocator={allocator} does not fit world.layout=waypoints")
+    assert message.endswith("allowed allocators with world.layout=waypoints: greedy_reference")
+
+
+def test_the_greedy_world_runs_it_by_default_with_its_driver_and_warm_up():
+    (spec,) = specs_from_config(composed("world=greedy"))
+    assert spec.allocator.name == "greedy_reference"
+    assert spec.world.layout == "waypoints"
+    assert spec.warmup_s == 400.0
+    assert (spec.motion.lookahead_radii, spec.motion.evade_radius_radii) == (2.3, 2.3)
+    assert (spec.motion.evade_wait_probability, spec.motion.evade_exit_probability) == (0.9, 0.75)
+    assert (spec.motion.lookahead_floor_radii, spec.motion.horizon_floor_s) == (2.3, 0.05)
+    assert spec.motion.arrival_first and spec.motion.evade_renews_commitment
 
 
 def test_a_spec_built_by_hand_is_refused_when_the_allocator_is_made():
