@@ -7,7 +7,7 @@ one place that hands the layout's arrays over, so that no caller passes them by 
 
 from __future__ import annotations
 
-from ei_framework._kernel import WaypointGraph
+from ei_framework import _kernel
 from ei_framework.world.waypoint_layout import WaypointLayout
 
 CROWDING_PENALTY_ROBOT_DIAMETERS = 5
@@ -19,7 +19,7 @@ MAX_EXPANSIONS = 1000
 
 def waypoint_graph(
     layout: WaypointLayout, robot_radius: float, seed: int, *, max_expansions: int = MAX_EXPANSIONS
-) -> WaypointGraph:
+) -> _kernel.WaypointGraph:
     """The kernel graph of ``layout`` with no robot on any waypoint.
 
     Args:
@@ -28,7 +28,7 @@ def waypoint_graph(
         seed: Seed of the search's tie priority over waypoints.
         max_expansions: Expansions after which a search steps towards the node it has just taken.
     """
-    return WaypointGraph(
+    return _kernel.WaypointGraph(
         layout.positions,
         layout.out_offsets,
         layout.edge_target,

@@ -10,6 +10,7 @@ footer: |-
     ei-run robots=60 seed=3                      one job, another fleet and seed
     ei-run method=repel method.duration_ms=200   one coordination method for every robot
     ei-run learner=stateless_q actions=paper_base
+    ei-run world=greedy robots=40                the greedy world: waypoint routes, its allocator, 400-s warm-up
     ei-run -m robots=10,20,40 replications=5     a sweep: progress after each job, failed jobs listed
     ei-run -m +experiment=fig2                   a figure of the paper (then: ei-report multirun/fig2)
   Exit status: 0 done; 2 a configuration error (single run); 1 a sweep in which any job failed
