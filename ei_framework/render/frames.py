@@ -67,7 +67,8 @@ class Scene:
             height=config.map_height,
             word_stations=sim.state.word_station_xy.copy(),
             letter_stations=sim.state.letter_station_xy.copy(),
-            storage_spots=np.array([storage.position(int(s)) for s in storage.spots]).reshape(-1, 2),
+            # Spots are 0 .. n_spots - 1 in both worlds' books (grid cells, or the greedy layout's spots).
+            storage_spots=np.array([storage.position(s) for s in range(storage.n_spots)]).reshape(-1, 2),
             station_radius=config.station_radius,
             robot_radius=config.robot_radius,
             bucket_radius=config.bucket_radius,

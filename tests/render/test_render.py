@@ -10,11 +10,14 @@ import pytest
 from PIL import Image
 
 from ei_framework.api import ALLOCATORS, METHODS, build_params
+from ei_framework.cli.run_config import specs_from_config
 from ei_framework.render import FrameRecorder, render_frame_png, render_gif, render_png, snapshot
+from ei_framework.render.frames import Scene
 from ei_framework.sim.motion import MotionConfig
 from ei_framework.sim.run_spec import PluginChoice, RunSpec
 from ei_framework.sim.simulation import Simulation
 from ei_framework.world.config import WorldConfig
+from tests.allocators.test_greedy_reference_config import composed
 
 
 def simulation(duration_s: float, robots: int = 8) -> Simulation:
@@ -107,3 +110,16 @@ def test_gif_of_no_frames_is_refused(tmp_path):
 def test_recorder_rejects_bad_settings(interval_s, max_frames):
     with pytest.raises(ValueError):
         FrameRecorder(interval_s=interval_s, max_frames=max_frames)
+
+
+def test_a_greedy_world_picture_shows_its_84_spots(tmp_path):
+    (spec,) = specs_from_config(composed("world=greedy", "robots=4", "warmup=0", "duration=2", "window=2"))
+    sim = Simulation(spec)
+    sim.run()
+    spots = Scene.of(sim).storage_spots
+    # The storage nodes of the default grid: x = 27.5 + 13 j for j in 2-4 and 6-9, 12 rows.
+    assert spots.shape == (84, 2)
+    assert sorted(set(spots[:, 0].tolist())) == [27.5 + 13 * j for j in (2, 3, 4, 6, 7, 8, 9)]
+    path = tmp_path / "greedy.png"
+    render_png(sim, path)
+    assert path.stat().st_size > 0
