@@ -14,10 +14,12 @@ import dataclasses
 import numpy as np
 import pytest
 
+from ei_framework import _kernel
 from ei_framework.api import DeliverLetter, FetchBundle, Roam, StoreBucket
 from ei_framework.api.errors import ConfigError
 from ei_framework.cli.run_config import specs_from_config
 from ei_framework.sim.greedy_state import GreedyState
+from ei_framework.sim.motion import fleet_params
 from ei_framework.sim.simulation import Simulation
 from ei_framework.sim.steps import (
     BundleTransferStep,
@@ -238,3 +240,40 @@ def test_a_greedy_map_that_cannot_route_is_refused_before_the_run():
 def test_the_greedy_world_config_is_the_simple_world_but_for_its_layout():
     simple, greedy = WorldConfig(), greedy_spec().world
     assert dataclasses.replace(greedy, layout="storage_grid") == simple
+
+
+MOVE_RULE_FIELDS = (
+    "arrival_first",
+    "commitment_evade_test_only",
+    "evade_test_needs_sight",
+    "lookahead_floor_radii",
+    "horizon_floor",
+    "stale_horizon_quirk",
+    "scaled_cruise_estimate",
+    "evade_renews_commitment",
+    "evade_exit_resnaps",
+    "walls_alone_make_gap",
+)
+
+
+@pytest.mark.parametrize(("world", "driver"), [("greedy", True), ("alphabet_soup", False)])
+def test_the_motion_group_gives_the_kernels_own_driver_rules_or_its_defaults(world, driver):
+    (spec,) = specs_from_config(composed(f"world={world}"))
+    params = fleet_params(spec.world, spec.motion, dt=None, seed=0)
+    expected = _kernel.FleetParams()
+    if driver:
+        expected.use_driver_rules()
+    assert {f: getattr(params, f) for f in MOVE_RULE_FIELDS} == {
+        f: getattr(expected, f) for f in MOVE_RULE_FIELDS
+    }
+    r = spec.world.robot_radius
+    assert params.cone_lookahead == pytest.approx((2.3 if driver else 3.0) * r)
+    assert params.evade_radius == pytest.approx((2.3 if driver else 3.0) * r)
+
+
+def test_the_driver_method_commits_for_half_the_time_to_cover_a_radius():
+    (spec,) = specs_from_config(composed("world=greedy"))
+    a, r, v = 100.0, 4.0, 50.0
+    # t solves r = v t + a t^2 / 2 (a robot at speed v, accelerating, covers a radius); t_c = t / 2.
+    t = (-v + (v * v + 2 * a * r) ** 0.5) / a
+    assert spec.method.params.commit_s == pytest.approx(t / 2, abs=1e-12)
