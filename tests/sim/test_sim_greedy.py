@@ -19,7 +19,7 @@ from ei_framework.api import DeliverLetter, FetchBundle, Roam, StoreBucket
 from ei_framework.api.errors import ConfigError
 from ei_framework.cli.run_config import specs_from_config
 from ei_framework.sim.greedy_state import GreedyState
-from ei_framework.sim.motion import fleet_params
+from ei_framework.sim.motion import MotionConfig, fleet_params
 from ei_framework.sim.simulation import Simulation
 from ei_framework.sim.steps import (
     BundleTransferStep,
@@ -277,3 +277,23 @@ def test_the_driver_method_commits_for_half_the_time_to_cover_a_radius():
     # t solves r = v t + a t^2 / 2 (a robot at speed v, accelerating, covers a radius); t_c = t / 2.
     t = (-v + (v * v + 2 * a * r) ** 0.5) / a
     assert spec.method.params.commit_s == pytest.approx(t / 2, abs=1e-12)
+
+
+def test_the_reference_motion_group_mirrors_the_motion_defaults():
+    assert composed()["motion"] == dataclasses.asdict(MotionConfig())
+
+
+@pytest.mark.parametrize(
+    ("override", "message"),
+    [
+        ("motion.horizon_floor_s=-1", r"motion\.horizon_floor_s=-1 is invalid: must be >= 0"),
+        (
+            "motion.lookahead_floor_radii=-0.5",
+            r"motion\.lookahead_floor_radii=-0\.5 is invalid: must be >= 0",
+        ),
+        ("motion.arrival_first=1", r"motion\.arrival_first=1 is invalid: must be true or false"),
+    ],
+)
+def test_bad_driver_rules_are_refused_by_their_key(override, message):
+    with pytest.raises(ConfigError, match=message):
+        specs_from_config(composed("world=greedy", override))
