@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 from collections import deque
 from collections.abc import Callable
+from typing import ClassVar
 
 import numpy as np
 import numpy.typing as npt
@@ -44,6 +45,10 @@ _KERNEL_ENDED_STEPS = (PickupStep, SetdownStep, MoveStep, RouteStep)
 class TaskExecutor:
     """Owns every robot's current task and remaining steps."""
 
+    aborts_empty_transfers: ClassVar[bool] = False
+    """Whether a transfer step that finds the robot without a bucket aborts the task (the greedy driver's
+    rule); the simple world's tasks never get there without one."""
+
     def __init__(
         self,
         state: WarehouseState,
@@ -71,8 +76,6 @@ class TaskExecutor:
         # scalars at every task start.
         self._word_trips = [self._trip_points(xy) for xy in state.word_station_xy]
         self._letter_trips = [self._trip_points(xy) for xy in state.letter_station_xy]
-        # The greedy driver aborts a transfer without a bucket; the simple world's never meets one.
-        self._abort_empty_transfers = False
 
     def start(self, now: float) -> None:
         """Give every robot its first task."""
@@ -185,7 +188,7 @@ class TaskExecutor:
             fleet.hold(robot, self.config.bucket_pickup_setdown_time)
         else:
             bucket = self.state.carried_bucket(robot)
-            if bucket < 0 and self._abort_empty_transfers:
+            if bucket < 0 and self.aborts_empty_transfers:
                 self._abort_task(robot, now)
                 return
             stations = (
@@ -211,6 +214,8 @@ class GreedyTaskExecutor(TaskExecutor):
     bucket (then the robot asks for its next task at once, as the reference's idle state does).
     """
 
+    aborts_empty_transfers = True
+
     def __init__(
         self,
         state: GreedyState,
@@ -221,7 +226,6 @@ class GreedyTaskExecutor(TaskExecutor):
         super().__init__(state, allocator.next_task, on_station_request, shares)
         self.greedy = state
         self.allocator = allocator
-        self._abort_empty_transfers = True
 
     def _expand(self, robot: int, task: Task) -> list[Step]:
         state = self.greedy

@@ -97,6 +97,23 @@ def test_a_store_routes_to_the_spot_waypoint_and_a_random_move_is_a_free_move():
     assert sim.executor._expand(0, Roam(40.0, 50.0)) == [MoveStep(40.0, 50.0)]
 
 
+def test_a_transfer_without_a_bucket_aborts_the_task_through_the_allocator():
+    sim = short_sim()
+    executor, robot = sim.executor, 1
+    task = DeliverLetter(3, OpenRequest(letter=2, station=0))
+    aborted, asked = [], []
+    sim.allocator.task_aborted = lambda r, t: aborted.append((r, t))  # type: ignore[method-assign]
+    sim.allocator.next_task = lambda r: asked.append(r) or Roam(50.0, 50.0)  # type: ignore[method-assign]
+    executor._next_task = sim.allocator.next_task
+    executor.tasks[robot] = task
+    assert sim.fleet.carrying[robot] < 0
+    executor._start_step(robot, WordTransferStep(0, 2), 0.0)
+    assert aborted == [(robot, task)] and asked == [robot]
+    assert executor.tasks[robot] == Roam(50.0, 50.0)
+    assert executor.pickups_aborted == 0  # not a pickup
+    assert sim.warehouse.word_stations[0].pending_requests == 0  # nothing was filed with the station
+
+
 def test_the_state_is_both_views_with_the_layouts_waypoints():
     sim = short_sim(robots=2)
     state = sim.state
