@@ -288,12 +288,14 @@ def test_the_motion_group_gives_the_kernels_own_driver_rules_or_its_defaults(wor
     assert params.evade_radius == pytest.approx((2.3 if driver else 3.0) * r)
 
 
-def test_the_driver_method_commits_for_half_the_time_to_cover_a_radius():
-    (spec,) = specs_from_config(composed("world=greedy"))
-    a, r, v = 100.0, 4.0, 50.0
+def test_the_driver_commitment_is_a_method_parameter_the_world_leaves_alone():
     # t solves r = v t + a t^2 / 2 (a robot at speed v, accelerating, covers a radius); t_c = t / 2.
-    t = (-v + (v * v + 2 * a * r) ** 0.5) / a
-    assert spec.method.params.commit_s == pytest.approx(t / 2, abs=1e-12)
+    a, r, v = 100.0, 4.0, 50.0
+    t_c = (-v + (v * v + 2 * a * r) ** 0.5) / a / 2
+    assert t_c == pytest.approx(0.0372281323269, abs=1e-12)
+    assert greedy_spec().method.params.commit_s == 0.25
+    assert greedy_spec("method.commit_s=0.0372281323269").method.params.commit_s == pytest.approx(t_c)
+    assert greedy_spec("method=repel").method.name == "repel"
 
 
 def test_the_reference_motion_group_mirrors_the_motion_defaults():
