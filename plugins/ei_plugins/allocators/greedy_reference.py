@@ -103,6 +103,8 @@ class GreedyReference(TaskAllocator):
         self._deliver_mode = np.ones(view.robot_count, dtype=bool)
         # The spot each robot was sent to store its bucket at, until it sets it down (section 8.7).
         self._reserved_spot = np.full(view.robot_count, NONE, dtype=np.int64)
+        # Waypoints do not move: each position is copied out of the view once, not at every estimate.
+        self._positions: dict[int, FloatArray] = {}
 
     # ---- section 8.2: modes
     def next_task(self, robot: int) -> Task:
@@ -302,7 +304,12 @@ class GreedyReference(TaskAllocator):
 
     # ---- estimates
     def _xy(self, waypoint: int) -> FloatArray:
-        return np.asarray(self.graph.waypoint_position(waypoint), dtype=np.float64)
+        position = self._positions.get(waypoint)
+        if position is None:
+            position = np.array(self.graph.waypoint_position(waypoint), dtype=np.float64)
+            position.flags.writeable = False
+            self._positions[waypoint] = position
+        return position
 
     def _stations(
         self, stations: list[int], centre_of: Callable[[int], int], transfer_s: float
@@ -316,13 +323,18 @@ class GreedyReference(TaskAllocator):
         config = view.config
         gap = self.params.queue_gap_robot_diameters * 2 * config.robot_radius
         per_robot = (transfer_s + gap) / config.max_velocity
-        centres = {s: centre_of(s) for s in dict.fromkeys(stations)}
-        xy = np.array([self._xy(centres[s]) for s in stations]).reshape(-1, 2)
+        # Computed once per distinct station and spread by index: the request list holds a hundred entries
+        # for seven stations, and an idle robot scores it at every request for work.
+        distinct = list(dict.fromkeys(stations))
+        row = {station: i for i, station in enumerate(distinct)}
+        index = np.array([row[s] for s in stations], dtype=np.intp)
+        centres = [centre_of(s) for s in distinct]
+        xy = np.array([self._xy(c) for c in centres]).reshape(-1, 2)
         queue = np.array(
-            [per_robot * view.robots_at_waypoint(centres[s]) ** self.params.queue_power for s in stations],
+            [per_robot * view.robots_at_waypoint(c) ** self.params.queue_power for c in centres],
             dtype=np.float64,
         )
-        return xy, queue
+        return xy[index].reshape(-1, 2), queue[index]
 
 
 def _distances(a: FloatArray, b: FloatArray) -> FloatArray:
