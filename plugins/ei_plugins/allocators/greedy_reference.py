@@ -103,8 +103,6 @@ class GreedyReference(TaskAllocator):
         self._deliver_mode = np.ones(view.robot_count, dtype=bool)
         # The spot each robot was sent to store its bucket at, until it sets it down (section 8.7).
         self._reserved_spot = np.full(view.robot_count, NONE, dtype=np.int64)
-        # Waypoints do not move: each position is copied out of the view once, not at every estimate.
-        self._positions: dict[int, FloatArray] = {}
 
     # ---- section 8.2: modes
     def next_task(self, robot: int) -> Task:
@@ -304,12 +302,7 @@ class GreedyReference(TaskAllocator):
 
     # ---- estimates
     def _xy(self, waypoint: int) -> FloatArray:
-        position = self._positions.get(waypoint)
-        if position is None:
-            position = np.array(self.graph.waypoint_position(waypoint), dtype=np.float64)
-            position.flags.writeable = False
-            self._positions[waypoint] = position
-        return position
+        return np.asarray(self.graph.waypoint_position(waypoint), dtype=np.float64)
 
     def _stations(
         self, stations: list[int], centre_of: Callable[[int], int], transfer_s: float
@@ -334,7 +327,7 @@ class GreedyReference(TaskAllocator):
             [per_robot * view.robots_at_waypoint(c) ** self.params.queue_power for c in centres],
             dtype=np.float64,
         )
-        return xy[index].reshape(-1, 2), queue[index]
+        return xy[index], queue[index]
 
 
 def _distances(a: FloatArray, b: FloatArray) -> FloatArray:
