@@ -7,6 +7,7 @@
 // Most graphs put every waypoint at one point, so that the estimate is the crowding penalty alone and every
 // total below is a sum of edge weights and penalties that can be read off the edge list.
 #include "waypoint_graph.hpp"
+#include "waypoint_scene.hpp"
 
 #include <gtest/gtest.h>
 
@@ -20,34 +21,12 @@
 namespace ei {
 namespace {
 
-struct Edge {
-  int from, to;
-  double weight;
-};
+using Edge = test::WeightedEdge;
+using test::GraphSpec;
 
-struct GraphSpec {
-  Centres positions;
-  std::vector<std::int64_t> offsets, targets;
-  std::vector<double> weights;
-  std::vector<std::uint8_t> storage;
-};
-
-/// Compressed rows of `edges`, kept in the given order within each row.
-GraphSpec spec(int n, const std::vector<Edge>& edges, std::vector<int> storage = {}) {
-  GraphSpec s;
-  s.positions = Centres::Zero(n, 2);
-  s.offsets.assign(static_cast<std::size_t>(n) + 1, 0);
-  for (int w = 0; w < n; ++w) {
-    for (const Edge& e : edges) {
-      if (e.from != w) continue;
-      s.targets.push_back(e.to);
-      s.weights.push_back(e.weight);
-    }
-    s.offsets[static_cast<std::size_t>(w) + 1] = static_cast<std::int64_t>(s.targets.size());
-  }
-  s.storage.assign(static_cast<std::size_t>(n), 0);
-  for (int w : storage) s.storage[static_cast<std::size_t>(w)] = 1;
-  return s;
+/// Compressed rows of `edges` over `n` waypoints at the origin (these tests give every weight).
+GraphSpec spec(int n, const std::vector<Edge>& edges, const std::vector<int>& storage = {}) {
+  return test::compressed_rows(Centres::Zero(n, 2), edges, storage);
 }
 
 WaypointGraph build(const GraphSpec& s, int max_expansions = WaypointGraph::kDefaultMaxExpansions,

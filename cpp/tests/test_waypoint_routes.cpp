@@ -5,6 +5,7 @@
 // waypoint. Each expectation is worked out from the rules, not from a run.
 #include "fleet.hpp"
 #include "fleet_scene.hpp"
+#include "waypoint_scene.hpp"
 
 #include <gtest/gtest.h>
 
@@ -32,22 +33,15 @@ struct Graph {
   WaypointGraph graph;
 };
 
-Graph make_graph(const std::vector<Vec2>& points, const std::vector<Edge>& edges, std::vector<int> storage = {}) {
-  const int n = static_cast<int>(points.size());
-  std::vector<std::int64_t> offsets(static_cast<std::size_t>(n) + 1, 0), targets;
-  std::vector<double> weights;
-  for (int w = 0; w < n; ++w) {
-    for (const Edge& e : edges) {
-      if (e.from != w) continue;
-      targets.push_back(e.to);
-      weights.push_back((points[static_cast<std::size_t>(e.to)] - points[static_cast<std::size_t>(w)]).norm());
-    }
-    offsets[static_cast<std::size_t>(w) + 1] = static_cast<std::int64_t>(targets.size());
+Graph make_graph(const std::vector<Vec2>& points, const std::vector<Edge>& edges,
+                 const std::vector<int>& storage = {}) {
+  std::vector<test::WeightedEdge> weighted;
+  for (const Edge& e : edges) {
+    weighted.push_back({e.from, e.to,
+                        (points[static_cast<std::size_t>(e.to)] - points[static_cast<std::size_t>(e.from)]).norm()});
   }
-  std::vector<std::uint8_t> flags(static_cast<std::size_t>(n), 0);
-  for (int w : storage) flags[static_cast<std::size_t>(w)] = 1;
-  Centres positions = test::to_centres(points);
-  return Graph{positions, WaypointGraph(positions, offsets, targets, weights, flags)};
+  const test::GraphSpec s = test::compressed_rows(test::to_centres(points), weighted, storage);
+  return Graph{s.positions, WaypointGraph(s.positions, s.offsets, s.targets, s.weights, s.storage)};
 }
 
 /// The greedy world's motion: the driver's rules, conflict distance and gap radius 2.3 r, wait and exit
