@@ -74,7 +74,7 @@ from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
 from ei_framework import _kernel
-from ei_framework.api import METHODS, ConfigError
+from ei_framework.api import ConfigError
 from ei_framework.cli.conf_dir import conf_dir
 from ei_framework.cli.run_config import specs_from_config, time_step
 from ei_framework.sim.motion import MotionConfig, fleet_params
@@ -550,7 +550,7 @@ def lone_robot_leg(
         _kernel.Discs(np.zeros((0, 2)), np.zeros(0)),
     )
     fleet.set_heading(0, 0.0 if heading_case == "toward" else math.pi / 2)
-    commit = METHODS.get("original").Params().commit_s
+    commit = params.conflict_commit
     fleet.set_reflex(-1, _kernel.CONFLICT, _kernel.Reflex(_kernel.REFLEX_EVADE, commit))
     fleet.set_reflex(-1, _kernel.BLOCKED, _kernel.Reflex(_kernel.REFLEX_EVADE, 0.0))
     fleet.move_to(0, *LEG_START)

@@ -127,7 +127,7 @@ def kernel_alone_wall(sim: Simulation, duration_s: float, seed: int) -> float:
         _kernel.Discs(robots, np.full(len(robots), world.robot_radius)),
         _kernel.Discs(np.array(sim.fleet.bucket_positions), np.full(world.n_buckets, world.bucket_radius)),
     )
-    commit = METHODS.get("original").Params().commit_s
+    commit = params.conflict_commit
     fleet.set_reflex(-1, _kernel.CONFLICT, _kernel.Reflex(_kernel.REFLEX_EVADE, commit))
     fleet.set_reflex(-1, _kernel.BLOCKED, _kernel.Reflex(_kernel.REFLEX_EVADE, 0.0))
     rng = np.random.default_rng(seed)

@@ -168,6 +168,7 @@ class FleetParams:
     evade_wait_probability: float  # per evade evaluation (a fixed dt rescales it from reference_dt)
     evade_exit_probability: float  # per evade evaluation (a fixed dt rescales it from reference_dt)
     reference_dt: float  # seconds; the fixed step the probabilities are defined at
+    conflict_commit: float  # s, the world's commitment after a conflict (read by original, not the stepper)
     stuck_evaluations: int  # move evaluations in a row at speed 0 before BLOCKED
     cruise_estimate_quirk: bool  # reference bug in the cruise commitment estimate
     float_velocity_quirk: bool  # reference steps: the reference's single-precision motion arithmetic

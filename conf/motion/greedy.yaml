@@ -8,6 +8,7 @@ lookahead_radii: 2.3          # conflict distance 2.3 r = 9.2 (simple 3 r = 12)
 evade_radius_radii: 2.3       # gap-seeking radius 9.2
 evade_wait_probability: 0.9   # per evade evaluation while the aimed-at point is taken
 evade_exit_probability: 0.75  # per evade evaluation once it may leave
+conflict_commit_s: radius      # after a conflict: (sqrt(2 a r + v^2) - v) / (2 a) = 0.0372 s (original's default)
 arrival_first: true               # a robot at rest on its waypoint arrives whatever is in its cone
 commitment_evade_test_only: true  # during a commitment only the evade test runs
 evade_test_needs_sight: true      # no conflict test and no stuck counting with nothing in sight

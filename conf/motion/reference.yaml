@@ -11,6 +11,7 @@ float_velocity_quirk: true    # reference's single-precision motion: brakings ca
 quadtree_wait_quirk: true     # reference's evade wait test sees only discs in quadtree leaves near the robot
 south_wall_quirk: true        # reference bug: y = 0 wall at bearing 3*pi/2 in gap seeking
 conflict_walls: false         # count walls in the conflict test (the reference does not)
+conflict_commit_s: 0.25       # section 9: the evade after a conflict drives blind this long (original's default)
 # The greedy world's driver rules (conf/motion/greedy.yaml), here the simple example's.
 arrival_first: false
 commitment_evade_test_only: false

@@ -13,6 +13,5 @@ world:
 
 warmup: 400.0               # the reference's simulation_warmup_time: unmeasured, then every statistic restarts
 
-# Not set here: the driver's conflict commitment, method.commit_s=0.0372281323269, (sqrt(2 a r + v^2) - v) / (2 a)
-# with a = 100, r = 4, v = 50 (original's default is the simple example's 0.25 s). A world file cannot set one
-# method's parameter without breaking every other method=..., and an experiment's line resets the method anyway.
+# The driver's conflict commitment comes with motion=greedy (motion.conflict_commit_s: radius, about 0.037 s);
+# original takes it unless method.commit_s is given.

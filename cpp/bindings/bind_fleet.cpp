@@ -153,6 +153,7 @@ void bind_fleet(py::module_& m) {
       .def_readwrite("evade_wait_probability", &ei::FleetParams::evade_wait_probability)
       .def_readwrite("evade_exit_probability", &ei::FleetParams::evade_exit_probability)
       .def_readwrite("reference_dt", &ei::FleetParams::reference_dt)
+      .def_readwrite("conflict_commit", &ei::FleetParams::conflict_commit)
       .def_readwrite("stuck_evaluations", &ei::FleetParams::stuck_evaluations)
       .def_readwrite("cruise_estimate_quirk", &ei::FleetParams::cruise_estimate_quirk)
       .def_readwrite("float_velocity_quirk", &ei::FleetParams::float_velocity_quirk)

@@ -45,6 +45,7 @@ const FleetParams& validated(const FleetParams& p) {
   require(p.evade_exit_probability > 0.0 && p.evade_exit_probability <= 1.0,
           "evade_exit_probability must be in (0, 1] (0 would trap robots in evade forever)");
   require(finite(p.reference_dt) && p.reference_dt > 0.0, "reference_dt must be > 0");
+  require(finite(p.conflict_commit) && p.conflict_commit >= 0.0, "conflict_commit must be a finite number >= 0");
   require(p.stuck_evaluations >= 0, "stuck_evaluations must be >= 0");
   require(finite(p.move_rules.lookahead_floor_radii) && p.move_rules.lookahead_floor_radii >= 0.0,
           "lookahead_floor_radii must be a finite number >= 0 (robot radii)");

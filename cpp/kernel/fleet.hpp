@@ -96,6 +96,11 @@ struct FleetParams {
   double evade_wait_probability = 0.7;
   double evade_exit_probability = 0.5;
   double reference_dt = 1.0 / 60.0;
+  /// The world's own commitment after a conflict, seconds: 0.25 in the simple world (reference section 9);
+  /// the driver's time to cover one radius from top speed (greedy-world section 6). The stepper never reads
+  /// it: a reflex carries its own duration, and a method that defers to the world (original) reads it here,
+  /// so that one method config means the reference's behaviour in either world.
+  double conflict_commit = 0.25;
   /// A move_to evaluated at speed exactly 0 more than this many times in a row raises kBlocked (reference
   /// section 7 step 4). The count belongs to the robot: only an evaluation at non-zero speed resets it.
   int stuck_evaluations = 3;

@@ -143,6 +143,9 @@ def build_params(cls: type, kind: str, values: dict[str, Any]) -> Any:
 def _coerce(key: str, annotation: Any, value: Any) -> Any:
     """Accepts what YAML produces for a declared type; ints are accepted where floats are declared."""
     kind = annotation if isinstance(annotation, str) else getattr(annotation, "__name__", str(annotation))
+    if kind.endswith(" | None"):
+        # An optional parameter: null (YAML's ~) leaves it to the plugin, anything else is the base type.
+        return None if value is None else _coerce(key, kind.removesuffix(" | None"), value)
     if kind == "float":
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise ConfigError(f"{key}: expected a number, got {value!r}")

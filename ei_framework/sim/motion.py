@@ -16,6 +16,9 @@ from ei_framework import _kernel
 from ei_framework.api.errors import ConfigError
 from ei_framework.world.config import WorldConfig
 
+RADIUS_COMMIT = "radius"
+"""``motion.conflict_commit_s`` for the greedy world's driver: commit for the time to cover one radius."""
+
 
 @dataclass(frozen=True)
 class MotionConfig:
@@ -43,6 +46,10 @@ class MotionConfig:
             false tests every disc.
         south_wall_quirk: Reproduce the reference's y = 0 wall bearing of 3*pi/2 in gap seeking.
         conflict_walls: Count walls in the conflict test (the reference does not).
+        conflict_commit_s: The world's own commitment after a conflict, what ``original`` commits unless
+            its ``commit_s`` is given: seconds (the simple example's 0.25), or ``"radius"`` for the time to
+            cover one robot radius from top speed, (sqrt(2 a r + v^2) - v) / (2 a) (the greedy world's
+            driver), worked out from the world's acceleration, speed and radius so that it follows them.
 
     The greedy world's driver (``docs/greedy-world.md`` sections 5-6; ``conf/motion/greedy.yaml``) changes
     the move controller's rules; the defaults are the simple example's:
@@ -73,6 +80,7 @@ class MotionConfig:
     quadtree_wait_quirk: bool = True
     south_wall_quirk: bool = True
     conflict_walls: bool = False
+    conflict_commit_s: float | str = 0.25
     arrival_first: bool = False
     commitment_evade_test_only: bool = False
     evade_test_needs_sight: bool = False
@@ -103,13 +111,15 @@ class MotionConfig:
         """
         for field in fields(self):
             value = getattr(self, field.name)
-            if field.type in ("bool", bool):
+            if field.name == "conflict_commit_s":
+                ok = value == RADIUS_COMMIT or (_is_finite_number(value) and value >= 0.0)
+                allowed = f"a finite number >= 0 (seconds) or {RADIUS_COMMIT!r}"
+            elif field.type in ("bool", bool):
                 ok, allowed = isinstance(value, bool), "true or false"
             elif field.type in ("int", int):
                 ok, allowed = isinstance(value, int) and not isinstance(value, bool), "an integer"
             else:
-                ok = isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
-                allowed = "a finite number"
+                ok, allowed = _is_finite_number(value), "a finite number"
             if not ok:
                 raise ConfigError(f"motion.{field.name}={value!r} is invalid: must be {allowed}")
         checks = [
@@ -126,6 +136,19 @@ class MotionConfig:
         for key, ok, allowed in checks:
             if not ok:
                 raise ConfigError(f"motion.{key}={getattr(self, key)!r} is invalid: must be {allowed}")
+
+
+def _is_finite_number(value: object) -> bool:
+    """A YAML number that means something here: not a bool (YAML's true is an int), not inf or nan."""
+    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def conflict_commit(world: WorldConfig, motion: MotionConfig) -> float:
+    """The world's commitment after a conflict, seconds (``MotionConfig.conflict_commit_s``)."""
+    if motion.conflict_commit_s == RADIUS_COMMIT:
+        a, v = world.max_acceleration, world.max_velocity
+        return (math.sqrt(2.0 * a * world.robot_radius + v * v) - v) / (2.0 * a)
+    return float(motion.conflict_commit_s)
 
 
 def fleet_params(
@@ -163,6 +186,7 @@ def fleet_params(
     params.evade_wait_probability = motion.evade_wait_probability
     params.evade_exit_probability = motion.evade_exit_probability
     params.reference_dt = motion.reference_dt_s
+    params.conflict_commit = conflict_commit(world, motion)
     params.stuck_evaluations = motion.stuck_evaluations
     params.cruise_estimate_quirk = motion.cruise_estimate_quirk
     params.float_velocity_quirk = motion.float_velocity_quirk

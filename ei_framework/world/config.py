@@ -139,6 +139,12 @@ class WorldConfig:
             if key not in known:
                 raise ValueError(f"{key}: unknown world key; allowed keys are {sorted(known)}")
         kwargs = dict(values)
+        # YAML writes 5 for 5.0: a whole number where a float is declared is that float (the kernel takes
+        # float64 arrays), while a bool, which Python counts as an int, is left for validate to refuse.
+        for field in fields(cls):
+            value = kwargs.get(field.name)
+            if field.type in ("float", float) and isinstance(value, int) and not isinstance(value, bool):
+                kwargs[field.name] = float(value)
         if "colour_probabilities" in kwargs:
             kwargs["colour_probabilities"] = tuple(float(p) for p in kwargs["colour_probabilities"])
         config = cls(**kwargs)

@@ -36,7 +36,9 @@ def test_json_lists_every_kind_with_the_builtins(capsys):
 
 def test_original_with_its_parameter_doc_and_origin(capsys):
     original = entry(listing(capsys, "--kind", "method"), "method", "original")
-    assert original["params"] == [{"name": "commit_s", "type": "float", "default": 0.25, "required": False}]
+    assert original["params"] == [
+        {"name": "commit_s", "type": "float | None", "default": None, "required": False}
+    ]
     assert original["doc"].startswith("Reference evade")
     assert original["class"] == "ei_plugins.methods.original.Original"
     assert original["module"] == "ei_plugins.methods.original"
@@ -71,7 +73,7 @@ def test_text_listing_shows_parameters_doc_and_origin(capsys):
     assert "allocator (" not in text
     assert "  original  Reference evade" in text
     assert "      from ei-framework " in text
-    assert "      commit_s: float = 0.25" in text
+    assert "      commit_s: float | None = None" in text
     assert "      rho: float = 0.5" in text
     assert "      epsilon: float = 0.1" in text
 

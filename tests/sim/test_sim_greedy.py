@@ -288,14 +288,53 @@ def test_the_motion_group_gives_the_kernels_own_driver_rules_or_its_defaults(wor
     assert params.evade_radius == pytest.approx((2.3 if driver else 3.0) * r)
 
 
-def test_the_driver_commitment_is_a_method_parameter_the_world_leaves_alone():
-    # t solves r = v t + a t^2 / 2 (a robot at speed v, accelerating, covers a radius); t_c = t / 2.
-    a, r, v = 100.0, 4.0, 50.0
-    t_c = (-v + (v * v + 2 * a * r) ** 0.5) / a / 2
+def radius_commit(a: float, r: float, v: float) -> float:
+    """t solves r = v t + a t^2 / 2 (a radius covered from speed v); the driver commits t / 2."""
+    return (-v + (v * v + 2 * a * r) ** 0.5) / a / 2
+
+
+def conflict_commits(*overrides: str) -> list[float]:
+    """What each action commits after a conflict, as the kernel is told (reflex durations)."""
+    sim = Simulation(greedy_spec("robots=2", "warmup=0", "duration=1", "window=1", *overrides))
+    return [action.reflex(_kernel.CONFLICT).duration_s for action in sim.coordinator.actions]
+
+
+def test_original_commits_for_the_driver_radius_time_in_the_greedy_world():
+    t_c = radius_commit(100.0, 4.0, 50.0)
     assert t_c == pytest.approx(0.0372281323269, abs=1e-12)
-    assert greedy_spec().method.params.commit_s == 0.25
-    assert greedy_spec("method.commit_s=0.0372281323269").method.params.commit_s == pytest.approx(t_c)
+    assert conflict_commits() == [pytest.approx(t_c, abs=1e-15)]
+    assert greedy_spec().method.params.commit_s is None  # left to the world, not copied into the config
+
+
+def test_the_radius_commitment_follows_the_world_constants():
+    assert conflict_commits("world.max_velocity=40", "world.robot_radius=5") == [
+        pytest.approx(radius_commit(100.0, 5.0, 40.0), abs=1e-15)
+    ]
+
+
+def test_a_given_commitment_wins_over_the_world_and_the_simple_world_keeps_its_quarter_second():
+    assert conflict_commits("method.commit_s=0.5") == [0.5]
+    assert conflict_commits("motion.conflict_commit_s=0.1") == [pytest.approx(0.1)]
+    (simple,) = specs_from_config(composed("robots=2", "duration=1", "window=1"))
+    assert [a.reflex(_kernel.CONFLICT).duration_s for a in Simulation(simple).coordinator.actions] == [0.25]
     assert greedy_spec("method=repel").method.name == "repel"
+
+
+def test_action_set_members_take_the_world_commitment_too():
+    t_c = radius_commit(100.0, 4.0, 50.0)
+    commits = conflict_commits(
+        "learner=random", "actions.methods=[{name: repel, duration_ms: 200}, {name: original}]"
+    )
+    assert commits == [pytest.approx(0.2), pytest.approx(t_c, abs=1e-15)]
+
+
+@pytest.mark.parametrize("value", ["fast", "-0.1", "true", "inf"])
+def test_a_bad_world_commitment_is_refused_naming_the_key_and_the_allowed_values(value):
+    with pytest.raises(
+        ConfigError,
+        match=r"motion\.conflict_commit_s=.* is invalid: must be a finite number >= 0 \(seconds\) or 'radius",
+    ):
+        greedy_spec(f"motion.conflict_commit_s={value}")
 
 
 def test_the_reference_motion_group_mirrors_the_motion_defaults():

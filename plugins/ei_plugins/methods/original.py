@@ -15,21 +15,29 @@ from ei_framework.api import CoordinationMethod, Reflex, register_method
 
 @register_method("original")
 class Original(CoordinationMethod):
-    """Reference evade; the per-step wait and exit draws are kernel motion settings (``motion.*``)."""
+    """Reference evade; its commitment (unless commit_s is given) and draws are the world's (``motion.*``)."""
 
     @dataclass(frozen=True)
     class Params:
-        """Attributes: commit_s: blind evade drive after a conflict, seconds (reference 0.25)."""
+        """Attributes: commit_s: blind evade drive after a conflict, seconds; unset, the world's own.
 
-        commit_s: float = 0.25
+        The commitment is the world's driver's, not a choice of the method: the simple example commits
+        0.25 s, the greedy world's driver the time to cover one radius (about 0.037 s). Left unset, the
+        method takes the world's (``motion.conflict_commit_s``), so ``method=original`` is the reference's
+        behaviour in either world, also as a member of a learner's action set.
+        """
+
+        commit_s: float | None = None
 
         def validate(self) -> None:
             """Reject a negative commitment."""
-            if self.commit_s < 0:
+            if self.commit_s is not None and self.commit_s < 0:
                 raise ValueError(f"commit_s={self.commit_s} is invalid: must be >= 0")
 
     def _commit(self, trigger: int) -> float:
-        return self.params.commit_s if trigger == _kernel.CONFLICT else 0.0
+        if trigger != _kernel.CONFLICT:
+            return 0.0
+        return self.params.commit_s if self.params.commit_s is not None else self.fleet.params.conflict_commit
 
     def reflex(self, trigger: int) -> Reflex | None:
         """Enter the kernel's evade state, committed after a conflict, uncommitted after the stuck rule."""
