@@ -121,6 +121,8 @@ def test_fleet_rejects_zero_radius_and_discs_outside_the_map():
         ("evade_wait_probability", 1.5),
         ("evade_exit_probability", 0.0),
         ("reference_dt", 0.0),
+        ("conflict_commit", -0.1),
+        ("conflict_commit", math.inf),
         ("stuck_evaluations", -1),
         ("stop_mask", 1 << 6),
     ],
