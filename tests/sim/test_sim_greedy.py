@@ -355,3 +355,11 @@ def test_the_reference_motion_group_mirrors_the_motion_defaults():
 def test_bad_driver_rules_are_refused_by_their_key(override, message):
     with pytest.raises(ConfigError, match=message):
         specs_from_config(composed("world=greedy", override))
+
+
+def test_an_explicit_null_commitment_is_the_world_one_and_a_word_is_refused():
+    assert conflict_commits("method.commit_s=null") == [
+        pytest.approx(radius_commit(100.0, 4.0, 50.0), abs=1e-15)
+    ]
+    with pytest.raises(ConfigError, match=r"method\.commit_s: expected a number, got 'fast'"):
+        greedy_spec("method.commit_s=fast")
