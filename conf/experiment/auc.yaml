@@ -16,7 +16,7 @@ replications: 10
 hydra:
   mode: MULTIRUN
   sweep:
-    dir: multirun/auc
+    dir: multirun/auc${world_suffix}
     subdir: ${ei_safe_dirname:${hydra.job.override_dirname}}
   job:
     config:

@@ -12,7 +12,7 @@ replications: 10     # seeds per point (the paper's count)
 hydra:
   mode: MULTIRUN
   sweep:
-    dir: multirun/fig6
+    dir: multirun/fig6${world_suffix}
     subdir: ${ei_safe_dirname:${hydra.job.override_dirname}}   # one stable folder per point, so a rerun resumes it
   job:
     config:

@@ -17,7 +17,7 @@ replications: 3      # seeds per trial; the trial's value is their mean letters_
 hydra:
   mode: MULTIRUN
   sweep:
-    dir: multirun/tune_duration/${method.name}
+    dir: multirun/tune_duration${world_suffix}/${method.name}
     subdir: ${ei_safe_dirname:${hydra.job.override_dirname}}   # a duration tried again (or a rerun) resumes as already done
   job:
     config:

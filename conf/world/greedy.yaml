@@ -12,6 +12,7 @@ world:
   layout: waypoints         # ... but buckets on the spots of the waypoint graph, robots routing along it
 
 warmup: 400.0               # the reference's simulation_warmup_time: unmeasured, then every statistic restarts
+world_suffix: _greedy       # experiments write to their own folders: multirun/fig2_greedy, ...
 
 # The driver's conflict commitment comes with motion=greedy (motion.conflict_commit_s: radius, about 0.037 s);
 # original takes it unless method.commit_s is given.

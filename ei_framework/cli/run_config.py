@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any, overload
@@ -53,6 +54,7 @@ TOP_LEVEL_KEYS = frozenset(
         "use_kernel_learner",
         "render",
         "results_file",
+        "world_suffix",
     }
 )
 RENDER_CHOICES = ("none", "png", "gif")
@@ -278,6 +280,17 @@ def _world(values: dict[str, Any]) -> WorldConfig:
         raise ConfigError(f"world.{error}") from None
 
 
+def _check_world_suffix(suffix: object) -> None:
+    """The experiments' folders end in it (``multirun/fig2_greedy``), so it must stay one plain name part."""
+    if not (
+        isinstance(suffix, str) and re.fullmatch(r"[A-Za-z0-9_.-]*", suffix) and suffix.strip(".") == suffix
+    ):
+        raise ConfigError(
+            f"world_suffix={suffix!r} is invalid: must be empty or letters, digits, '_', '-' and inner '.' "
+            "(it ends the experiment folder names)"
+        )
+
+
 def specs_from_config(cfg: dict[str, Any], *, outside_learner: bool = False) -> Replications:
     """One RunSpec per replication of the job described by ``cfg`` (a plain, resolved mapping).
 
@@ -306,6 +319,7 @@ def specs_from_config(cfg: dict[str, Any], *, outside_learner: bool = False) -> 
             "state features need a multi-state learner such as multistate_q"
         )
 
+    _check_world_suffix(cfg.get("world_suffix", ""))
     robots = _number(cfg, "robots", int)
     seed = _number(cfg, "seed", int)
     replications = _number(cfg, "replications", int)

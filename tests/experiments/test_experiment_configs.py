@@ -39,6 +39,24 @@ def test_figure_sweeps_the_paper_lines_and_robots(hydra_conf, figure):
 
 
 @pytest.mark.parametrize("figure", sorted(FIGURES))
+def test_the_greedy_world_runs_every_figure_into_its_own_folder_with_its_own_settings(hydra_conf, figure):
+    lines, replications = FIGURES[figure]
+    cfg = _compose([f"+experiment={figure}", "world=greedy"])
+    assert cfg.hydra.sweep.dir == f"multirun/{figure}_greedy"
+    assert _sweep(cfg)["line"] == lines
+    assert (cfg.duration, cfg.window, cfg.warmup, cfg.replications) == (600.0, 300.0, 400.0, replications)
+    for line in lines:
+        cfg = _compose([f"+experiment={figure}", "world=greedy", f"line={line}", "robots=30"])
+        assert (cfg.world.layout, cfg.allocator.name, cfg.motion.conflict_commit_s) == (
+            "waypoints",
+            "greedy_reference",
+            "radius",
+        )
+        job = OmegaConf.masked_copy(cfg, [k for k in cfg if k != "hydra"])
+        specs_from_config(OmegaConf.to_container(job, resolve=True))  # every line is valid on this world too
+
+
+@pytest.mark.parametrize("figure", sorted(FIGURES))
 def test_every_line_of_a_figure_composes_to_its_settings(hydra_conf, figure):
     lines, replications = FIGURES[figure]
     for line in lines:
