@@ -105,6 +105,11 @@ class StorageView(Protocol):
         """Centre of a spot, shape (2,)."""
         ...
 
+    @property
+    def n_spots(self) -> int:
+        """Storage spots in all, free or taken (spots are 0 .. n_spots - 1)."""
+        ...
+
 
 @runtime_checkable
 class StateView(Protocol):

@@ -21,7 +21,6 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Protocol
 
 import numpy as np
 import numpy.typing as npt
@@ -38,14 +37,11 @@ from ei_framework.api import (
     WaypointView,
     register_allocator,
 )
+from ei_plugins.allocators.greedy_legs import GreedyView, StaticLegs, distances
 
 FloatArray = npt.NDArray[np.float64]
 
 NONE = -1
-
-
-class GreedyView(AllocatorView, WaypointView, Protocol):
-    """What the allocator reads: the warehouse and its waypoint graph, one object (typing only)."""
 
 
 @register_allocator("greedy_reference")
@@ -103,6 +99,7 @@ class GreedyReference(TaskAllocator):
         self._deliver_mode = np.ones(view.robot_count, dtype=bool)
         # The spot each robot was sent to store its bucket at, until it sets it down (section 8.7).
         self._reserved_spot = np.full(view.robot_count, NONE, dtype=np.int64)
+        self._legs = StaticLegs(self.graph)
 
     # ---- section 8.2: modes
     def next_task(self, robot: int) -> Task:
@@ -130,42 +127,57 @@ class GreedyReference(TaskAllocator):
             return None
         requests = words.open_requests
         letters = np.array([r.letter for r in requests], dtype=np.int64)
-        station_xy, queue = self._stations(
-            [r.station for r in requests], view.word_station_waypoint, view.config.bucket_to_letter_time
-        )
+        holds = view.inventory.counts
+        carried = view.carried_bucket(robot)
+        current = view.current_waypoint(robot)
+        carried_matches = holds[carried, letters] > 0 if carried >= 0 and current is not None else None
+        idle = view.idle_stored_buckets_by_release()
+        idle_matches = holds[np.ix_(idle, letters)] > 0 if idle else None
+        if not (carried_matches is not None and carried_matches.any()) and not (
+            idle_matches is not None and idle_matches.any()
+        ):
+            # Every score is inf without a matching letter, whatever the legs and queues: the outcome below
+            # (head rotated, stored at the closest spot if carrying) is known without estimating them. This
+            # is the common case of a crowded run, where idle robots ask again at every evaluation.
+            view.requeue_request(0)
+            return None if carried < 0 else self._store(robot, self._closest_free_spot(robot))
+
+        legs = self._legs
+        stations = np.array([r.station for r in requests], dtype=np.intp)
+        queue = self._queues(
+            len(legs.word_centre_xy), view.word_station_waypoint, view.config.bucket_to_letter_time
+        )[stations]
         speed = view.config.max_velocity
         handling = view.config.bucket_pickup_setdown_time
         here = view.robot_positions[robot]
-        holds = view.inventory.counts
-        carried = view.carried_bucket(robot)
 
         best_time, best_bucket, best_request, best_spot = math.inf, NONE, NONE, NONE
-        current = view.current_waypoint(robot)
-        if carried >= 0 and current is not None:
-            matches = holds[carried, letters][None, :] > 0
-            scores = _request_scores(matches, self._xy(current)[None, :], station_xy, queue, speed)
-            request = int(np.argmin(scores[0]))
-            if scores[0, request] < math.inf:
-                best_time, best_bucket, best_request = float(scores[0, request]), carried, request
+        if carried_matches is not None and current is not None:
+            to_centre = distances(self._xy(current)[None, :], legs.word_centre_xy)[0] / speed
+            scores = np.where(carried_matches, np.maximum(to_centre[stations], queue), math.inf)
+            request = int(np.argmin(scores))
+            if scores[request] < math.inf:
+                best_time, best_bucket, best_request = float(scores[request]), carried, request
 
-        idle = view.idle_stored_buckets_by_release()
-        if idle:
-            bucket_xy = np.array([self._xy(view.bucket_waypoint(b)) for b in idle]).reshape(-1, 2)
-            scores = _request_scores(holds[np.ix_(idle, letters)] > 0, bucket_xy, station_xy, queue, speed)
+        if idle_matches is not None:
+            spots = legs.bucket_spots(view, idle)
+            leg_s = legs.spot_to_word_s[np.ix_(spots, stations)]
+            scores = np.where(idle_matches, np.maximum(leg_s, queue[None, :]), math.inf)
             request_of = np.argmin(scores, axis=1)
             score = scores[np.arange(len(idle)), request_of]
             spot_of = np.full(len(idle), NONE, dtype=np.int64)
+            bucket_xy = legs.spot_xy[spots]
             if carried < 0:
-                fetch = handling + _distances(here[None, :], bucket_xy)[0] / speed
+                fetch = handling + distances(here[None, :], bucket_xy)[0] / speed
             else:
                 # Store the carried bucket on the way, at the free spot that makes the detour shortest: the
                 # set-down and the pickup are counted once in the base and once more in the detour.
                 free = view.storage.free_spots()
                 fetch = np.full(len(idle), math.inf)
                 if free:
-                    spot_xy = np.array([self._xy(view.spot_waypoint(s)) for s in free]).reshape(-1, 2)
-                    to_spot = _distances(here[None, :], spot_xy)[0] / speed
-                    detour = 2 * handling + to_spot[None, :] + _distances(bucket_xy, spot_xy) / speed
+                    spot_xy = legs.spot_xy[free]
+                    to_spot = distances(here[None, :], spot_xy)[0] / speed
+                    detour = 2 * handling + to_spot[None, :] + distances(bucket_xy, spot_xy) / speed
                     best_free = np.argmin(detour, axis=1)
                     fetch = 2 * handling + detour[np.arange(len(idle)), best_free]
                     spot_of = np.asarray(free, dtype=np.int64)[best_free]
@@ -197,29 +209,35 @@ class GreedyReference(TaskAllocator):
         bundles = view.letter_manager.available
         if not bundles:
             return None
-        station_xy, queue = self._stations(
-            [b.station for b in bundles], view.letter_station_waypoint, view.config.letter_to_bucket_time
-        )
-        speed = view.config.max_velocity
         bundle_size = view.config.bundle_size
         inventory = view.inventory
-        here = view.robot_positions[robot]
         carried = view.carried_bucket(robot)
+        if carried >= 0 and not inventory.has_room_for(carried, bundle_size):
+            return self._store(robot, self._closest_free_spot(robot))
+        idle: list[int] = []
+        if carried < 0:
+            idle = [
+                b for b in view.idle_stored_buckets_by_release() if inventory.has_room_for(b, bundle_size)
+            ]
+            if not idle:
+                return None  # decided before any estimate: the common case of a crowded run
+        legs = self._legs
+        stations = np.array([b.station for b in bundles], dtype=np.intp)
+        queue = self._queues(
+            len(legs.letter_centre_xy), view.letter_station_waypoint, view.config.letter_to_bucket_time
+        )[stations]
+        speed = view.config.max_velocity
+        here = view.robot_positions[robot]
         if carried >= 0:
-            if not inventory.has_room_for(carried, bundle_size):
-                return self._store(robot, self._closest_free_spot(robot))
             current = view.current_waypoint(robot)
             # The reference measures from the current waypoint and would fail without one (which seems
             # never to happen); the robot's own centre is the nearest stand-in.
             origin = here if current is None else self._xy(current)
-            legs = _distances(origin[None, :], station_xy)[0] / speed
-            return view.claim_carried_bundle(robot, int(np.argmin(np.maximum(legs, queue))))
-        idle = [b for b in view.idle_stored_buckets_by_release() if inventory.has_room_for(b, bundle_size)]
-        if not idle:
-            return None
-        bucket_xy = np.array([self._xy(view.bucket_waypoint(b)) for b in idle]).reshape(-1, 2)
-        fetch = _distances(here[None, :], bucket_xy)[0] / speed
-        totals = fetch[:, None] + np.maximum(_distances(bucket_xy, station_xy) / speed, queue[None, :])
+            to_centre = distances(origin[None, :], legs.letter_centre_xy)[0] / speed
+            return view.claim_carried_bundle(robot, int(np.argmin(np.maximum(to_centre[stations], queue))))
+        spots = legs.bucket_spots(view, idle)
+        fetch = distances(here[None, :], legs.spot_xy[spots])[0] / speed
+        totals = fetch[:, None] + np.maximum(legs.spot_to_letter_s[np.ix_(spots, stations)], queue[None, :])
         row, col = np.unravel_index(int(np.argmin(totals)), totals.shape)  # row-major: bucket, then bundle
         return view.claim_bundle(idle[int(row)], int(col))
 
@@ -247,8 +265,8 @@ class GreedyReference(TaskAllocator):
         free = view.storage.free_spots()
         if not free:
             raise RuntimeError("no free storage spot: the greedy world keeps one per bucket (section 8.5)")
-        spot_xy = np.array([self._xy(view.spot_waypoint(s)) for s in free]).reshape(-1, 2)
-        return int(free[int(np.argmin(_distances(view.robot_positions[robot][None, :], spot_xy)[0]))])
+        spot_xy = self._legs.spot_xy[free]
+        return int(free[int(np.argmin(distances(view.robot_positions[robot][None, :], spot_xy)[0]))])
 
     def _store(self, robot: int, spot: int) -> StoreBucket:
         if self._reserved_spot[robot] != NONE:
@@ -304,49 +322,18 @@ class GreedyReference(TaskAllocator):
     def _xy(self, waypoint: int) -> FloatArray:
         return np.asarray(self.graph.waypoint_position(waypoint), dtype=np.float64)
 
-    def _stations(
-        self, stations: list[int], centre_of: Callable[[int], int], transfer_s: float
-    ) -> tuple[FloatArray, FloatArray]:
-        """Per list entry: its station centre's position (n, 2) and the station's queue estimate (n,) in s.
+    def _queues(self, n_stations: int, centre_of: Callable[[int], int], transfer_s: float) -> FloatArray:
+        """Each station's queue estimate (n_stations,) in s: ((transfer + gap) / top speed) k^power.
 
-        The queue estimate is ((transfer + gap) / top speed) k^power, k the robots whose current waypoint
-        is the centre: robots on their way past the approach point and the one parked there.
+        k is the robots whose current waypoint is the station's centre: robots on their way past the
+        approach point and the one parked there.
         """
         view = self.graph
         config = view.config
         gap = self.params.queue_gap_robot_diameters * 2 * config.robot_radius
         per_robot = (transfer_s + gap) / config.max_velocity
-        # Computed once per distinct station and spread by index: the request list holds a hundred entries
-        # for seven stations, and an idle robot scores it at every request for work.
-        distinct = list(dict.fromkeys(stations))
-        row = {station: i for i, station in enumerate(distinct)}
-        index = np.array([row[s] for s in stations], dtype=np.intp)
-        centres = [centre_of(s) for s in distinct]
-        xy = np.array([self._xy(c) for c in centres]).reshape(-1, 2)
-        queue = np.array(
-            [per_robot * view.robots_at_waypoint(c) ** self.params.queue_power for c in centres],
+        power = self.params.queue_power
+        return np.array(
+            [per_robot * view.robots_at_waypoint(centre_of(s)) ** power for s in range(n_stations)],
             dtype=np.float64,
         )
-        return xy[index], queue[index]
-
-
-def _distances(a: FloatArray, b: FloatArray) -> FloatArray:
-    """Straight-line distances between the rows of ``a`` (n, 2) and ``b`` (m, 2), shape (n, m)."""
-    delta = a[:, None, :] - b[None, :, :]
-    return np.hypot(delta[..., 0], delta[..., 1])
-
-
-def _request_scores(
-    holds: npt.NDArray[np.bool_],
-    origin_xy: FloatArray,
-    station_xy: FloatArray,
-    queue: FloatArray,
-    speed: float,
-) -> FloatArray:
-    """Each bucket's score for each request, (buckets, requests): the worse of its leg and the queue.
-
-    ``holds`` (buckets, requests) says whether the bucket, at ``origin_xy``, holds a letter matching the
-    request; the score is max(leg to the request's station centre / top speed, queue) there, inf elsewhere.
-    """
-    scores = np.maximum(_distances(origin_xy, station_xy) / speed, queue[None, :])
-    return np.where(holds, scores, math.inf)
