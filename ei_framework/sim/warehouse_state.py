@@ -116,6 +116,8 @@ class WarehouseState:
         This is the reference's order for choosing a bucket to refill (its idle-bucket set), not the
         array order its delivery scan uses.
         """
+        if self.bucket_busy.all():
+            return []  # the common case of a crowded run, asked at every idle robot's evaluation
         idle = (~self.bucket_busy).nonzero()[0]
         return idle[np.argsort(self._idle_since[idle])].tolist()
 

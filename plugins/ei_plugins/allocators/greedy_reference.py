@@ -125,20 +125,25 @@ class GreedyReference(TaskAllocator):
         words = view.word_manager
         if not words.has_open_requests:
             return None
-        requests = words.open_requests
-        letters = np.array([r.letter for r in requests], dtype=np.int64)
-        holds = view.inventory.counts
         carried = view.carried_bucket(robot)
         current = view.current_waypoint(robot)
-        carried_matches = holds[carried, letters] > 0 if carried >= 0 and current is not None else None
         idle = view.idle_stored_buckets_by_release()
-        idle_matches = holds[np.ix_(idle, letters)] > 0 if idle else None
+        carried_matches = idle_matches = None
+        if idle or (carried >= 0 and current is not None):
+            requests = words.open_requests
+            letters = np.array([r.letter for r in requests], dtype=np.int64)
+            holds = view.inventory.counts
+            if carried >= 0 and current is not None:
+                carried_matches = holds[carried, letters] > 0
+            if idle:
+                idle_matches = holds[np.ix_(idle, letters)] > 0
         if not (carried_matches is not None and carried_matches.any()) and not (
             idle_matches is not None and idle_matches.any()
         ):
             # Every score is inf without a matching letter, whatever the legs and queues: the outcome below
             # (head rotated, stored at the closest spot if carrying) is known without estimating them. This
-            # is the common case of a crowded run, where idle robots ask again at every evaluation.
+            # is the common case of a crowded run, where idle robots ask again at every evaluation and
+            # every bucket is claimed.
             view.requeue_request(0)
             return None if carried < 0 else self._store(robot, self._closest_free_spot(robot))
 
@@ -250,9 +255,10 @@ class GreedyReference(TaskAllocator):
         config = view.config
         r = config.robot_radius
         amplitude = 2 * self.params.random_move_robot_radii * r
-        x, y = (float(v) for v in view.robot_positions[robot])
-        x += amplitude * (float(self.rng.random()) - 0.5)  # x drawn before y, as in the reference
-        y += amplitude * (float(self.rng.random()) - 0.5)
+        x, y = view.robot_positions[robot].tolist()
+        dx, dy = self.rng.random(2).tolist()  # x drawn before y, as in the reference
+        x += amplitude * (dx - 0.5)
+        y += amplitude * (dy - 0.5)
         margin = self.params.random_move_margin_robot_radii * r
         # Raise to the margin first, then lower: on a map narrower than two margins the far bound wins.
         x = min(max(x, margin), config.map_width - margin)
