@@ -319,6 +319,13 @@ class WaypointView(Protocol):
         """
         ...
 
+    def bucket_waypoints(self, buckets: Sequence[int], /) -> npt.NDArray[np.int64]:
+        """:meth:`bucket_waypoint` of each bucket, in the order given; ValueError if one is not in storage.
+
+        Why: a search scores every idle bucket at once, and one call is cheaper than one per bucket.
+        """
+        ...
+
     def word_station_waypoint(self, station: int, /) -> int:
         """The centre waypoint of a word station.
 

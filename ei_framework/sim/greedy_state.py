@@ -12,6 +12,8 @@ so a trip with it reserves none; a store reserves its spot at once for the carri
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 import numpy.typing as npt
 
@@ -72,6 +74,11 @@ class GreedyState(WarehouseState):
         if spot is None:
             raise ValueError(f"bucket {bucket} is not in storage (it is carried)")
         return int(self._spot_waypoints[spot])
+
+    def bucket_waypoints(self, buckets: Sequence[int]) -> npt.NDArray[np.int64]:
+        """The spot waypoint each bucket stands on, in the order given; ValueError if one is carried."""
+        waypoints: npt.NDArray[np.int64] = self._spot_waypoints[self._books.stored_spots(buckets)]
+        return waypoints
 
     def word_station_waypoint(self, station: int) -> int:
         """The centre waypoint of a word station."""

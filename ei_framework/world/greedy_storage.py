@@ -98,6 +98,21 @@ class GreedyStorage:
         """The spot a bucket stands on, None while it is carried."""
         return self.spot_of(bucket) if self._on_spot[bucket] else None
 
+    def stored_spots(self, buckets: Sequence[int]) -> IntArray:
+        """The spot each bucket stands on, in the order given.
+
+        Raises:
+            ValueError: A bucket is carried (it stands on no spot).
+        """
+        index = np.asarray(buckets, dtype=np.intp)
+        carried = ~self._on_spot[index] | (self._spot_of[index] == NONE)
+        if carried.any():
+            raise ValueError(
+                f"bucket {int(index[np.flatnonzero(carried)[0]])} is not in storage (it is carried)"
+            )
+        spots: IntArray = self._spot_of[index]
+        return spots
+
     def closest_free(self, point: npt.ArrayLike) -> int | None:
         """The free spot nearest to ``point`` in a straight line, the first in spot order on a tie.
 

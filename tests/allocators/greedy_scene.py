@@ -281,6 +281,9 @@ class FakeView:
             raise ValueError(f"bucket {bucket} is not in storage")
         return self._first_spot + spot
 
+    def bucket_waypoints(self, buckets) -> np.ndarray:
+        return np.array([self.bucket_waypoint(b) for b in buckets], dtype=np.int64)
+
     def word_station_waypoint(self, station: int) -> int:
         return station
 

@@ -69,6 +69,7 @@ def test_a_letter_station_trip_ends_with_the_bundle_transfer_at_the_letter_stati
     sim = short_sim()
     bucket = 0
     spot_waypoint = sim.state.bucket_waypoint(bucket)
+    assert sim.state.bucket_waypoints([1, bucket]).tolist() == [sim.state.bucket_waypoint(1), spot_waypoint]
     steps = sim.executor._expand(1, FetchBundle(bucket, AvailableBundle(letter=3, station=1)))
     centre = GRID_NODES + 3 * 1 + 1  # letter station 1's centre, at (5, 150)
     assert steps == [

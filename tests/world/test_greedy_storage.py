@@ -47,6 +47,19 @@ def test_the_closest_free_spot_is_by_straight_line_and_ties_go_to_spot_order(poi
     assert storage.closest_free(point) == spot
 
 
+def test_stored_spots_lists_each_bucket_s_spot_in_the_order_asked_and_refuses_a_carried_bucket():
+    storage = GreedyStorage(SPOTS, [3, 0, 2])
+    assert storage.stored_spots([2, 0, 1]).tolist() == [2, 3, 0]
+    storage.release(1)  # bucket 1 picked up
+    with pytest.raises(ValueError, match="bucket 1 is not in storage"):
+        storage.stored_spots([0, 1])
+    storage.reserve(1, 1)  # sent to store at spot 1, not there yet
+    with pytest.raises(ValueError, match="bucket 1 is not in storage"):
+        storage.stored_spots([1])
+    storage.set_down(1, 1)
+    assert storage.stored_spots([1]).tolist() == [1]
+
+
 def test_taken_spots_are_not_free_and_with_none_free_there_is_no_closest():
     storage = GreedyStorage(SPOTS, [0, 1, 2, 3])
     assert storage.free_spots() == [] and storage.closest_free((5.0, 5.0)) is None

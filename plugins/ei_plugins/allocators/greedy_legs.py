@@ -37,6 +37,7 @@ class StaticLegs:
 
     Attributes:
         spot_xy: Position of each storage spot's waypoint, (n_spots, 2) map units.
+        word_centres, letter_centres: Each word (letter) station's centre waypoint.
         word_centre_xy, letter_centre_xy: Position of each word (letter) station's centre waypoint, (n, 2).
         spot_to_word_s, spot_to_letter_s: Straight line from each spot's waypoint to each word (letter)
             station's centre over the top speed, (n_spots, n_stations) s.
@@ -45,22 +46,21 @@ class StaticLegs:
     def __init__(self, view: GreedyView) -> None:
         speed = view.config.max_velocity
         spot_waypoints = [view.spot_waypoint(s) for s in range(view.storage.n_spots)]
-        # A bucket is found by its waypoint (the view's bucket_waypoint); this maps it back to its spot.
-        self._spot_at: dict[int, int] = {w: s for s, w in enumerate(spot_waypoints)}
+        # A bucket is found by its waypoint (the view's bucket_waypoints); this maps it back to its spot.
+        self._spot_at = np.full(max(spot_waypoints, default=-1) + 1, -1, dtype=np.intp)
+        self._spot_at[spot_waypoints] = np.arange(len(spot_waypoints))
         self.spot_xy = self._positions(view, spot_waypoints)
-        self.word_centre_xy = self._positions(
-            view, [view.word_station_waypoint(s) for s in range(len(view.word_stations))]
-        )
-        self.letter_centre_xy = self._positions(
-            view, [view.letter_station_waypoint(s) for s in range(len(view.letter_stations))]
-        )
+        self.word_centres = [view.word_station_waypoint(s) for s in range(len(view.word_stations))]
+        self.letter_centres = [view.letter_station_waypoint(s) for s in range(len(view.letter_stations))]
+        self.word_centre_xy = self._positions(view, self.word_centres)
+        self.letter_centre_xy = self._positions(view, self.letter_centres)
         self.spot_to_word_s = distances(self.spot_xy, self.word_centre_xy) / speed
         self.spot_to_letter_s = distances(self.spot_xy, self.letter_centre_xy) / speed
 
     def bucket_spots(self, view: GreedyView, buckets: Sequence[int]) -> IndexArray:
         """The spot each stored bucket stands on, in the order given (ValueError for a carried one)."""
-        spot_at = self._spot_at
-        return np.array([spot_at[view.bucket_waypoint(b)] for b in buckets], dtype=np.intp)
+        spots: IndexArray = self._spot_at[view.bucket_waypoints(buckets)]
+        return spots
 
     @staticmethod
     def _positions(view: GreedyView, waypoints: Sequence[int]) -> FloatArray:

@@ -19,7 +19,6 @@ The reference computes in single precision; this computes in double, so near-tie
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -136,7 +135,7 @@ class GreedyReference(TaskAllocator):
             if carried >= 0 and current is not None:
                 carried_matches = holds[carried, letters] > 0
             if idle:
-                idle_matches = holds[np.ix_(idle, letters)] > 0
+                idle_matches = holds[np.asarray(idle, dtype=np.intp)][:, letters] > 0
         if not (carried_matches is not None and carried_matches.any()) and not (
             idle_matches is not None and idle_matches.any()
         ):
@@ -149,9 +148,8 @@ class GreedyReference(TaskAllocator):
 
         legs = self._legs
         stations = np.array([r.station for r in requests], dtype=np.intp)
-        queue = self._queues(
-            len(legs.word_centre_xy), view.word_station_waypoint, view.config.bucket_to_letter_time
-        )[stations]
+        # Scores depend on a request only through its station: each is worked out per station, then spread.
+        queue = self._queues(legs.word_centres, view.config.bucket_to_letter_time)
         speed = view.config.max_velocity
         handling = view.config.bucket_pickup_setdown_time
         here = view.robot_positions[robot]
@@ -159,15 +157,15 @@ class GreedyReference(TaskAllocator):
         best_time, best_bucket, best_request, best_spot = math.inf, NONE, NONE, NONE
         if carried_matches is not None and current is not None:
             to_centre = distances(self._xy(current)[None, :], legs.word_centre_xy)[0] / speed
-            scores = np.where(carried_matches, np.maximum(to_centre[stations], queue), math.inf)
+            scores = np.where(carried_matches, np.maximum(to_centre, queue)[stations], math.inf)
             request = int(np.argmin(scores))
             if scores[request] < math.inf:
                 best_time, best_bucket, best_request = float(scores[request]), carried, request
 
         if idle_matches is not None:
             spots = legs.bucket_spots(view, idle)
-            leg_s = legs.spot_to_word_s[np.ix_(spots, stations)]
-            scores = np.where(idle_matches, np.maximum(leg_s, queue[None, :]), math.inf)
+            per_station = np.maximum(legs.spot_to_word_s[spots], queue[None, :])
+            scores = np.where(idle_matches, per_station[:, stations], math.inf)
             request_of = np.argmin(scores, axis=1)
             score = scores[np.arange(len(idle)), request_of]
             spot_of = np.full(len(idle), NONE, dtype=np.int64)
@@ -228,9 +226,7 @@ class GreedyReference(TaskAllocator):
                 return None  # decided before any estimate: the common case of a crowded run
         legs = self._legs
         stations = np.array([b.station for b in bundles], dtype=np.intp)
-        queue = self._queues(
-            len(legs.letter_centre_xy), view.letter_station_waypoint, view.config.letter_to_bucket_time
-        )[stations]
+        queue = self._queues(legs.letter_centres, view.config.letter_to_bucket_time)  # per station
         speed = view.config.max_velocity
         here = view.robot_positions[robot]
         if carried >= 0:
@@ -239,10 +235,10 @@ class GreedyReference(TaskAllocator):
             # never to happen); the robot's own centre is the nearest stand-in.
             origin = here if current is None else self._xy(current)
             to_centre = distances(origin[None, :], legs.letter_centre_xy)[0] / speed
-            return view.claim_carried_bundle(robot, int(np.argmin(np.maximum(to_centre[stations], queue))))
+            return view.claim_carried_bundle(robot, int(np.argmin(np.maximum(to_centre, queue)[stations])))
         spots = legs.bucket_spots(view, idle)
         fetch = distances(here[None, :], legs.spot_xy[spots])[0] / speed
-        totals = fetch[:, None] + np.maximum(legs.spot_to_letter_s[np.ix_(spots, stations)], queue[None, :])
+        totals = fetch[:, None] + np.maximum(legs.spot_to_letter_s[spots], queue[None, :])[:, stations]
         row, col = np.unravel_index(int(np.argmin(totals)), totals.shape)  # row-major: bucket, then bundle
         return view.claim_bundle(idle[int(row)], int(col))
 
@@ -328,18 +324,15 @@ class GreedyReference(TaskAllocator):
     def _xy(self, waypoint: int) -> FloatArray:
         return np.asarray(self.graph.waypoint_position(waypoint), dtype=np.float64)
 
-    def _queues(self, n_stations: int, centre_of: Callable[[int], int], transfer_s: float) -> FloatArray:
+    def _queues(self, centres: list[int], transfer_s: float) -> FloatArray:
         """Each station's queue estimate (n_stations,) in s: ((transfer + gap) / top speed) k^power.
 
-        k is the robots whose current waypoint is the station's centre: robots on their way past the
-        approach point and the one parked there.
+        ``centres`` are the stations' centre waypoints, and k is the robots whose current waypoint is the
+        centre: robots on their way past the approach point and the one parked there.
         """
         view = self.graph
         config = view.config
         gap = self.params.queue_gap_robot_diameters * 2 * config.robot_radius
         per_robot = (transfer_s + gap) / config.max_velocity
         power = self.params.queue_power
-        return np.array(
-            [per_robot * view.robots_at_waypoint(centre_of(s)) ** power for s in range(n_stations)],
-            dtype=np.float64,
-        )
+        return np.array([per_robot * view.robots_at_waypoint(c) ** power for c in centres], dtype=np.float64)
