@@ -116,7 +116,7 @@ class WarehouseState:
         This is the reference's order for choosing a bucket to refill (its idle-bucket set), not the
         array order its delivery scan uses.
         """
-        if self.bucket_busy.all():
+        if np.count_nonzero(self.bucket_busy) == self.bucket_busy.size:  # a quarter of ndarray.all()'s time
             return []  # the common case of a crowded run, asked at every idle robot's evaluation
         idle = (~self.bucket_busy).nonzero()[0]
         return idle[np.argsort(self._idle_since[idle])].tolist()

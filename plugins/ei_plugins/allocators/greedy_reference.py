@@ -103,13 +103,15 @@ class GreedyReference(TaskAllocator):
     # ---- section 8.2: modes
     def next_task(self, robot: int) -> Task:
         """Try the mode's preferred kind of work, then the other kind (switching mode), else move away."""
+        # Read once for both searches: a search that finds nothing claims no bucket.
+        idle = self.graph.idle_stored_buckets_by_release()
         if self._deliver_mode[robot]:
-            task = self._delivery(robot)
-            if task is None and (task := self._letter_trip(robot)) is not None:
+            task = self._delivery(robot, idle)
+            if task is None and (task := self._letter_trip(robot, idle)) is not None:
                 self._deliver_mode[robot] = False
         else:
-            task = self._letter_trip(robot)
-            if task is None and (task := self._delivery(robot)) is not None:
+            task = self._letter_trip(robot, idle)
+            if task is None and (task := self._delivery(robot, idle)) is not None:
                 self._deliver_mode[robot] = True
         return task if task is not None else self._out_of_the_way(robot)
 
@@ -118,15 +120,17 @@ class GreedyReference(TaskAllocator):
         return bool(self._deliver_mode[robot])
 
     # ---- section 8.3: delivery
-    def _delivery(self, robot: int) -> Task | None:
-        """A word-station trip, storing the carried bucket first, or None (the head request rotated)."""
+    def _delivery(self, robot: int, idle: list[int]) -> Task | None:
+        """A word-station trip, storing the carried bucket first, or None (the head request rotated).
+
+        ``idle`` is the idle stored buckets, longest idle first (the view's idle_stored_buckets_by_release).
+        """
         view = self.graph
         words = view.word_manager
         if not words.has_open_requests:
             return None
         carried = view.carried_bucket(robot)
         current = view.current_waypoint(robot)
-        idle = view.idle_stored_buckets_by_release()
         carried_matches = idle_matches = None
         if idle or (carried >= 0 and current is not None):
             requests = words.open_requests
@@ -206,7 +210,7 @@ class GreedyReference(TaskAllocator):
         return self._store(robot, best_spot if best_bucket != NONE else self._closest_free_spot(robot))
 
     # ---- section 8.4: letter-station trip
-    def _letter_trip(self, robot: int) -> Task | None:
+    def _letter_trip(self, robot: int, idle_by_release: list[int]) -> Task | None:
         """A letter-station trip, a store of a full carried bucket, or None (nothing claimed)."""
         view = self.graph
         bundles = view.letter_manager.available
@@ -219,9 +223,7 @@ class GreedyReference(TaskAllocator):
             return self._store(robot, self._closest_free_spot(robot))
         idle: list[int] = []
         if carried < 0:
-            idle = [
-                b for b in view.idle_stored_buckets_by_release() if inventory.has_room_for(b, bundle_size)
-            ]
+            idle = [b for b in idle_by_release if inventory.has_room_for(b, bundle_size)]
             if not idle:
                 return None  # decided before any estimate: the common case of a crowded run
         legs = self._legs
