@@ -66,6 +66,11 @@ class WordManagerView(Protocol):
         """Index into ``open_requests`` of the first request for a letter, -1 if there is none."""
         ...
 
+    @property
+    def requested_letters(self) -> npt.NDArray[np.int64]:
+        """Open requests per letter code, shape (416,), read-only: whole buckets can be tested at once."""
+        ...
+
 
 class LetterManagerView(Protocol):
     """The bundles letter stations offer (the reference's letter manager)."""

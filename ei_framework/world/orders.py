@@ -17,9 +17,10 @@ from dataclasses import dataclass
 from typing import Generic, TypeVar
 
 import numpy as np
+import numpy.typing as npt
 
 from ei_framework.world.dictionary import Dictionary
-from ei_framework.world.letters import CumulativeLaw, Letter, format_letters, word_letters
+from ei_framework.world.letters import N_LETTER_TYPES, CumulativeLaw, Letter, format_letters, word_letters
 from ei_framework.world.stations import LetterStation, Station, WordStation
 
 _S = TypeVar("_S", bound=Station)
@@ -216,6 +217,8 @@ class WordOrderManager:
         # what makes first_request_for cheap on long request lists (thousands on the scaled map).
         self._open_letter_list: list[Letter] = []
         self._open_letters: Counter[Letter] = Counter()
+        # The same counts as an array, for allocators that test whole buckets against the requests at once.
+        self._requested = np.zeros(N_LETTER_TYPES, dtype=np.int64)
         self.words_assigned = 0
 
     @property
@@ -227,6 +230,13 @@ class WordOrderManager:
     def has_open_requests(self) -> bool:
         """Whether any letter is still to be brought (without copying the list, as open_requests does)."""
         return bool(self._open)
+
+    @property
+    def requested_letters(self) -> npt.NDArray[np.int64]:
+        """Open requests per letter, shape (416,), read-only (a view: it follows the list)."""
+        view = self._requested.view()
+        view.flags.writeable = False
+        return view
 
     def is_requested(self, letter: Letter) -> bool:
         """Whether some open request asks for this letter (constant time, for inventory scans)."""
@@ -243,6 +253,7 @@ class WordOrderManager:
         request = self._open.pop(index)
         del self._open_letter_list[index]
         self._open_letters[request.letter] -= 1
+        self._requested[request.letter] -= 1
         return request
 
     def return_open_request(self, request: OpenRequest) -> None:
@@ -250,17 +261,21 @@ class WordOrderManager:
         self._open.insert(0, request)
         self._open_letter_list.insert(0, request.letter)
         self._open_letters[request.letter] += 1
+        self._requested[request.letter] += 1
 
     def append_open_request(self, request: OpenRequest) -> None:
         """Reopen a request at the end of the list, as the greedy reference gives requests back."""
         self._open.append(request)
         self._open_letter_list.append(request.letter)
         self._open_letters[request.letter] += 1
+        self._requested[request.letter] += 1
 
     def requeue_open_request(self, index: int) -> OpenRequest:
         """Move an open request to the end of the list (the greedy reference's take and give back)."""
-        request = self.take_open_request(index)
-        self.append_open_request(request)
+        # The counts do not change: the greedy world does this at nearly every idle robot's request.
+        request = self._open.pop(index)
+        self._open.append(request)
+        self._open_letter_list.append(self._open_letter_list.pop(index))
         return request
 
     def update(self) -> int:
@@ -278,6 +293,7 @@ class WordOrderManager:
                 self._open.insert(position, OpenRequest(letter, station.index))
                 self._open_letter_list.insert(position, letter)
                 self._open_letters[letter] += 1
+                self._requested[letter] += 1
             if self._letter_manager is not None:
                 self._letter_manager.on_new_word(word.letters)
             handed += 1

@@ -26,7 +26,7 @@ from ei_framework.api import (
 from ei_framework.world.config import WorldConfig
 from ei_framework.world.greedy_storage import GreedyStorage
 from ei_framework.world.inventory import Inventory
-from ei_framework.world.letters import Letter, encode
+from ei_framework.world.letters import N_LETTER_TYPES, Letter, encode
 
 CONFIG = WorldConfig()
 """The default world: r = 4, v = 50, pickup/setdown 0.5 s, word transfer 2 s, letter transfer 3 s, bundle 4,
@@ -55,6 +55,10 @@ class Requests:
 
     def first_request_for(self, wanted: Letter) -> int:
         return next((k for k, r in enumerate(self.items) if r.letter == wanted), -1)
+
+    @property
+    def requested_letters(self) -> np.ndarray:
+        return np.bincount([r.letter for r in self.items], minlength=N_LETTER_TYPES).astype(np.int64)
 
 
 class Bundles:

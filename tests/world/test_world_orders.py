@@ -4,7 +4,7 @@ import pytest
 from ei_framework.world.config import WorldConfig
 from ei_framework.world.dictionary import parse_words
 from ei_framework.world.inventory import Inventory
-from ei_framework.world.letters import CumulativeLaw, character, encode
+from ei_framework.world.letters import N_LETTER_TYPES, CumulativeLaw, character, encode
 from ei_framework.world.orders import (
     AvailableBundle,
     LetterManager,
@@ -176,6 +176,29 @@ def test_settle_fills_every_station():
     assert len(letters.required) == 48 - 14
     assert len(backlog) == 10
     assert settle(orders, letters) == 0
+
+
+def test_requested_letters_counts_the_open_requests_per_letter_through_every_change():
+    orders, *_ = _world(n_word=2, words=b"aab\n")
+
+    def expected() -> list[int]:
+        counts = [0] * N_LETTER_TYPES
+        for request in orders.open_requests:
+            counts[request.letter] += 1
+        return counts
+
+    assert orders.requested_letters.tolist() == [0] * N_LETTER_TYPES
+    orders.update()  # two words "aab": a twice and b once each
+    assert orders.requested_letters[A0] == 4 and orders.requested_letters[B0] == 2
+    assert orders.requested_letters.tolist() == expected()
+    orders.requeue_open_request(0)
+    taken = orders.take_open_request(1)
+    assert orders.requested_letters.tolist() == expected()
+    orders.return_open_request(taken)
+    orders.append_open_request(orders.take_open_request(0))
+    assert orders.requested_letters.tolist() == expected()
+    with pytest.raises(ValueError):
+        orders.requested_letters[A0] = 0  # read-only
 
 
 def test_backlog_rejects_empty_size():

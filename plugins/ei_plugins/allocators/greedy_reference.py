@@ -131,24 +131,21 @@ class GreedyReference(TaskAllocator):
             return None
         carried = view.carried_bucket(robot)
         current = view.current_waypoint(robot)
-        carried_matches = idle_matches = None
-        if idle or (carried >= 0 and current is not None):
-            requests = words.open_requests
-            letters = np.array([r.letter for r in requests], dtype=np.int64)
-            holds = view.inventory.counts
-            if carried >= 0 and current is not None:
-                carried_matches = holds[carried, letters] > 0
-            if idle:
-                idle_matches = holds[np.asarray(idle, dtype=np.intp)][:, letters] > 0
-        if not (carried_matches is not None and carried_matches.any()) and not (
-            idle_matches is not None and idle_matches.any()
-        ):
-            # Every score is inf without a matching letter, whatever the legs and queues: the outcome below
-            # (head rotated, stored at the closest spot if carrying) is known without estimating them. This
-            # is the common case of a crowded run, where idle robots ask again at every evaluation and
-            # every bucket is claimed.
+        scores_carried = carried >= 0 and current is not None  # no current waypoint: no candidate
+        candidates = [*idle, carried] if scores_carried else idle
+        holds = view.inventory.counts
+        if not candidates or not ((holds[candidates] > 0) & (words.requested_letters > 0)).any():
+            # Every score is inf without a bucket holding a requested letter, whatever the legs and queues:
+            # the outcome below (head rotated, stored at the closest spot if carrying) is known without
+            # reading a request. This is the common case of a crowded run, where idle robots ask again at
+            # every evaluation and every bucket is claimed.
             view.requeue_request(0)
             return None if carried < 0 else self._store(robot, self._closest_free_spot(robot))
+
+        requests = words.open_requests
+        letters = np.array([r.letter for r in requests], dtype=np.int64)
+        carried_matches = holds[carried, letters] > 0 if scores_carried else None
+        idle_matches = holds[np.asarray(idle, dtype=np.intp)][:, letters] > 0 if idle else None
 
         legs = self._legs
         stations = np.array([r.station for r in requests], dtype=np.intp)
