@@ -210,12 +210,14 @@ class GreedyReference(TaskAllocator):
     def _letter_trip(self, robot: int, idle_by_release: list[int]) -> Task | None:
         """A letter-station trip, a store of a full carried bucket, or None (nothing claimed)."""
         view = self.graph
+        carried = view.carried_bucket(robot)
+        if carried < 0 and not idle_by_release:
+            return None  # nothing to fetch a bundle with, and nothing claimed either way
         bundles = view.letter_manager.available
         if not bundles:
             return None
         bundle_size = view.config.bundle_size
         inventory = view.inventory
-        carried = view.carried_bucket(robot)
         if carried >= 0 and not inventory.has_room_for(carried, bundle_size):
             return self._store(robot, self._closest_free_spot(robot))
         idle: list[int] = []
