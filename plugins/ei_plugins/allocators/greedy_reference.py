@@ -130,11 +130,10 @@ class GreedyReference(TaskAllocator):
         if not words.has_open_requests:
             return None
         carried = view.carried_bucket(robot)
-        current = view.current_waypoint(robot)
-        scores_carried = carried >= 0 and current is not None  # no current waypoint: no candidate
+        current = view.current_waypoint(robot) if carried >= 0 else None
+        scores_carried = current is not None  # a carried bucket without a current waypoint is no candidate
         candidates = [*idle, carried] if scores_carried else idle
-        holds = view.inventory.counts
-        if not candidates or not ((holds[candidates] > 0) & (words.requested_letters > 0)).any():
+        if not candidates or not self._any_requested(candidates):
             # Every score is inf without a bucket holding a requested letter, whatever the legs and queues:
             # the outcome below (head rotated, stored at the closest spot if carrying) is known without
             # reading a request. This is the common case of a crowded run, where idle robots ask again at
@@ -144,6 +143,7 @@ class GreedyReference(TaskAllocator):
 
         requests = words.open_requests
         letters = np.array([r.letter for r in requests], dtype=np.int64)
+        holds = view.inventory.counts
         carried_matches = holds[carried, letters] > 0 if scores_carried else None
         idle_matches = holds[np.asarray(idle, dtype=np.intp)][:, letters] > 0 if idle else None
 
@@ -322,6 +322,12 @@ class GreedyReference(TaskAllocator):
             view.give_back_bundle(task.bundle)
 
     # ---- estimates
+    def _any_requested(self, buckets: list[int]) -> bool:
+        """Whether any of the buckets holds a letter that some open request asks for."""
+        view = self.graph
+        present = view.inventory.counts[buckets] > 0
+        return bool((present & (view.word_manager.requested_letters > 0)).any())
+
     def _xy(self, waypoint: int) -> FloatArray:
         return np.asarray(self.graph.waypoint_position(waypoint), dtype=np.float64)
 
