@@ -66,6 +66,11 @@ class WordManagerView(Protocol):
         """Index into ``open_requests`` of the first request for a letter, -1 if there is none."""
         ...
 
+    @property
+    def requested_letters(self) -> npt.NDArray[np.int64]:
+        """Open requests per letter code, shape (416,), read-only: whole buckets can be tested at once."""
+        ...
+
 
 class LetterManagerView(Protocol):
     """The bundles letter stations offer (the reference's letter manager)."""
@@ -103,6 +108,11 @@ class StorageView(Protocol):
 
     def position(self, spot: int, /) -> FloatArray:
         """Centre of a spot, shape (2,)."""
+        ...
+
+    @property
+    def n_spots(self) -> int:
+        """Storage spots in all, free or taken (spots are 0 .. n_spots - 1)."""
         ...
 
 
@@ -311,6 +321,13 @@ class WaypointView(Protocol):
         """The waypoint a bucket stands on in storage; ValueError for a bucket that is not in storage.
 
         Why: an idle bucket's legs, to the robot and to a station, start there (8.3, 8.4).
+        """
+        ...
+
+    def bucket_waypoints(self, buckets: Sequence[int], /) -> npt.NDArray[np.int64]:
+        """:meth:`bucket_waypoint` of each bucket, in the order given; ValueError if one is not in storage.
+
+        Why: a search scores every idle bucket at once, and one call is cheaper than one per bucket.
         """
         ...
 
