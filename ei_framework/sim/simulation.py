@@ -286,6 +286,7 @@ class Simulation:
             "time": now,
             "letters_placed": self.warehouse.letters_placed,
             "words_completed": self.warehouse.words_completed,
+            "letters_in_completed_words": self.warehouse.letters_in_completed_words,
             "collisions": np.asarray(self.fleet.collisions).sum(axis=0).copy(),
             "distance": float(np.sum(self.fleet.distance_travelled)),
             "conflicts": self.intervals.total_decisions,
@@ -355,6 +356,8 @@ class Simulation:
             "letters_timeline": letters_timeline(placed, now - origin),
             "words_completed": current["words_completed"] - base["words_completed"],
             "words_completed_window": current["words_completed"] - snap["words_completed"],
+            "letters_in_completed_words": current["letters_in_completed_words"]
+            - base["letters_in_completed_words"],
             "collisions": {k: int(v) for k, v in zip(("robot", "bucket", "wall"), collisions, strict=True)},
             "collisions_window": {
                 k: int(v) for k, v in zip(("robot", "bucket", "wall"), window_collisions, strict=True)

@@ -200,6 +200,8 @@ class WordStation(Station):
         # When each was placed, s: the letters-over-time curves (one float per letter, not per step).
         self.placement_times: list[float] = []
         self.words_completed = 0
+        # Their letters, counted when the word completes: Java's runner reports this beside the words.
+        self.letters_in_completed_words = 0
 
     @property
     def n_words(self) -> int:
@@ -260,12 +262,13 @@ class WordStation(Station):
 
     def _finish(self, service: _Service) -> Transfer:
         request = service.request
-        _, missing = self._words[self._target_word]
+        letters, missing = self._words[self._target_word]
         completed = not missing
         self._free_at = service.ends
         if completed:
             del self._words[self._target_word]
             self.words_completed += 1
+            self.letters_in_completed_words += len(letters)
             self._free_at += self._config.word_completion_time
             self._room_freed()
         return Transfer(

@@ -72,6 +72,11 @@ class Warehouse:
         """Words finished so far."""
         return sum(station.words_completed for station in self.word_stations)
 
+    @property
+    def letters_in_completed_words(self) -> int:
+        """Letters of the words finished so far, counted when each word finishes."""
+        return sum(station.letters_in_completed_words for station in self.word_stations)
+
     def letter_balance(self) -> tuple[int, int]:
         """Both sides of the conservation law: (letters present or consumed, letters ever created).
 

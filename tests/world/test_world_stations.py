@@ -39,6 +39,7 @@ def test_one_request_becomes_a_transfer_two_seconds_later():
     assert (transfer.started, transfer.finished, transfer.delivered) == (10.0, 12.0, True)
     assert not transfer.word_completed
     assert station.letters_placed == 1
+    assert station.words_completed == station.letters_in_completed_words == 0  # (E3, A0) is not finished
     assert station.next_event_time() == math.inf
 
 
@@ -184,3 +185,19 @@ def test_advance_to_infinity_flushes_without_spinning():
     station.request(1, 0, E3, CENTRE, 0.0)
     assert [t.finished for t in station.advance(math.inf)] == [2.0]
     assert station.advance(math.inf) == []
+
+
+def test_letters_in_completed_words_count_each_finished_word_whole_when_it_finishes():
+    station, _ = _word_station(letters=((E3, 2), (A0, 1)))
+    station.assign_word((E3, A0, E3))
+    station.assign_word((A0,))
+    for robot, letter, now in ((1, E3, 0.0), (2, A0, 0.0), (3, E3, 0.0), (4, A0, 0.0)):
+        station.request(robot, 0, letter, CENTRE, now=now)
+    # The three letters of the first word take 2 s each (0-6 s); it finishes at 6 s, the station is then
+    # blocked 5 s, and no A0 is left for the second word.
+    station.advance(5.99)
+    assert station.letters_placed == 3 and station.letters_in_completed_words == 0
+    station.advance(6.0)
+    assert station.words_completed == 1 and station.letters_in_completed_words == 3
+    station.advance(100.0)
+    assert station.words_completed == 1 and station.letters_in_completed_words == 3
