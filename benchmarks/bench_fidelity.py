@@ -1,28 +1,43 @@
 """Fidelity benchmark: our simulator beside the Java Alphabet Soup reference, per world and fleet size.
 
-Table 1 runs OUR simulator for every (world, robot count) point and puts its means beside the Java
-reference's, read from ``benchmarks/reference/java_simple_world.csv`` (columns world, robots, seed,
-delivered_300, delivered_600, words_600, collisions_wall, collisions_robot, collisions_bucket,
-collisions_total, conflicts, stuck_evades, pressed_at_end, loop_wall_s). Points the CSV lacks print "-".
+Two worlds of the reference, each with its own Java table (``--world simple|greedy|both``, default both):
+
+* the simple world (the default ``ei-run`` world; ``docs/world.md``, "Measured beside the Java reference"):
+  table 1, beside ``benchmarks/reference/java_simple_world.csv`` (columns world, robots, seed,
+  delivered_300, delivered_600, words_600, collisions_wall, collisions_robot, collisions_bucket,
+  collisions_total, conflicts, stuck_evades, pressed_at_end, loop_wall_s), and table 2 (lone-robot legs);
+* the greedy world (``world=greedy``: 400-s warm-up, then the measured run; ``docs/greedy-world.md``,
+  "How it maps onto ei_framework"): table 3, beside ``benchmarks/reference/java_greedy_world.csv`` (columns
+  world, robots, seed, delivered_letters, completed_words, letters_in_completed_words, bundles_filled,
+  collisions_wall, collisions_robot, collisions_bucket, collisions_total, conflicts, stuck_evades,
+  loop_wall_s; every count over the measured 600 s after Java's 400-s warm-up and statistics reset).
+
+Tables 1 and 3 run OUR simulator for every (world, robot count) point and put its means beside the Java
+reference's. Points the CSV lacks print "-".
 
 * Seeds: by default each point runs the seed numbers the Java table holds for it (seeds 1-200 where the
   spread of a count needs them, 1-10 elsewhere; 1-10 for a point without Java rows), so both sides of a
   row average the same seed numbers and the same number of runs. ``--seeds``/``--first-seed`` instead run
   the one range they give at every point. Each row prints n (ours / Java).
 
-* Worlds: ``original`` (the default world), ``gothru`` (``world.gothru=true``: robots pass through each
-  other, reference section 11) and ``gothru_all`` (``world.no_interaction=true``: nothing interacts but the
-  walls).
+* Interaction variants, in each world (``--worlds``): ``original``, ``gothru`` (``world.gothru=true``:
+  robots pass through each other, reference section 11) and ``gothru_all`` (``world.no_interaction=true``:
+  nothing interacts but the walls). The Java CSVs name them so in their ``world`` column.
 * Every run is composed exactly as ``ei-run`` composes it: the Hydra config in ``conf/`` with the world's
-  override, the bench's ``robots/seed/replications/duration/window`` and any ``--override``, turned into
-  RunSpecs by ``ei_framework.cli.run_config.specs_from_config``. So ``dt`` (a step in seconds, or whatever
-  the config accepts) reaches the run unchanged, and ``--override dt=...`` measures a variant.
-* Delivered letters = the record's ``letters_placed``: the count over the whole run (its window twin is
-  ``letters_placed_window``), compared with Java's ``delivered_600``. Java counts a letter when its 2-s
-  transfer starts, we when it ends: at most one letter per word station (7) apart.
+  overrides (``world=greedy`` for the greedy world, then the variant's), the bench's
+  ``robots/seed/replications/duration/window`` and any ``--override``, turned into RunSpecs by
+  ``ei_framework.cli.run_config.specs_from_config``. So ``dt`` and the greedy world's ``warmup`` reach the
+  run as composed, and ``--override dt=...`` (or ``method.commit_s=...``) measures a variant.
+* Delivered letters = the record's ``letters_placed``: letters whose bucket-to-word transfer started after
+  the warm-up (none in the simple world, so the whole run), as both Java runners count them; compared with
+  ``delivered_600`` (simple) or ``delivered_letters`` (greedy). Completed letters (greedy table) = the
+  record's ``letters_in_completed_words``, the letters of the words finished after the warm-up, compared
+  with Java's column of that name; completed words = the record's ``words_completed``, beside Java's
+  ``words_600`` or ``completed_words``.
 * Conflicts, stuck evades and "pressed against a wall at the end" are not in the record: the bench reads
-  the kernel's event log as the run drains it (CONFLICT, BLOCKED and COLLIDED events) and the fleet's
-  positions at the end; it cross-checks its event counts against the record.
+  the kernel's event log as the run drains it (CONFLICT events are Java's ``conflicts``, evades started by
+  the conflict test; BLOCKED events its ``stuck_evades``, by the stuck rule; COLLIDED events by cause) and
+  the fleet's positions at the end; it cross-checks its event counts against the record.
 
 Table 2 drives one robot with no buckets and nothing else in the world (a bare ``_kernel.Fleet``), from
 rest at ``LEG_START`` to a goal due east (+x) at 9, 30, 100 and 150 map units, heading toward the goal or
@@ -31,10 +46,10 @@ rotated +90 degrees (north), and reports the time and kernel steps until ARRIVED
 measured the same way: the move is first evaluated when the leg starts, as a move that follows another
 step of a task is.
 
-Verdicts (PASS/FAIL; "-" without Java data, and such points are not counted):
+Verdicts (PASS/FAIL; "-" without Java data, and such points are not counted), the same rules in both worlds:
 
-* delivered: |ours - Java| <= 10 % of Java, or <= 2 standard errors of the difference,
-  sqrt(sd_o^2/n_o + sd_j^2/n_j) (the second test needs >= 2 runs on each side);
+* delivered (and, in the greedy world, completed letters): |ours - Java| <= 10 % of Java, or <= 2 standard
+  errors of the difference, sqrt(sd_o^2/n_o + sd_j^2/n_j) (the second test needs >= 2 runs on each side);
 * collisions by cause (wall, robot, bucket): the means within 25 % of Java's, or both means below 20
   collisions per run (counts that small are noise, and a ratio of them says nothing). The medians are
   printed beside the means for information: a few robot pairs locked for the rest of a run make a heavy
@@ -43,9 +58,9 @@ Verdicts (PASS/FAIL; "-" without Java data, and such points are not counted):
 
 Conflicts, stuck evades, words and robots pressed at the end are information only.
 
-Usage: nice -n 5 python benchmarks/bench_fidelity.py [--worlds original,gothru] [--robots 10,30,100]
-       [--seeds 10] [--first-seed 1] [--jobs 2] [--override dt=reference] [--dt 0.01] [--no-legs]
-       (without --seeds and --first-seed: the Java table's seeds per point)
+Usage: nice -n 5 python benchmarks/bench_fidelity.py [--world simple|greedy|both] [--worlds original,gothru]
+       [--robots 10,30,100] [--seeds 10] [--first-seed 1] [--jobs 2] [--override dt=reference] [--dt 0.01]
+       [--no-legs]   (without --seeds and --first-seed: the Java table's seeds per point)
 """
 
 from __future__ import annotations
@@ -58,7 +73,7 @@ import statistics
 import sys
 import time
 from collections import defaultdict
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
@@ -90,6 +105,7 @@ WORLDS: dict[str, tuple[str, ...]] = {
 ROBOTS = (5, 10, 20, 30, 40, 60, 80, 100)
 REFERENCE_DIR = Path(__file__).resolve().parent / "reference"
 JAVA_WORLD_CSV = REFERENCE_DIR / "java_simple_world.csv"
+JAVA_GREEDY_CSV = REFERENCE_DIR / "java_greedy_world.csv"
 JAVA_LEGS_CSV = REFERENCE_DIR / "java_lone_robot_legs.csv"
 JAVA_COLUMNS = (
     "world",
@@ -105,6 +121,22 @@ JAVA_COLUMNS = (
     "conflicts",
     "stuck_evades",
     "pressed_at_end",
+    "loop_wall_s",
+)
+JAVA_GREEDY_COLUMNS = (
+    "world",
+    "robots",
+    "seed",
+    "delivered_letters",
+    "completed_words",
+    "letters_in_completed_words",
+    "bundles_filled",
+    "collisions_wall",
+    "collisions_robot",
+    "collisions_bucket",
+    "collisions_total",
+    "conflicts",
+    "stuck_evades",
     "loop_wall_s",
 )
 LEG_COLUMNS = ("distance", "heading_case", "leg_seconds", "steps")
@@ -128,7 +160,16 @@ LEG_START = (25.0, 150.0)  # map units, as in the Java measurement; goals due ea
 LEG_TIMEOUT_S = 60.0  # simulated seconds; a leg that has not arrived by then is reported as such
 
 # Keys the bench sets itself for every point; an --override of one of them would silently change the grid.
-BENCH_KEYS = ("robots", "seed", "replications", "duration", "window", "world.gothru", "world.no_interaction")
+BENCH_KEYS = (
+    "world",
+    "robots",
+    "seed",
+    "replications",
+    "duration",
+    "window",
+    "world.gothru",
+    "world.no_interaction",
+)
 
 
 # ---------------------------------------------------------------- our runs
@@ -136,9 +177,9 @@ BENCH_KEYS = ("robots", "seed", "replications", "duration", "window", "world.got
 
 @dataclass(frozen=True)
 class RunResult:
-    """What table 1 needs from one of our runs: counts over the whole run, loop wall seconds."""
+    """What tables 1 and 3 need from one of our runs: counts after the warm-up, loop wall seconds."""
 
-    world: str
+    world: str  # the interaction variant: a key of WORLDS, as the Java CSVs' world column names it
     robots: int
     seed: int
     delivered: int
@@ -148,6 +189,8 @@ class RunResult:
     stuck_evades: int
     pressed_at_end: int
     loop_wall_s: float
+    completed_letters: int = 0  # letters of the words completed after the warm-up
+    family: str = "simple"  # which world: a key of FAMILIES
 
 
 class EventTally:
@@ -176,6 +219,11 @@ class EventTally:
         lately = collided & (other == _kernel.WALL) & (log["time"] >= self._since)
         self.hit_wall_lately[log["robot"][lately]] = True
 
+    def forget(self) -> None:
+        """Start the counts again, as the record does at the end of a warm-up."""
+        self.conflicts = self.stuck_evades = 0
+        self.collisions[:] = 0
+
 
 def pressed_against_wall(sim: Simulation, hit_wall_lately: npt.NDArray[np.bool_]) -> int:
     """Robots whose disc ends within PRESSED_GAP of a wall and that hit a wall in the last seconds.
@@ -191,21 +239,32 @@ def pressed_against_wall(sim: Simulation, hit_wall_lately: npt.NDArray[np.bool_]
     return int(np.count_nonzero((gap <= PRESSED_GAP) & hit_wall_lately))
 
 
-def measure_run(world: str, spec: RunSpec) -> RunResult:
-    """Run one spec to its end and collect table 1's numbers (module level, so a process pool can pickle it).
+def measure_run(family: str, world: str, spec: RunSpec) -> RunResult:
+    """Run one spec to its end and collect its table's numbers (module level, for the process pool).
 
     The tally listens to the same log chunks the Simulation hands its IntervalBook, by wrapping that one
-    method of this one instance: the run itself is untouched. Its counts must agree with the record's.
+    method of this one instance: the run itself is untouched. The book's first restart after a warm-up is
+    the warm-up's end (the log drained up to it just before), where the tally starts again as the record's
+    counters do. Its counts must agree with the record's.
     """
     sim = Simulation(spec)
-    tally = EventTally(spec.robots, spec.duration_s - PRESSED_WINDOW_S)
-    record_log = sim.intervals.record
+    tally = EventTally(spec.robots, spec.end_s - PRESSED_WINDOW_S)
+    record_log, restart_book = sim.intervals.record, sim.intervals.restart
+    warming_up = spec.warmup_s > 0.0
 
     def record_and_tally(log: npt.NDArray[np.void]) -> None:
         tally.add(log)
         record_log(log)
 
+    def restart_and_forget(now: float) -> None:
+        nonlocal warming_up
+        if warming_up:
+            tally.forget()
+            warming_up = False
+        restart_book(now)
+
     sim.intervals.record = record_and_tally  # type: ignore[method-assign]
+    sim.intervals.restart = restart_and_forget  # type: ignore[method-assign]
     summary = sim.run()
     collisions = {cause: int(summary["collisions"][cause]) for cause in CAUSES}
     logged = {
@@ -215,7 +274,7 @@ def measure_run(world: str, spec: RunSpec) -> RunResult:
     }
     if logged != collisions or tally.conflicts + tally.stuck_evades != summary["conflicts"]:
         raise RuntimeError(
-            f"{world}, {spec.robots} robots, seed {spec.seed}: the event log ({logged}, "
+            f"{family} {world}, {spec.robots} robots, seed {spec.seed}: the event log ({logged}, "
             f"{tally.conflicts} conflicts + {tally.stuck_evades} stuck) disagrees with the record "
             f"({collisions}, {summary['conflicts']} decisions): the tally missed a log chunk"
         )
@@ -230,6 +289,8 @@ def measure_run(world: str, spec: RunSpec) -> RunResult:
         stuck_evades=tally.stuck_evades,
         pressed_at_end=pressed_against_wall(sim, tally.hit_wall_lately),
         loop_wall_s=float(summary["wall_seconds"]),
+        completed_letters=int(summary["letters_in_completed_words"]),
+        family=family,
     )
 
 
@@ -241,9 +302,11 @@ def check_overrides(overrides: Sequence[str]) -> None:
             raise SystemExit(f"bench_fidelity: --override {override}: the bench sets {key} itself")
 
 
-def composed_config(world: str, overrides: Sequence[str], point: Sequence[str] = ()) -> dict[str, Any]:
+def composed_config(
+    world: str, overrides: Sequence[str], point: Sequence[str] = (), family: str = "simple"
+) -> dict[str, Any]:
     """The resolved config ``ei-run`` would see for the world, the user's overrides and the point's keys."""
-    cfg = compose("config", overrides=[*WORLDS[world], *overrides, *point])
+    cfg = compose("config", overrides=[*FAMILIES[family].overrides, *WORLDS[world], *overrides, *point])
     plain = OmegaConf.to_container(cfg, resolve=True)
     assert isinstance(plain, dict)
     return {str(k): v for k, v in plain.items()}
@@ -261,7 +324,12 @@ def seed_ranges(seeds: Sequence[int]) -> list[range]:
 
 
 def point_specs(
-    world: str, robots: int, seeds: Sequence[int], duration_s: float, overrides: Sequence[str]
+    world: str,
+    robots: int,
+    seeds: Sequence[int],
+    duration_s: float,
+    overrides: Sequence[str],
+    family: str = "simple",
 ) -> list[RunSpec]:
     """The RunSpecs of one point, one per seed, composed as ``ei-run`` does (one job per run of seeds)."""
     specs: list[RunSpec] = []
@@ -273,15 +341,15 @@ def point_specs(
             f"duration={duration_s}",
             f"window={duration_s / 2}",
         ]
-        specs += specs_from_config(composed_config(world, overrides, point))
+        specs += specs_from_config(composed_config(world, overrides, point, family))
     return specs
 
 
-def run_all(specs: Sequence[tuple[str, RunSpec]], pool: ProcessPoolExecutor | None) -> list[RunResult]:
-    """Every (world, spec) run, in order: in this process, or spread over the pool."""
-    if pool is None:
-        return [measure_run(world, spec) for world, spec in specs]
-    return list(pool.map(measure_run, [w for w, _ in specs], [s for _, s in specs]))
+def run_all(specs: Sequence[tuple[str, str, RunSpec]], pool: ProcessPoolExecutor | None) -> list[RunResult]:
+    """Every (family, world, spec) run, in order: in this process, or spread over the pool."""
+    if pool is None or not specs:
+        return [measure_run(*run) for run in specs]
+    return list(pool.map(measure_run, *zip(*specs, strict=True)))
 
 
 # ---------------------------------------------------------------- the Java side
@@ -318,13 +386,16 @@ def csv_rows(path: Path, columns: Sequence[str]) -> list[dict[str, str]]:
         return list(reader)
 
 
-def read_java_world(path: Path) -> JavaPoints:
-    """Java's runs by point, from the reference CSV; an absent file is no data (Java cells print "-")."""
+def read_java_world(path: Path, columns_read: Sequence[str] = JAVA_COLUMNS) -> JavaPoints:
+    """Java's runs by point, from a reference CSV with ``columns_read`` (world and robots first).
+
+    An absent file is no data (Java cells print "-").
+    """
     points: JavaPoints = {}
-    for row in csv_rows(path, JAVA_COLUMNS):
+    for row in csv_rows(path, columns_read):
         key = (row["world"].strip(), int(row["robots"]))
         columns = points.setdefault(key, defaultdict(list))
-        for column in JAVA_COLUMNS[2:]:
+        for column in columns_read[2:]:
             columns[column].append(float(row[column]))
     return points
 
@@ -386,7 +457,7 @@ def leg_verdict(ours_s: float | None, java_s: float | None) -> str:
     return "PASS" if abs(ours_s - java_s) <= LEG_TOLERANCE * java_s else "FAIL"
 
 
-# ---------------------------------------------------------------- table 1
+# ---------------------------------------------------------------- tables 1 and 3
 
 
 def fmt_sample(s: Sample | None) -> str:
@@ -420,73 +491,140 @@ def fmt_medians(ours: float, java: float | None) -> str:
     return f"{count(ours)} / {'-' if java is None else count(java)}"
 
 
-TABLE1_HEADER = (
-    "world",
-    "robots",
-    "n ours / Java",
-    "delivered, ours",
-    "delivered, Java",
-    "ours / Java",
-    "delivered",
-    "wall coll. ours / Java (ratio)",
-    "wall median ours / Java",
-    "wall",
-    "robot coll. ours / Java (ratio)",
-    "robot median ours / Java",
-    "robot",
-    "bucket coll. ours / Java (ratio)",
-    "bucket median ours / Java",
-    "bucket",
-    "conflicts ours / Java (ratio)",
-    "stuck evades ours / Java",
-    "pressed at end ours / Java",
-    "words ours / Java",
-)
+LETTERS = "letters"  # mean ± sd both sides, ratio, delivered_verdict
+COLLISIONS = "collisions"  # means with ratio, medians, collision_verdict
+INFO = "info"  # means with ratio, no verdict
 
 
-def fidelity_rows(results: Sequence[RunResult], java: JavaPoints) -> list[tuple[list[str], list[str]]]:
-    """(cells, verdicts) per (world, robots) point of ``results``, in the order the points first appear."""
+@dataclass(frozen=True)
+class Quantity:
+    """One compared quantity of a fidelity table: our value of a run, Java's CSV column and the rule."""
+
+    name: str
+    ours: Callable[[RunResult], float]
+    java_column: str
+    rule: str  # LETTERS, COLLISIONS or INFO
+
+    def header(self) -> tuple[str, ...]:
+        """The quantity's column headings."""
+        if self.rule == LETTERS:
+            return (f"{self.name}, ours", f"{self.name}, Java", "ours / Java", self.name)
+        if self.rule == COLLISIONS:
+            return (f"{self.name} coll. ours / Java (ratio)", f"{self.name} median ours / Java", self.name)
+        return (self.name,)
+
+    def cells(self, runs: Sequence[RunResult], java: list[float] | None) -> tuple[list[str], str | None]:
+        """The quantity's cells at one point, and its verdict (None for information)."""
+        mine = [self.ours(r) for r in runs]
+        if self.rule == LETTERS:
+            ours, theirs = sample(mine), sample(java) if java is not None else None
+            verdict = delivered_verdict(ours, theirs)
+            ratio = fmt_ratio(ours.mean, theirs.mean if theirs else None)
+            return [fmt_sample(ours), fmt_sample(theirs), ratio, verdict], verdict
+        java_mean = statistics.fmean(java) if java is not None else None
+        beside = fmt_beside(statistics.fmean(mine), java_mean)
+        if self.rule == COLLISIONS:
+            verdict = collision_verdict(statistics.fmean(mine), java_mean)
+            medians = fmt_medians(
+                statistics.median(mine), statistics.median(java) if java is not None else None
+            )
+            return [beside, medians, verdict], verdict
+        return [beside], None
+
+
+def by_cause(cause: str) -> Quantity:
+    """Collisions of one cause (wall, robot, bucket), judged by collision_verdict."""
+    return Quantity(cause, lambda r: r.collisions[cause], f"collisions_{cause}", COLLISIONS)
+
+
+@dataclass(frozen=True)
+class Family:
+    """A world of the reference and its Java table: how ei-run selects it and what its table compares."""
+
+    overrides: tuple[str, ...]  # before the variant's (WORLDS) and the user's
+    java_csv: Path
+    java_columns: tuple[str, ...]
+    quantities: tuple[Quantity, ...]
+    table: str  # the table's name in the count line
+    judged: str  # what its verdicts judge, for the count line
+
+    @property
+    def verdicts_per_point(self) -> int:
+        """How many of the quantities are judged."""
+        return sum(q.rule != INFO for q in self.quantities)
+
+
+FAMILIES: dict[str, Family] = {
+    "simple": Family(
+        (),
+        JAVA_WORLD_CSV,
+        JAVA_COLUMNS,
+        (
+            Quantity("delivered", lambda r: r.delivered, "delivered_600", LETTERS),
+            *(by_cause(c) for c in CAUSES),
+            Quantity("conflicts ours / Java (ratio)", lambda r: r.conflicts, "conflicts", INFO),
+            Quantity("stuck evades ours / Java", lambda r: r.stuck_evades, "stuck_evades", INFO),
+            Quantity("pressed at end ours / Java", lambda r: r.pressed_at_end, "pressed_at_end", INFO),
+            Quantity("words ours / Java", lambda r: r.words, "words_600", INFO),
+        ),
+        "Table 1",
+        "delivered and collisions by cause",
+    ),
+    "greedy": Family(
+        ("world=greedy",),
+        JAVA_GREEDY_CSV,
+        JAVA_GREEDY_COLUMNS,
+        (
+            Quantity("delivered", lambda r: r.delivered, "delivered_letters", LETTERS),
+            Quantity(
+                "completed letters", lambda r: r.completed_letters, "letters_in_completed_words", LETTERS
+            ),
+            *(by_cause(c) for c in CAUSES),
+            Quantity("conflicts ours / Java (ratio)", lambda r: r.conflicts, "conflicts", INFO),
+            Quantity("stuck evades ours / Java", lambda r: r.stuck_evades, "stuck_evades", INFO),
+            Quantity("completed words ours / Java", lambda r: r.words, "completed_words", INFO),
+        ),
+        "Table 3",
+        "delivered, completed letters and collisions by cause",
+    ),
+}
+"""The worlds the bench measures, by the name ``--world`` takes."""
+
+
+def world_label(family: str, world: str) -> str:
+    """A row's world: the variant alone in the simple (default) world, prefixed in the greedy one."""
+    return world if family == "simple" else f"{family} {world}"
+
+
+def table_header(family: str = "simple") -> tuple[str, ...]:
+    """The column headings of a family's table."""
+    quantities = FAMILIES[family].quantities
+    return ("world", "robots", "n ours / Java", *(h for q in quantities for h in q.header()))
+
+
+def fidelity_rows(
+    results: Sequence[RunResult], java: JavaPoints, family: str = "simple"
+) -> list[tuple[list[str], list[str]]]:
+    """(cells, verdicts) per (world, robots) point of the family's ``results``, in the order they appear."""
     by_point: dict[tuple[str, int], list[RunResult]] = defaultdict(list)
     for result in results:
-        by_point[(result.world, result.robots)].append(result)
+        if result.family == family:
+            by_point[(result.world, result.robots)].append(result)
     rows = []
     for (world, robots), runs in by_point.items():
         theirs = java.get((world, robots))
-
-        def java_mean(column: str, theirs: dict[str, list[float]] | None = theirs) -> float | None:
-            return statistics.fmean(theirs[column]) if theirs else None
-
-        def java_median(column: str, theirs: dict[str, list[float]] | None = theirs) -> float | None:
-            return statistics.median(theirs[column]) if theirs else None
-
-        ours = sample(r.delivered for r in runs)
-        java_delivered = sample(theirs["delivered_600"]) if theirs else None
-        verdicts = [delivered_verdict(ours, java_delivered)]
         cells = [
-            world,
+            world_label(family, world),
             str(robots),
             f"{len(runs)} / {len(theirs['seed']) if theirs else '-'}",
-            fmt_sample(ours),
-            fmt_sample(java_delivered),
-            fmt_ratio(ours.mean, java_delivered.mean if java_delivered else None),
-            verdicts[0],
         ]
-        for cause in CAUSES:
-            mine = statistics.fmean(r.collisions[cause] for r in runs)
-            java_cause = java_mean(f"collisions_{cause}")
-            verdicts.append(collision_verdict(mine, java_cause))
-            median = statistics.median(r.collisions[cause] for r in runs)
-            cells += [
-                fmt_beside(mine, java_cause),
-                fmt_medians(median, java_median(f"collisions_{cause}")),
-                verdicts[-1],
-            ]
-        cells += [
-            fmt_beside(statistics.fmean(r.conflicts for r in runs), java_mean("conflicts")),
-            fmt_beside(statistics.fmean(r.stuck_evades for r in runs), java_mean("stuck_evades")),
-            fmt_beside(statistics.fmean(r.pressed_at_end for r in runs), java_mean("pressed_at_end")),
-            fmt_beside(statistics.fmean(r.words for r in runs), java_mean("words_600")),
-        ]
+        verdicts = []
+        for quantity in FAMILIES[family].quantities:
+            column = theirs[quantity.java_column] if theirs else None
+            quantity_cells, verdict = quantity.cells(runs, column)
+            cells += quantity_cells
+            if verdict is not None:
+                verdicts.append(verdict)
         rows.append((cells, verdicts))
     return rows
 
@@ -504,16 +642,19 @@ def count_verdicts(verdicts: Iterable[str]) -> tuple[int, int]:
     return listed.count("PASS"), listed.count("FAIL")
 
 
-def fidelity_table(results: Sequence[RunResult], java: JavaPoints) -> tuple[list[str], tuple[int, int]]:
-    """Table 1's lines, ending with its PASS/FAIL count line, and the (PASS, FAIL) counts."""
-    rows = fidelity_rows(results, java)
+def fidelity_table(
+    results: Sequence[RunResult], java: JavaPoints, family: str = "simple"
+) -> tuple[list[str], tuple[int, int]]:
+    """A family's table (1 or 3), ending with its PASS/FAIL count line, and the (PASS, FAIL) counts."""
+    rows = fidelity_rows(results, java, family)
     passed, failed = count_verdicts(v for _, vs in rows for v in vs)
     without = sum(1 for _, vs in rows if vs[0] == "-")
-    lines = markdown(TABLE1_HEADER, (cells for cells, _ in rows))
+    lines = markdown(table_header(family), (cells for cells, _ in rows))
     lines.append("")
+    spec = FAMILIES[family]
     lines.append(
-        f"Table 1: PASS {passed}, FAIL {failed} (delivered and collisions by cause, 4 verdicts per point; "
-        f"{len(rows) - without} points with Java data, {without} without)."
+        f"{spec.table}: PASS {passed}, FAIL {failed} ({spec.judged}, {spec.verdicts_per_point} verdicts per "
+        f"point; {len(rows) - without} points with Java data, {without} without)."
     )
     return lines, (passed, failed)
 
@@ -621,19 +762,21 @@ def measure_legs(
 # ---------------------------------------------------------------- wall time
 
 
-def wall_table(results: Sequence[RunResult], elapsed: dict[str, float], java: JavaPoints) -> list[str]:
-    """Per world: our runs' loop seconds and the bench's elapsed time, beside Java's loop seconds.
+def wall_table(
+    results: Sequence[RunResult], elapsed: dict[tuple[str, str], float], java: dict[str, JavaPoints]
+) -> list[str]:
+    """Per (family, world): our runs' loop seconds and the bench's elapsed time, beside Java's loop seconds.
 
     Java's mean is over the points we ran only, so the two means describe the same fleet sizes, and over
     its JAVA_TIMED_SEEDS runs only, the ones measured for their time.
     """
     rows = []
-    for world, seconds in elapsed.items():
-        mine = [r for r in results if r.world == world]
+    for (family, world), seconds in elapsed.items():
+        mine = [r for r in results if (r.family, r.world) == (family, world)]
         points = {r.robots for r in mine}
         theirs = [
             s
-            for (w, n), cols in java.items()
+            for (w, n), cols in java.get(family, {}).items()
             if w == world and n in points
             for seed, s in zip(cols["seed"], cols["loop_wall_s"], strict=True)
             if int(seed) in JAVA_TIMED_SEEDS
@@ -642,7 +785,7 @@ def wall_table(results: Sequence[RunResult], elapsed: dict[str, float], java: Ja
         java_mean = statistics.fmean(theirs) if theirs else None
         rows.append(
             [
-                world,
+                world_label(family, world),
                 str(len(mine)),
                 f"{sum(r.loop_wall_s for r in mine):.1f}",
                 f"{ours_mean:.3f}",
@@ -681,9 +824,41 @@ def dt_value(text: str) -> float | str:
         return text
 
 
+TABLE_NOTES = {
+    "simple": (
+        "Delivered = letters placed over the whole run (ours: record key letters_placed; Java: "
+        f"delivered_600), mean ± sd (n runs). PASS if |ours - Java| <= {DELIVERED_TOLERANCE:.0%} of Java or "
+        f"<= {DELIVERED_STANDARD_ERRORS:g} standard errors of the difference. Collisions by cause: per-run "
+        f"means, PASS if within {COLLISION_TOLERANCE:.0%} of Java, or if both are below {TINY_COLLISIONS:g} "
+        "per run (tiny counts on both sides count as PASS); their medians are information. Conflicts "
+        "(forward-cone conflicts, not stuck evades), stuck evades, words and robots pressed at the end (disc "
+        f"within {PRESSED_GAP:g} of a wall and a wall collision in the last {PRESSED_WINDOW_S:g} s) are "
+        "information only. '-' = no Java data."
+    ),
+    "greedy": (
+        "Every count is over the measured run after the warm-up. Delivered = letters whose bucket-to-word "
+        "transfer started (ours: letters_placed; Java: delivered_letters); completed letters = the letters "
+        "of the words completed (ours: letters_in_completed_words; Java: the same column); both mean ± sd "
+        "(n runs), judged as delivered is in table 1. Collisions by cause as in table 1 (Java: "
+        "collisions_wall/robot/bucket). Conflicts (evades by the conflict test; Java: conflicts), stuck "
+        "evades (Java: stuck_evades) and completed words (ours: words_completed; Java: completed_words) are "
+        "information only. '-' = no Java data."
+    ),
+}
+"""What each table's columns are, printed under it."""
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--worlds", default=",".join(WORLDS), help=f"comma list of {', '.join(WORLDS)}")
+    parser.add_argument(
+        "--world",
+        choices=(*FAMILIES, "both"),
+        default="both",
+        help="the simple world (tables 1 and 2), the greedy world (table 3) or both (default)",
+    )
+    parser.add_argument(
+        "--worlds", default=",".join(WORLDS), help=f"comma list of variants: {', '.join(WORLDS)}"
+    )
     parser.add_argument("--robots", type=int_list, default=list(ROBOTS), help="comma list of fleet sizes")
     parser.add_argument(
         "--seeds",
@@ -694,16 +869,22 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument(
         "--first-seed", type=int, help=f"seeds first-seed .. +seeds-1 (default {DEFAULT_SEEDS.start})"
     )
-    parser.add_argument("--duration", type=float, default=600.0, help="simulated s per run (Java's: 600)")
+    parser.add_argument(
+        "--duration", type=float, default=600.0, help="measured simulated s per run (Java's: 600)"
+    )
     parser.add_argument("--jobs", type=int, default=2, help="worker processes (default 2; 1 = in process)")
     parser.add_argument(
         "--override", action="append", default=[], help="an ei-run config override, e.g. dt=reference"
     )
     parser.add_argument("--dt", type=dt_value, help="lone-robot legs' dt (default: the composed config's dt)")
     parser.add_argument("--no-legs", action="store_true", help="skip table 2")
-    parser.add_argument("--java-csv", type=Path, default=JAVA_WORLD_CSV)
+    parser.add_argument("--java-csv", type=Path, default=JAVA_WORLD_CSV, help="the simple world's Java table")
+    parser.add_argument(
+        "--java-greedy-csv", type=Path, default=JAVA_GREEDY_CSV, help="the greedy world's Java table"
+    )
     parser.add_argument("--java-legs-csv", type=Path, default=JAVA_LEGS_CSV)
     args = parser.parse_args(argv)
+    families = list(FAMILIES) if args.world == "both" else [args.world]
     worlds = [w for w in args.worlds.split(",") if w]
     unknown = [w for w in worlds if w not in WORLDS]
     if unknown:
@@ -713,7 +894,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.first_seed is not None and args.first_seed < 0:
         parser.error("--first-seed must be >= 0")
     check_overrides(args.override)
-    java = read_java_world(args.java_csv)
+    csv_paths = {"simple": args.java_csv, "greedy": args.java_greedy_csv}
+    java = {f: read_java_world(csv_paths[f], FAMILIES[f].java_columns) for f in families}
     same_seeds: list[int] | None = None  # None: each point runs its Java seeds
     if args.seeds is not None or args.first_seed is not None:
         first = DEFAULT_SEEDS.start if args.first_seed is None else args.first_seed
@@ -725,30 +907,31 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         with initialize_config_dir(config_dir=str(conf_dir()), version_base="1.3"):
             specs = {
-                w: [
-                    (w, s)
+                (f, w): [
+                    (f, w, s)
                     for n in args.robots
                     for s in point_specs(
-                        w, n, same_seeds or java_seeds(java, w, n), args.duration, args.override
+                        w, n, same_seeds or java_seeds(java[f], w, n), args.duration, args.override, f
                     )
                 ]
+                for f in families
                 for w in worlds
             }
-            base = composed_config("original", args.override)
-        leg_spec = specs_from_config(base)[0]
+            bases = {f: composed_config("original", args.override, family=f) for f in families}
+        base_specs = {f: specs_from_config(base)[0] for f, base in bases.items()}
     except ConfigError as error:
         print(f"bench_fidelity: configuration error: {error}", file=sys.stderr)
         return 2
 
     results: list[RunResult] = []
-    elapsed: dict[str, float] = {}
+    elapsed: dict[tuple[str, str], float] = {}
     pool = ProcessPoolExecutor(max_workers=args.jobs) if args.jobs > 1 else None
     try:
-        for world in worlds:
+        for key, point in specs.items():
             world_started = time.perf_counter()
-            results += run_all(specs[world], pool)
-            elapsed[world] = time.perf_counter() - world_started
-            print(f"  {world} done ({elapsed[world]:.0f} s)", file=sys.stderr)
+            results += run_all(point, pool)
+            elapsed[key] = time.perf_counter() - world_started
+            print(f"  {world_label(*key)} done ({elapsed[key]:.0f} s)", file=sys.stderr)
     finally:
         if pool is not None:
             pool.shutdown()
@@ -759,45 +942,49 @@ def main(argv: Sequence[str] | None = None) -> int:
         seeds = f"seeds {same_seeds[0]}..{same_seeds[-1]} at every point"
     overrides = " ".join(args.override) or "none"
     print(
-        f"Fidelity benchmark: ours beside the Java reference, {args.duration:g} s runs, {seeds}, "
-        f"dt = {base['dt']!r} (as composed), overrides: {overrides}."
+        f"Fidelity benchmark: ours beside the Java reference, {args.duration:g} s measured per run, {seeds}, "
+        f"overrides: {overrides}."
     )
-    if not java:
-        print(f"No Java data ({args.java_csv} not found): every Java column is empty.")
     if args.duration != 600.0:
         print(f"Note: Java's columns are 600-s runs; ours here are {args.duration:g} s.")
-    print()
-    lines, (passed, failed) = fidelity_table(results, java)
-    print("\n".join(lines))
+    passed = failed = 0
+    for family in families:
+        base, spec = bases[family], base_specs[family]
+        print()
+        selected = " ".join(FAMILIES[family].overrides) or "the default world"
+        print(
+            f"{FAMILIES[family].table}, the {family} world ({selected}): "
+            f"dt = {base['dt']!r}, warm-up {spec.warmup_s:g} s (as composed), method {spec.method.name} "
+            f"{spec.method.params}."
+        )
+        if not java[family]:
+            print(f"No Java data ({csv_paths[family]} not found): every Java column is empty.")
+        print()
+        lines, counts = fidelity_table(results, java[family], family)
+        print("\n".join(lines))
+        passed, failed = passed + counts[0], failed + counts[1]
+        print()
+        print(TABLE_NOTES[family])
+        if family == "simple" and not args.no_legs:
+            dt = time_step(args.dt if args.dt is not None else base["dt"], spec.world)
+            print()
+            print(
+                f"Lone-robot legs: one robot, no buckets, from rest at {LEG_START} to a goal due east; "
+                f"dt = {'reference' if dt is None else dt!r}; heading toward the goal or rotated +90 degrees "
+                "(north)."
+            )
+            print()
+            leg_seed = DEFAULT_SEEDS.start if args.first_seed is None else args.first_seed
+            legs = measure_legs(spec.world, spec.motion, dt, leg_seed)
+            leg_lines, (leg_passed, leg_failed) = legs_table(legs, read_java_legs(args.java_legs_csv))
+            print("\n".join(leg_lines))
+            passed, failed = passed + leg_passed, failed + leg_failed
+
     print()
     print(
-        "Delivered = letters placed over the whole run (ours: record key letters_placed; Java: "
-        f"delivered_600), mean ± sd (n runs). PASS if |ours - Java| <= {DELIVERED_TOLERANCE:.0%} of Java or "
-        f"<= {DELIVERED_STANDARD_ERRORS:g} standard errors of the difference. Collisions by cause: per-run "
-        f"means, PASS if within {COLLISION_TOLERANCE:.0%} of Java, or if both are below {TINY_COLLISIONS:g} "
-        "per run (tiny counts on both sides count as PASS); their medians are information. Conflicts "
-        "(forward-cone conflicts, not stuck evades), stuck evades, words and robots pressed at the end (disc "
-        f"within {PRESSED_GAP:g} of a wall and a wall collision in the last {PRESSED_WINDOW_S:g} s) are "
-        "information only. '-' = no Java data."
+        "Wall time per world (loop = the record's wall_seconds, the simulation loop alone; in the greedy "
+        "world ours includes the warm-up, Java's loop_wall_s does not):"
     )
-
-    if not args.no_legs:
-        dt = time_step(args.dt if args.dt is not None else base["dt"], leg_spec.world)
-        print()
-        print(
-            f"Lone-robot legs: one robot, no buckets, from rest at {LEG_START} to a goal due east; "
-            f"dt = {'reference' if dt is None else dt!r}; heading toward the goal or rotated +90 degrees "
-            "(north)."
-        )
-        print()
-        leg_seed = DEFAULT_SEEDS.start if args.first_seed is None else args.first_seed
-        legs = measure_legs(leg_spec.world, leg_spec.motion, dt, leg_seed)
-        leg_lines, (leg_passed, leg_failed) = legs_table(legs, read_java_legs(args.java_legs_csv))
-        print("\n".join(leg_lines))
-        passed, failed = passed + leg_passed, failed + leg_failed
-
-    print()
-    print("Wall time per world (loop = the record's wall_seconds, the simulation loop alone):")
     print()
     print("\n".join(wall_table(results, elapsed, java)))
     print()
@@ -805,7 +992,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         f"Benchmark wall time {time.perf_counter() - started:.0f} s, {args.jobs} job(s); 1-minute load "
         f"average {load_before:.2f} at start, {os.getloadavg()[0]:.2f} at end ({os.cpu_count()} CPUs)."
     )
-    print(f"PASS {passed}, FAIL {failed} (both tables; '-' verdicts not counted).")
+    print(f"PASS {passed}, FAIL {failed} (every table; '-' verdicts not counted).")
     return 0
 
 

@@ -166,7 +166,7 @@ def test_each_point_runs_the_java_tables_seeds():
 def test_java_loop_seconds_from_the_timed_seeds_only():
     java = {("original", 5): {"seed": [1.0, 10.0, 11.0], "loop_wall_s": [1.0, 3.0, 50.0]}}
     results = [_result("original", 5, 1, delivered=1, wall=0, robot=0, bucket=0)]
-    row = bench.wall_table(results, {"original": 1.0}, java)[2].split(" | ")
+    row = bench.wall_table(results, {("simple", "original"): 1.0}, {"simple": java})[2].split(" | ")
     assert row[4:6] == ["2", "2.000"]  # seeds 1 and 10; seed 11's 50 s is left out
 
 
