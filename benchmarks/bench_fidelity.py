@@ -92,7 +92,7 @@ from ei_framework import _kernel
 from ei_framework.api import ConfigError
 from ei_framework.cli.conf_dir import conf_dir
 from ei_framework.cli.run_config import specs_from_config, time_step
-from ei_framework.sim.motion import MotionConfig, fleet_params
+from ei_framework.sim.motion import MotionConfig, conflict_commit, fleet_params
 from ei_framework.sim.run_spec import RunSpec
 from ei_framework.sim.simulation import Simulation
 from ei_framework.world.config import WorldConfig
@@ -952,10 +952,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         base, spec = bases[family], base_specs[family]
         print()
         selected = " ".join(FAMILIES[family].overrides) or "the default world"
+        method = spec.method.name
+        if method == "original":
+            commit = getattr(spec.method.params, "commit_s", None)
+            commit = conflict_commit(spec.world, spec.motion) if commit is None else commit
+            method += f", conflict commitment {commit:.4g} s"
         print(
-            f"{FAMILIES[family].table}, the {family} world ({selected}): "
-            f"dt = {base['dt']!r}, warm-up {spec.warmup_s:g} s (as composed), method {spec.method.name} "
-            f"{spec.method.params}."
+            f"{FAMILIES[family].table}, the {family} world ({selected}): dt = {base['dt']!r}, warm-up "
+            f"{spec.warmup_s:g} s, method {method} (as composed)."
         )
         if not java[family]:
             print(f"No Java data ({csv_paths[family]} not found): every Java column is empty.")
