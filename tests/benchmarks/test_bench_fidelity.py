@@ -19,6 +19,7 @@ from ei_framework.cli.conf_dir import conf_dir
 FIXTURES = Path(__file__).resolve().parent / "fixtures"
 FAKE_WORLD_CSV = FIXTURES / "FAKE_java_simple_world.csv"
 FAKE_LEGS_CSV = FIXTURES / "FAKE_java_lone_robot_legs.csv"
+FAKE_GREEDY_CSV = FIXTURES / "FAKE_java_greedy_world.csv"
 BENCH = Path(__file__).resolve().parents[2] / "benchmarks" / "bench_fidelity.py"
 
 
@@ -34,18 +35,15 @@ def _load_bench():
 bench = _load_bench()
 
 
-def _result(world, robots, seed, delivered, wall, robot, bucket):
+def _result(world, robots, seed, delivered, wall, robot, bucket, **fields):
+    other = {"words": 0, "conflicts": 0, "stuck_evades": 0, "pressed_at_end": 0, "loop_wall_s": 0.1}
     return bench.RunResult(
         world=world,
         robots=robots,
         seed=seed,
         delivered=delivered,
-        words=0,
         collisions={"wall": wall, "robot": robot, "bucket": bucket},
-        conflicts=0,
-        stuck_evades=0,
-        pressed_at_end=0,
-        loop_wall_s=0.1,
+        **(other | fields),
     )
 
 
@@ -196,8 +194,8 @@ def test_composed_runs_take_the_configs_dt_and_overrides():
 
 
 def test_tiny_grid_end_to_end(capsys):
-    """2 seeds, 5 robots, 60 s in the three worlds, against the fake fixtures, in process."""
-    argv = ["--robots", "5", "--seeds", "2", "--duration", "60", "--jobs", "1"]
+    """2 seeds, 5 robots, 60 s in the simple world's three variants, against the fake fixtures, in process."""
+    argv = ["--world", "simple", "--robots", "5", "--seeds", "2", "--duration", "60", "--jobs", "1"]
     argv += ["--java-csv", str(FAKE_WORLD_CSV), "--java-legs-csv", str(FAKE_LEGS_CSV)]
     assert bench.main(argv) == 0
     out = capsys.readouterr().out
@@ -214,4 +212,86 @@ def test_tiny_grid_end_to_end(capsys):
     robots_and_buckets = rows[2].split(" | ")[10:16]
     # GoThruAll: nothing but walls collides
     assert robots_and_buckets == ["0.0 / -", "0 / -", "-", "0.0 / -", "0 / -", "-"]
+    assert out.rstrip().splitlines()[-1].startswith("PASS ")
+
+
+def test_the_greedy_table_against_the_fake_fixture():
+    java = bench.read_java_world(FAKE_GREEDY_CSV, bench.JAVA_GREEDY_COLUMNS)
+    assert sorted(java) == [("gothru", 5), ("original", 5)]
+    results = [
+        _result("original", 5, 1, 190, 45, 110, 30, completed_letters=20, words=3, family="greedy"),
+        _result("original", 5, 2, 200, 55, 130, 34, completed_letters=60, words=7, family="greedy"),
+        _result("gothru_all", 5, 1, 230, 50, 0, 0, completed_letters=44, family="greedy"),
+        _result("original", 5, 1, 1, 0, 0, 0),  # the simple world's: not in the greedy table
+    ]
+    lines, counts = bench.fidelity_table(results, java, "greedy")
+    assert len(lines) == 2 + 2 + 2  # header, rule, two points, blank, count line
+    original, no_interaction = lines[2].split(" | "), lines[3].split(" | ")
+    assert original[:3] == ["| greedy original", "5", "2 / 2"]
+    # Delivered: 195 +- 7.07 against 210 +- 14.14: 15 apart is 7.1 % of 210: PASS.
+    assert original[3:7] == ["195.0 ± 7.1 (n=2)", "210.0 ± 14.1 (n=2)", "0.93", "PASS"]
+    # Completed letters: 40 +- 28.3 against 40 +- 14.1: equal means: PASS.
+    assert original[7:11] == ["40.0 ± 28.3 (n=2)", "40.0 ± 14.1 (n=2)", "1.00", "PASS"]
+    # Wall 50 against 50: PASS; robot 120 against 120: PASS; bucket 32 against 11: 191 % off: FAIL.
+    assert original[11:20] == [
+        "50.0 / 50.0 (1.00)",
+        "50 / 50",
+        "PASS",
+        "120.0 / 120.0 (1.00)",
+        "120 / 120",
+        "PASS",
+        "32.0 / 11.0 (2.91)",
+        "32 / 11",
+        "FAIL",
+    ]
+    # Conflicts, stuck evades and completed words are information: ours are 0, 0 and 5.
+    assert original[20:] == ["0.0 / 85.0 (0.00)", "0.0 / 2.0 (0.00)", "5.0 / 5.0 (1.00) |"]
+    assert no_interaction[2] == "1 / -" and no_interaction[3:7] == ["230.0 (n=1)", "-", "-", "-"]
+    assert counts == (4, 1)
+    assert lines[-1].startswith(
+        "Table 3: PASS 4, FAIL 1 (delivered, completed letters and collisions by cause"
+    )
+    assert "5 verdicts per point; 1 points with Java data, 1 without" in lines[-1]
+
+
+def test_greedy_points_are_composed_as_ei_run_world_greedy():
+    with initialize_config_dir(config_dir=str(conf_dir()), version_base="1.3"):
+        original = bench.point_specs("original", 5, [1, 2], 60.0, [], family="greedy")
+        gothru = bench.point_specs("gothru", 5, [3], 60.0, ["warmup=10"], family="greedy")
+    assert [s.seed for s in original] == [1, 2]
+    assert original[0].world.layout == "waypoints" and original[0].allocator.name == "greedy_reference"
+    assert original[0].warmup_s == 400.0 and original[0].duration_s == 60.0 and original[0].window_s == 30.0
+    assert not original[0].world.gothru
+    assert gothru[0].world.gothru and gothru[0].world.layout == "waypoints" and gothru[0].warmup_s == 10.0
+    with pytest.raises(SystemExit, match="the bench sets world itself"):
+        bench.check_overrides(["world=greedy"])
+
+
+def test_tiny_greedy_grid_end_to_end(capsys):
+    """1 seed, 5 robots, a 20-s warm-up and 40 measured s, original and GoThru, against the fake fixture.
+
+    measure_run raises if its event tally, started again at the warm-up's end, disagrees with the record.
+    """
+    argv = ["--world", "greedy", "--worlds", "original,gothru", "--robots", "5", "--seeds", "1"]
+    argv += [
+        "--duration",
+        "40",
+        "--jobs",
+        "1",
+        "--override",
+        "warmup=20",
+        "--java-greedy-csv",
+        str(FAKE_GREEDY_CSV),
+    ]
+    assert bench.main(argv) == 0
+    out = capsys.readouterr().out
+    assert "warm-up 20 s" in out and "conflict commitment 0.03723 s" in out
+    rows = [line for line in out.splitlines() if line.startswith("| greedy")]
+    assert [r.split(" | ")[:3] for r in rows[:2]] == [
+        ["| greedy original", "5", "1 / 2"],
+        ["| greedy gothru", "5", "1 / 1"],
+    ]
+    assert [r.split(" | ")[:2] for r in rows[2:]] == [["| greedy original", "1"], ["| greedy gothru", "1"]]
+    assert rows[1].split(" | ")[14:17] == ["0.0 / 0.0 (n/a)", "0 / 0", "PASS"]  # GoThru: no robot collisions
+    assert "Table 1" not in out and "Lone-robot legs" not in out
     assert out.rstrip().splitlines()[-1].startswith("PASS ")
