@@ -985,9 +985,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             passed, failed = passed + leg_passed, failed + leg_failed
 
     print()
+    warmup = "; in the greedy world ours includes the warm-up, Java's loop_wall_s does not"
     print(
-        "Wall time per world (loop = the record's wall_seconds, the simulation loop alone; in the greedy "
-        "world ours includes the warm-up, Java's loop_wall_s does not):"
+        "Wall time per world (loop = the record's wall_seconds, the simulation loop alone"
+        f"{warmup if 'greedy' in families else ''}):"
     )
     print()
     print("\n".join(wall_table(results, elapsed, java)))
