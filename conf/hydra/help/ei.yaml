@@ -33,6 +33,7 @@ template: |-
     state=[]           state features of multistate_q: position, heading, task
     use_reflexes=true, use_kernel_learner=true   kernel fast paths (identical results)
     results_file=results.jsonl
+    world_suffix=""    ends each experiment's folder (world=greedy: multirun/fig2_greedy)
 
   == Config groups (choose one with group=option; set a parameter with group.key=value) ==
   $APP_CONFIG_GROUPS
