@@ -194,18 +194,12 @@ def pressed_against_wall(sim: Simulation, hit_wall_lately: npt.NDArray[np.bool_]
 def measure_run(world: str, spec: RunSpec) -> RunResult:
     """Run one spec to its end and collect table 1's numbers (module level, so a process pool can pickle it).
 
-    The tally listens to the same log chunks the Simulation hands its IntervalBook, by wrapping that one
-    method of this one instance: the run itself is untouched. Its counts must agree with the record's.
+    The tally listens to the log chunks the Simulation drains (its ``log_listener``): the run itself is
+    untouched. Its counts must agree with the record's.
     """
     sim = Simulation(spec)
     tally = EventTally(spec.robots, spec.duration_s - PRESSED_WINDOW_S)
-    record_log = sim.intervals.record
-
-    def record_and_tally(log: npt.NDArray[np.void]) -> None:
-        tally.add(log)
-        record_log(log)
-
-    sim.intervals.record = record_and_tally  # type: ignore[method-assign]
+    sim.log_listener = tally.add
     summary = sim.run()
     collisions = {cause: int(summary["collisions"][cause]) for cause in CAUSES}
     logged = {

@@ -116,13 +116,7 @@ def check_against_reference(overrides: list[str], duration: float) -> bool:
 
     sim = Simulation(specs_from_config(composed(overrides, duration))[0], trace_decisions=True)
     chunks: list[np.ndarray] = []
-    record = sim.intervals.record
-
-    def capture(log: np.ndarray) -> None:
-        chunks.append(np.array(log))
-        record(log)
-
-    sim.intervals.record = capture  # type: ignore[method-assign]
+    sim.log_listener = chunks.append
     summary = sim.run()
     spec = sim.spec
     expected = whole_run_tables(

@@ -193,6 +193,57 @@ class FleetParams:
     def use_driver_rules(self) -> None:
         """Set the greedy world's driver: every move rule above and walls_alone_make_gap."""
 
+class IntervalBooks:
+    """Active and passive intervals per robot (paper section 3), booked event by event.
+
+    A decision (CONFLICT or BLOCKED) opens an active interval, its MANOEUVRE_DONE closes it and opens a
+    passive one, which the robot's next decision closes; the time before a robot's first decision is
+    passive. An episode is a decision, its manoeuvre's end and the robot's next decision; the last
+    decision of each robot stays open. A fleet's books see every event it logs; standalone books (tests)
+    see what ``record`` gives them.
+    """
+
+    def __init__(self, robots: int) -> None: ...
+    def record(self, time: float, robot: int, kind: int, other_kind: int = 0, action: int = -1) -> None:
+        """Book one event (kinds other than CONFLICT, BLOCKED and MANOEUVRE_DONE are ignored)."""
+    def restart(self, now: float) -> None:
+        """Forget sums and counts before ``now``; open intervals go on from it (total_decisions stays)."""
+    def active_seconds(self, now: float) -> npt.NDArray[np.float64]:
+        """(N,) active seconds since the last restart, an open interval counted up to ``now``."""
+    def passive_seconds(self, now: float) -> npt.NDArray[np.float64]:
+        """(N,) passive seconds since the last restart, an open interval counted up to ``now``."""
+    def drain_episodes(
+        self, now: float
+    ) -> tuple[
+        npt.NDArray[np.int64],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.int16],
+        float,
+    ]:
+        """Hand over and forget the episodes completed since the last drain (kept only with keep_episodes).
+
+        (robot, conflict time, active s, passive s, kernel action) in completion order, and the time before
+        which no further episode can start (no event is booked before ``now`` from here on).
+
+        Raises RuntimeError if decisions and manoeuvre ends ever failed to alternate for a robot (a
+        conflict went unanswered, or a manoeuvre no decision started ended).
+        """
+    keep_episodes: bool
+    @property
+    def conflicts(self) -> npt.NDArray[np.int64]: ...  # (N,) CONFLICT decisions since the last restart
+    @property
+    def blocked(self) -> npt.NDArray[np.int64]: ...  # (N,) BLOCKED decisions since the last restart
+    @property
+    def conflicts_by_kind(self) -> npt.NDArray[np.int64]: ...  # (4,) decisions by what was met, NONE..WALL
+    @property
+    def total_decisions(self) -> int: ...  # over the whole run, never restarted
+    @property
+    def fault(self) -> str: ...  # empty while decisions and manoeuvre ends alternated
+    @property
+    def robot_count(self) -> int: ...
+
 class Fleet:
     """All robots and buckets of one world, stepped together.
 
@@ -287,6 +338,12 @@ class Fleet:
         """
     def drain_log(self) -> npt.NDArray[np.void]:
         """Every event since the last drain, as an EVENT_DTYPE array; empties the log."""
+
+    def clear_log(self) -> None:
+        """Empty the log without copying it (the interval books have already booked every event)."""
+    @property
+    def interval_books(self) -> IntervalBooks:
+        """The fleet's interval books (valid while the fleet lives), booked as each event is logged."""
 
     def is_position_free(self, robot: int, x: float, y: float) -> bool: ...
     def best_evade_heading(self, robot: int) -> float: ...

@@ -20,6 +20,7 @@ namespace py = pybind11;
 
 void bind_geometry(py::module_& m);
 void bind_learning(py::module_& m);
+void bind_interval_books(py::module_& m);
 void bind_fleet(py::module_& m);
 void bind_waypoints(py::module_& m);
 

@@ -293,6 +293,10 @@ void bind_fleet(py::module_& m) {
              f.clear_log();
              return events;
            })
+      .def("clear_log", &ei::Fleet::clear_log)
+      .def_property_readonly(
+          "interval_books", [](ei::Fleet& f) -> ei::IntervalBooks& { return f.interval_books(); },
+          py::return_value_policy::reference_internal)
       .def(
           "is_position_free",
           [](const ei::Fleet& f, int robot, double x, double y) { return f.is_position_free(robot, {x, y}); },

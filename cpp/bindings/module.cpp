@@ -6,6 +6,7 @@ PYBIND11_MODULE(_kernel, m) {
   // Types used in later signatures come first, so that their docstrings name the Python types.
   ei_bind::bind_geometry(m);
   ei_bind::bind_learning(m);
+  ei_bind::bind_interval_books(m);
   ei_bind::bind_fleet(m);
   ei_bind::bind_waypoints(m);
 }

@@ -117,8 +117,7 @@ Fleet::Fleet(const FleetParams& params, const CentresRef& robot_centres, const R
   frozen_until_ = Eigen::VectorXd::Constant(n, -std::numeric_limits<double>::infinity());
   interrupted_acceleration_end_ = Eigen::VectorXd::Constant(n, -std::numeric_limits<double>::infinity());
   distance_ = Eigen::VectorXd::Zero(n);
-  last_conflict_ = Eigen::VectorXd::Constant(n, -std::numeric_limits<double>::infinity());
-  last_resume_ = Eigen::VectorXd::Constant(n, -std::numeric_limits<double>::infinity());
+  books_ = IntervalBooks(static_cast<int>(n));
   collisions_.setZero(n, 3);
   carrying_ = Int32Vector::Constant(n, -1);
   bucket_carrier_ = Int32Vector::Constant(m, -1);
@@ -268,8 +267,7 @@ void Fleet::end_manoeuvre(int robot) {
   if (manoeuvre_kind_[robot] == static_cast<std::int8_t>(ManoeuvreKind::kNone)) return;
   manoeuvre_kind_[robot] = static_cast<std::int8_t>(ManoeuvreKind::kNone);
   clear_manoeuvre_state(robot);
-  last_resume_[robot] = time_;
-  log_.push_back(Event{time_, robot, EventKind::kManoeuvreDone, ObjectKind::kNone, -1});
+  log_event(Event{time_, robot, EventKind::kManoeuvreDone, ObjectKind::kNone, -1});
 }
 
 void Fleet::set_reflex(int robot, EventKind trigger, const Reflex& reflex) {

@@ -26,7 +26,9 @@
 
 #include "best_evade.hpp"
 #include "conflicts.hpp"
+#include "event.hpp"
 #include "geometry.hpp"
+#include "interval_books.hpp"
 #include "move_rules.hpp"
 #include "neighbour_lists.hpp"
 #include "reference_quadtree.hpp"
@@ -45,29 +47,9 @@
 
 namespace ei {
 
-/// Event kinds; the numeric values are part of the Python API.
-enum class EventKind : std::int8_t {
-  kArrived = 0,        ///< a move_to reached its goal, or a route_to its destination, at rest (now idle)
-  kCommandDone = 1,    ///< a drive or hold task command ran its duration out (the task command is now idle)
-  kConflict = 2,       ///< a move_to's forward-cone test found an obstacle closer than the look-ahead
-  kBlocked = 3,        ///< a move_to stood still for longer than the stuck time (reference section 7 step 4)
-  kManoeuvreDone = 4,  ///< a manoeuvre ended and the task command resumed (end of an active interval)
-  kCollided = 5,       ///< a move was rejected; other_kind says by what
-};
-constexpr int kEventKinds = 6;
-
 /// Times within this many seconds count as equal, so that durations that are whole multiples of dt end on
 /// the step they name despite rounding; advance(until) may return at a time up to this much before until.
 constexpr double kTimeSlack = 1e-9;
-
-struct Event {
-  double time;           ///< seconds; the end of the step in which it happened (when its robot acted)
-  std::int32_t robot;
-  EventKind kind;
-  ObjectKind other_kind;  ///< for conflicts and collisions: what the robot met
-  std::int32_t other;     ///< its index (robot, bucket or Wall value), or -1
-  std::int16_t action = -1;  ///< for conflicts the kernel learner decided: the action it chose; else -1
-};
 
 /// Task commands: what a robot is doing for the warehouse.
 enum class TaskKind : std::int8_t { kIdle = 0, kMoveTo = 1, kDrive = 2, kHold = 3, kRouteTo = 4 };
@@ -224,8 +206,12 @@ class Fleet {
   const Eigen::VectorXd& target_speeds() const { return target_speed_; }
   const Eigen::VectorXd& frozen_until() const { return frozen_until_; }
   const Eigen::VectorXd& distance_travelled() const { return distance_; }
-  const Eigen::VectorXd& last_conflict_time() const { return last_conflict_; }  ///< -inf before the first conflict
-  const Eigen::VectorXd& last_resume_time() const { return last_resume_; }      ///< -inf before the first resume
+  /// -inf before the first conflict or blocked decision
+  const Eigen::VectorXd& last_conflict_time() const { return books_.last_decision_time(); }
+  const Eigen::VectorXd& last_resume_time() const { return books_.last_resume_time(); }  ///< -inf before the first
+  /// The active and passive intervals of every robot, booked as each event is logged (paper section 3).
+  const IntervalBooks& interval_books() const { return books_; }
+  IntervalBooks& interval_books() { return books_; }
   const Counts& collisions() const { return collisions_; }  ///< per robot: by robot, bucket, wall
   const Int32Vector& carrying() const { return carrying_; }
   const Int8Vector& task_kinds() const { return task_kind_; }
@@ -290,6 +276,11 @@ class Fleet {
   void set_current_waypoint(int robot, int waypoint);
   Outcome controller_evade(int robot);
   Outcome raise(int robot, EventKind kind, ObjectKind other_kind, std::int32_t other);
+  /// Every event is logged here, so the interval books see exactly what the log says.
+  void log_event(const Event& event) {
+    log_.push_back(event);
+    books_.record(event);
+  }
   Outcome decide(int robot, EventKind trigger, const Obstacle& obstacle);
   void decide_by_learner(int robot, EventKind trigger, const Obstacle& obstacle);
   void apply_reflex(int robot, const Reflex& reflex, const Obstacle& obstacle);
@@ -333,6 +324,7 @@ class Fleet {
   bool suspended_skip_controller_ = false;  // decisions resume at motion; arrivals re-run the controller
   Event pending_{};
   std::vector<Event> log_;
+  IntervalBooks books_;
   double cos_half_angle_ = 1.0;  // of the cone rule, for every cone test
   double step_ = 0.0;              // length of the open (or last) step, s
   double wait_probability_ = 0.0, exit_probability_ = 0.0;  // per step of dt
@@ -353,7 +345,7 @@ class Fleet {
   // the same moment whenever measured, so it is recomputed instead; in single precision it is not, and the
   // last step of an acceleration (whether braking leaves a residue) depends on it.
   Eigen::VectorXd acceleration_until_;
-  Eigen::VectorXd headings_, target_speed_, frozen_until_, distance_, last_conflict_, last_resume_;
+  Eigen::VectorXd headings_, target_speed_, frozen_until_, distance_;
   // When a robot's acceleration would have ended had its move not been rejected: the reference keeps that
   // moment as a pending event after the collision has stopped the robot.
   Eigen::VectorXd interrupted_acceleration_end_;

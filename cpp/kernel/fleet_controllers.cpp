@@ -11,7 +11,7 @@ namespace ei {
 
 Fleet::Outcome Fleet::raise(int robot, EventKind kind, ObjectKind other_kind, std::int32_t other) {
   const Event event{time_, robot, kind, other_kind, other};
-  log_.push_back(event);
+  log_event(event);
   if ((params_.stop_mask >> static_cast<unsigned>(kind)) & 1u) {
     pending_ = event;
     suspended_ = robot;
@@ -52,7 +52,6 @@ Fleet::Outcome Fleet::finish_manoeuvre(int robot, bool keep_commitment) {
   const double committed_until = cruise_until_[robot];
   clear_manoeuvre_state(robot);
   if (keep_commitment) cruise_until_[robot] = committed_until;
-  last_resume_[robot] = time_;
   if (raise(robot, EventKind::kManoeuvreDone, ObjectKind::kNone, -1) == Outcome::kStop) return Outcome::kStop;
   // The reference pops the evade state and lets the interrupted move act in the same step.
   return run_task(robot, false);
@@ -248,10 +247,9 @@ Fleet::Outcome Fleet::decide(int robot, EventKind trigger, const Obstacle& obsta
     decide_by_learner(robot, trigger, obstacle);
     return Outcome::kContinue;
   }
-  last_conflict_[robot] = time_;
   const Reflex& reflex = reflexes_[static_cast<std::size_t>(robot)][trigger == EventKind::kConflict ? 0 : 1];
   if (reflex.kind == ReflexKind::kAsk) return raise(robot, trigger, obstacle.kind, obstacle.index);
-  log_.push_back(Event{time_, robot, trigger, obstacle.kind, obstacle.index});
+  log_event(Event{time_, robot, trigger, obstacle.kind, obstacle.index});
   apply_reflex(robot, reflex, obstacle);
   return Outcome::kContinue;
 }
@@ -261,13 +259,12 @@ Fleet::Outcome Fleet::decide(int robot, EventKind trigger, const Obstacle& obsta
 // (the learner's own random stream), then the chosen method's answer (the fleet's stream, as respond() uses).
 void Fleet::decide_by_learner(int robot, EventKind trigger, const Obstacle& obstacle) {
   KernelLearner& k = *learner_;
-  const double previous = last_conflict_[robot];
-  const double resumed = last_resume_[robot];
-  last_conflict_[robot] = time_;
+  const double previous = books_.last_decision_time()[robot];
+  const double resumed = books_.last_resume_time()[robot];
   const int state = combined_state(k.features, row_of(positions_, robot), headings_[robot],
                                    task_state_[static_cast<std::size_t>(robot)]);
   const int action = k.table.decide(robot, state, resumed - previous, time_ - resumed);
-  log_.push_back(Event{time_, robot, trigger, obstacle.kind, obstacle.index, static_cast<std::int16_t>(action)});
+  log_event(Event{time_, robot, trigger, obstacle.kind, obstacle.index, static_cast<std::int16_t>(action)});
   apply_reflex(robot, k.reflexes[static_cast<std::size_t>(action)][trigger == EventKind::kConflict ? 0 : 1], obstacle);
 }
 

@@ -6,8 +6,8 @@ conflict to the end of its manoeuvre, and from then to now), picks the action fo
 action's coordination method installs a manoeuvre in the kernel.
 
 When the learner's choice never varies and the method offers a kernel reflex, the kernel applies the
-reflex itself and Python is not called per conflict at all; the interval books and the telemetry then
-come from the kernel's event log, with the same formulas.
+reflex itself and Python is not called per conflict at all; the interval books (kept in the kernel for every
+path, as it logs each event) and the telemetry are the same either way.
 
 When the learner, the reward and every state feature describe themselves in the kernel's terms and every
 action has a reflex for both triggers, a kernel-resident Q learner decides instead (the same rules, the

@@ -13,6 +13,7 @@ from collections.abc import Callable, Iterator
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from ei_framework import _kernel
 from ei_framework.api import (
@@ -29,12 +30,11 @@ from ei_framework.api.coordination import Conflict
 from ei_framework.api.learning import Learner
 from ei_framework.sim.coordinator import Coordinator
 from ei_framework.sim.greedy_state import GreedyState
-from ei_framework.sim.intervals import IntervalBook
 from ei_framework.sim.motion import fleet_params
 from ei_framework.sim.run_spec import PluginChoice, RunSpec
 from ei_framework.sim.station_agenda import StationAgenda
 from ei_framework.sim.task_executor import GreedyTaskExecutor, TaskExecutor
-from ei_framework.sim.telemetry import TIMELINE_BIN_S, LearningTelemetry, letters_timeline
+from ei_framework.sim.telemetry import TIMELINE_BIN_S, EpisodeListener, LearningTelemetry, letters_timeline
 from ei_framework.sim.time_shares import TimeShares
 from ei_framework.sim.warehouse_state import WarehouseState
 from ei_framework.world.layout import initial_robot_positions
@@ -126,7 +126,9 @@ class Simulation:
         allocator_cls = ALLOCATORS.get(spec.allocator.name)
         self.allocator = allocator_cls(_params(allocator_cls, spec.allocator), view, allocator_rng)
         self.shares = TimeShares(spec.robots)
-        self.intervals = IntervalBook(spec.robots)
+        # The active and passive intervals (paper section 3), booked by the kernel as it logs each event.
+        self.intervals = self.fleet.interval_books
+        self.intervals.keep_episodes = True
         self._agenda = StationAgenda(self._all_stations())
         if isinstance(self.state, GreedyState):
             self.executor: TaskExecutor = GreedyTaskExecutor(
@@ -159,7 +161,11 @@ class Simulation:
             trace=trace_decisions,
         )
         self.learning = LearningTelemetry(self.coordinator, spec.end_s - spec.window_s)
-        self.intervals.on_episodes = self.learning.add
+        # Each drain hands the episodes completed since the last one to this listener, in one batch.
+        self.on_episodes: EpisodeListener = self.learning.add
+        # Each drained chunk of the kernel's event log, for a caller that tallies events (tests, benchmarks);
+        # without one the log is emptied uncopied.
+        self.log_listener: Callable[[npt.NDArray[np.void]], None] | None = None
         if self.coordinator.task_feature is not None:
             # The kernel learner reads the task feature from a value Python keeps current.
             self.executor.on_task_change = self.coordinator.task_changed
@@ -231,7 +237,7 @@ class Simulation:
             if reached >= self._station_wake:
                 self._serve_stations(now, reached)
             if reached >= next_drain:
-                self.intervals.record(fleet.drain_log())
+                self._drain_log()
                 next_drain += LOG_DRAIN_INTERVAL_S
             if self._baseline is None and reached >= warmup_end:
                 self._end_warmup(now)
@@ -243,7 +249,7 @@ class Simulation:
                 break
             next_stop = self._next_stop(warmup_end, window_start, end)
         self._wall_seconds = time.perf_counter() - started
-        self.intervals.record(fleet.drain_log())
+        self._drain_log()
         self.shares.close(fleet.time)
 
     def summary(self) -> dict[str, Any]:
@@ -297,9 +303,18 @@ class Simulation:
     def _dropped_requests(self) -> int:
         return int(sum(s.dropped_requests for s in self._all_stations()))
 
+    def _drain_log(self) -> None:
+        """Empty the kernel's log (the memory it holds stays bounded) and pass on the completed episodes."""
+        fleet = self.fleet
+        if self.log_listener is not None:
+            self.log_listener(fleet.drain_log())
+        else:
+            fleet.clear_log()
+        self.on_episodes(*self.intervals.drain_episodes(fleet.time))
+
     def _restart_counts(self, now: float) -> dict[str, Any]:
         """Restart the interval books and time shares at ``now``; the counters there, to subtract later."""
-        self.intervals.record(self.fleet.drain_log())
+        self._drain_log()
         self.intervals.restart(now)
         self.shares.restart(now)
         return self._counters(now)

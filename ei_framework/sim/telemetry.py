@@ -1,10 +1,11 @@
 """What learning did: per action, how often it was chosen and what it cost, overall and over time.
 
-Costs are recomputed from the kernel's event log with the run's reward, so the numbers are the same
-whether a conflict was decided in Python, by a kernel reflex or by the kernel learner (whose choices
-are the log's ``action`` column and whose greedy choices come from its own tables).
+Costs are recomputed from the kernel's interval books (every episode's active and passive seconds) with the
+run's reward, so the numbers are the same whether a conflict was decided in Python, by a kernel reflex or by
+the kernel learner (whose choices come with its episodes, as the log's ``action`` column has them, and whose
+greedy choices come from its own tables).
 
-Episodes are costed and folded in as the interval book completes them, so memory does not grow with the
+Episodes are costed and folded in as each log drain hands them over, so memory does not grow with the
 run: a timeline bin keeps its episodes only until no robot can still start one in it, then becomes its
 small table; only the measurement window's episodes are kept to the end (bounded by the window's length,
 not the run's). Each table is computed from the same costs in the same order (by robot, then time) as a
@@ -15,6 +16,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -24,6 +26,21 @@ from ei_framework.api.learning import Learner
 from ei_framework.sim.coordinator import Coordinator
 
 TIMELINE_BIN_S = 60.0
+
+EpisodeListener = Callable[
+    [
+        npt.NDArray[np.int64],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.int16],
+        float,
+    ],
+    None,
+]
+"""Receives the episodes completed since the last drain (``IntervalBooks.drain_episodes``): (robot, conflict
+time, active s, passive s, kernel action) in the order they completed, so each robot's in time order, and the
+time before which no further episode can start."""
 
 # (robot, cost, action) of some episodes, each robot's in time order.
 _Episodes = tuple[npt.NDArray[np.int64], npt.NDArray[np.float64], npt.NDArray[np.int64]]
@@ -72,7 +89,8 @@ def letters_timeline(placement_times: list[float], until_s: float) -> list[int]:
 class LearningTelemetry:
     """Folds completed episodes into the ``learning`` object of a results record.
 
-    Fed by :attr:`IntervalBook.on_episodes`; :meth:`record` gives the object at the end of the run.
+    Fed by :attr:`Simulation.on_episodes` at each log drain; :meth:`record` gives the object at the end of the
+    run.
     """
 
     def __init__(self, coordinator: Coordinator, window_start_s: float) -> None:

@@ -42,13 +42,13 @@ def run(action_choices, seed):
     )
     sim = Simulation(spec, trace_decisions=True)
     episodes = []
-    listener = sim.intervals.on_episodes
+    listener = sim.on_episodes
 
     def capture(robot, time, active, passive, action, settled):
         episodes.append((robot, time, active, passive))
         listener(robot, time, active, passive, action, settled)
 
-    sim.intervals.on_episodes = capture
+    sim.on_episodes = capture
     summary = sim.run()
     sim.captured_episodes = [np.concatenate(column) for column in zip(*episodes, strict=True)]
     return sim, summary

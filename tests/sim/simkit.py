@@ -36,15 +36,9 @@ def make_spec(
 
 
 def run_capturing_chunks(sim: Any) -> tuple[dict[str, Any], list[np.ndarray]]:
-    """Run ``sim`` to the end, keeping a copy of every kernel-log chunk its interval book is handed."""
+    """Run ``sim`` to the end, keeping every kernel-log chunk it drains."""
     chunks: list[np.ndarray] = []
-    record = sim.intervals.record
-
-    def capture(log: Any) -> None:
-        chunks.append(np.array(log))
-        record(log)
-
-    sim.intervals.record = capture
+    sim.log_listener = chunks.append
     return sim.run(), chunks
 
 

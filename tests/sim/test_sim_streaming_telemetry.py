@@ -1,10 +1,11 @@
 """Episodes folded in chunk by chunk give the same learning tables, bit for bit, as the whole run at once.
 
-The reference here is the unbounded computation the interval book used to do: keep every decision point
-and manoeuvre end of the run, sort them all by robot at the end, find every episode, cost them all and
-mask per bin and per action. It is rebuilt from the log chunks the simulation drained (captured as it
-drains them) and compared with the record's ``learning`` object with ``==`` on floats. The drain interval
-is shortened for some cases so that many episodes straddle chunks.
+The reference here is an unbounded computation from the event log: keep every decision point and manoeuvre
+end of the run, sort them all by robot at the end, find every episode, cost them all and mask per bin and
+per action. It is rebuilt from the log chunks the simulation drained (captured as it drains them) and
+compared with the record's ``learning`` object with ``==`` on floats. The drain interval is shortened for
+some cases so that many episodes straddle drains. The kernel's books, fed a synthetic log, must find the
+same episodes wherever they are drained.
 """
 
 from __future__ import annotations
@@ -15,7 +16,6 @@ import pytest
 from ei_framework import _kernel
 from ei_framework.api import LEARNERS, METHODS, STATE_FEATURES, build_params
 from ei_framework.sim import simulation as simulation_module
-from ei_framework.sim.intervals import IntervalBook
 from ei_framework.sim.run_spec import PluginChoice
 from ei_framework.sim.simulation import Simulation
 from tests.sim.simkit import make_spec, run_capturing_chunks, whole_run_tables
@@ -100,30 +100,28 @@ def synthetic_log(rng, n_robots, n_events):
     return log[np.argsort(log["time"], kind="stable")]
 
 
-def episodes_of(log, n_robots, cuts):
+def book(log, n_robots, drains):
+    """Feed ``log`` to fresh kernel books event by event, draining episodes after the given event counts."""
     found = []
-
-    def listen(robot, time, active, passive, action, settled):
-        found.extend(
-            zip(
-                robot.tolist(), time.tolist(), active.tolist(), passive.tolist(), action.tolist(), strict=True
-            )
-        )
-        settled_at.append(settled)
-
     settled_at: list[float] = []
-    book = IntervalBook(n_robots)
-    book.on_episodes = listen
-    for part in np.split(log, cuts):
-        book.record(part)
+    books = _kernel.IntervalBooks(n_robots)
+    books.keep_episodes = True
+    drains = set(drains) | {len(log)}
+    for k, event in enumerate(log.tolist(), start=1):
+        time, robot, kind, other_kind, _, action = event
+        books.record(time, robot, kind, other_kind, action)
+        if k in drains:
+            *columns, settled = books.drain_episodes(time)  # robot, time, active, passive, action
+            found.extend(zip(*(c.tolist() for c in columns), strict=True))
+            settled_at.append(settled)
     return sorted(found, key=lambda e: e[0]), settled_at  # stable: each robot's in time order
 
 
 @pytest.mark.parametrize("seed", range(4))
-def test_cutting_the_log_anywhere_finds_the_same_episodes_once(seed):
+def test_draining_anywhere_finds_the_same_episodes_once(seed):
     rng = np.random.default_rng(seed)
     log = synthetic_log(rng, n_robots=5, n_events=41)
-    whole, _ = episodes_of(log, 5, [])
+    whole, _ = book(log, 5, [])
     # Each robot has 21 decision points alternating with 20 ends: 20 episodes, the last decision censored.
     assert len(whole) == 5 * 20
     for r in range(5):
@@ -135,8 +133,8 @@ def test_cutting_the_log_anywhere_finds_the_same_episodes_once(seed):
         ]  # fmt: skip
         assert [e for e in whole if e[0] == r] == expected
     for _ in range(5):
-        cuts = sorted(rng.choice(np.arange(1, len(log)), size=int(rng.integers(1, 40)), replace=False))
-        pieces, settled = episodes_of(log, 5, cuts)
+        cuts = rng.choice(np.arange(1, len(log)), size=int(rng.integers(1, 40)), replace=False)
+        pieces, settled = book(log, 5, cuts.tolist())
         assert pieces == whole
         assert settled == sorted(settled)
 
@@ -144,16 +142,15 @@ def test_cutting_the_log_anywhere_finds_the_same_episodes_once(seed):
 def test_no_episode_starts_before_the_settled_time_it_was_promised():
     rng = np.random.default_rng(9)
     log = synthetic_log(rng, n_robots=4, n_events=31)
-    promised = []
+    books = _kernel.IntervalBooks(4)
+    books.keep_episodes = True
+    promised: list[float] = []
     late = []
-    book = IntervalBook(4)
-
-    def listen(robot, time, active, passive, action, settled):
+    for part in np.array_split(log, 17):
+        for time, robot, kind, other_kind, _, action in part.tolist():
+            books.record(time, robot, kind, other_kind, action)
+        _, time, _, _, _, settled = books.drain_episodes(float(part["time"][-1]))
         if promised and len(time) and time.min() < promised[-1]:
             late.append(float(time.min()))
         promised.append(settled)
-
-    book.on_episodes = listen
-    for part in np.array_split(log, 17):
-        book.record(part)
     assert not late and len(promised) == 17
