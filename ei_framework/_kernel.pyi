@@ -224,8 +224,9 @@ class IntervalBooks:
     ]:
         """Hand over and forget the episodes completed since the last drain (kept only with keep_episodes).
 
-        (robot, conflict time, active s, passive s, kernel action) in completion order, and the time before
-        which no further episode can start (no event is booked before ``now`` from here on).
+        (robot, conflict time, active s, passive s, kernel action) ordered by robot, each robot's in time
+        order, and the time before which no further episode can start (no event is booked before ``now``
+        from here on).
 
         Raises RuntimeError if decisions and manoeuvre ends ever failed to alternate for a robot (a
         conflict went unanswered, or a manoeuvre no decision started ended).

@@ -62,12 +62,10 @@ void bind_interval_books(py::module_& m) {
             if (!b.fault().empty()) {
               throw std::runtime_error("conflict and manoeuvre-done events do not alternate: " + b.fault());
             }
-            const ei::Episodes& e = b.episodes();
-            py::tuple out = py::make_tuple(column<std::int64_t>(e.robot), column<double>(e.conflict_time),
-                                           column<double>(e.active), column<double>(e.passive),
-                                           column<std::int16_t>(e.action), b.settled(now));
-            b.clear_episodes();
-            return out;
+            const ei::Episodes e = b.take_episodes();
+            return py::make_tuple(column<std::int64_t>(e.robot), column<double>(e.conflict_time),
+                                  column<double>(e.active), column<double>(e.passive), column<std::int16_t>(e.action),
+                                  b.settled(now));
           },
           py::arg("now"))
       .def_property_readonly("fault", &ei::IntervalBooks::fault)

@@ -9,14 +9,6 @@
 
 namespace ei {
 
-void Episodes::clear() {
-  robot.clear();
-  conflict_time.clear();
-  active.clear();
-  passive.clear();
-  action.clear();
-}
-
 IntervalBooks::IntervalBooks(int robots) {
   require(robots >= 0, "robots must be >= 0");
   const auto n = static_cast<Eigen::Index>(robots);
@@ -58,12 +50,8 @@ void IntervalBooks::decision(int robot, double time, EventKind kind, ObjectKind 
   } else {
     passive_[robot] += time - since_[robot];
     if (keep_episodes_ && std::isfinite(last_decision_[robot])) {
-      const double resumed = last_resume_[robot];
-      episodes_.robot.push_back(robot);
-      episodes_.conflict_time.push_back(last_decision_[robot]);
-      episodes_.active.push_back(resumed - last_decision_[robot]);
-      episodes_.passive.push_back(time - resumed);
-      episodes_.action.push_back(action_[r]);
+      const double decided = last_decision_[robot], resumed = last_resume_[robot];
+      pending_.push_back(Episode{decided, resumed - decided, time - resumed, robot, action_[r]});
     }
   }
   since_[robot] = time;
@@ -117,6 +105,30 @@ Eigen::VectorXd IntervalBooks::passive_seconds(double now) const {
   for (Eigen::Index i = 0; i < out.size(); ++i) {
     if (!in_manoeuvre_[static_cast<std::size_t>(i)]) out[i] += now - since_[i];
   }
+  return out;
+}
+
+Episodes IntervalBooks::take_episodes() {
+  // A counting sort: each robot's first slot, then every episode into the next slot of its robot.
+  std::vector<std::size_t> next(static_cast<std::size_t>(robot_count()) + 1, 0);
+  for (const Episode& e : pending_) ++next[static_cast<std::size_t>(e.robot) + 1];
+  for (std::size_t r = 1; r < next.size(); ++r) next[r] += next[r - 1];
+  const std::size_t n = pending_.size();
+  Episodes out;
+  out.robot.resize(n);
+  out.conflict_time.resize(n);
+  out.active.resize(n);
+  out.passive.resize(n);
+  out.action.resize(n);
+  for (const Episode& e : pending_) {
+    const std::size_t slot = next[static_cast<std::size_t>(e.robot)]++;
+    out.robot[slot] = e.robot;
+    out.conflict_time[slot] = e.conflict_time;
+    out.active[slot] = e.active;
+    out.passive[slot] = e.passive;
+    out.action[slot] = e.action;
+  }
+  pending_.clear();  // keeps its storage for the next drain interval
   return out;
 }
 

@@ -23,7 +23,7 @@
 
 namespace ei {
 
-/// Completed episodes as columns, in the order they completed (so each robot's in time order).
+/// Completed episodes as columns, ordered by robot, each robot's in time order.
 struct Episodes {
   std::vector<std::int32_t> robot;
   std::vector<double> conflict_time;  ///< s: the decision whose choice the episode costs
@@ -32,7 +32,6 @@ struct Episodes {
   std::vector<std::int16_t> action;   ///< the decision's Event::action (the kernel learner's choice, or -1)
 
   std::size_t size() const { return robot.size(); }
-  void clear();  ///< keeps the storage
 };
 
 class IntervalBooks {
@@ -71,8 +70,11 @@ class IntervalBooks {
   /// otherwise grow them without end).
   void keep_episodes(bool keep) { keep_episodes_ = keep; }
   bool keeps_episodes() const { return keep_episodes_; }
-  const Episodes& episodes() const { return episodes_; }
-  void clear_episodes() { episodes_.clear(); }
+  /// @brief How many completed episodes wait to be taken.
+  std::size_t pending_episodes() const { return pending_.size(); }
+  /// @brief Hands over the episodes not yet taken, ordered by robot (each robot's in time order), and forgets
+  /// them. Robot order is what the telemetry's per-robot tables want, and a counting sort here is linear.
+  Episodes take_episodes();
   /// @brief The time before which no episode not yet completed can start: every one still to come starts at a
   /// robot's latest decision or at a later one, and no event is booked before `now` (s) from here on.
   double settled(double now) const;
@@ -96,7 +98,12 @@ class IntervalBooks {
   std::array<std::int64_t, 4> by_kind_{};
   std::int64_t total_decisions_ = 0;
   bool keep_episodes_ = false;
-  Episodes episodes_;
+  struct Episode {  // one row of Episodes, kept as a row: one append per decision on the stepper's path
+    double conflict_time, active, passive;
+    std::int32_t robot;
+    std::int16_t action;
+  };
+  std::vector<Episode> pending_;  // in the order they completed
   std::string fault_;
 };
 

@@ -68,8 +68,8 @@ TEST(IntervalBooks, ScriptedSequenceGivesTheHandComputedSums) {
 }
 
 TEST(IntervalBooks, EpisodesAreTheCompletedDecisionResumeDecisionTriples) {
-  const IntervalBooks books = booked(script());
-  const Episodes& e = books.episodes();
+  IntervalBooks books = booked(script());
+  const Episodes e = books.take_episodes();
   // Robot 0's first two decisions are complete; its third, and robot 1's only one, are censored.
   ASSERT_EQ(e.size(), 2u);
   EXPECT_EQ(e.robot, (std::vector<std::int32_t>{0, 0}));
@@ -83,17 +83,28 @@ TEST(IntervalBooks, EpisodesAreTheCompletedDecisionResumeDecisionTriples) {
   EXPECT_EQ(booked({}).settled(7.0), 7.0);
 }
 
-TEST(IntervalBooks, EpisodesAreKeptOnlyWhenAskedAndUntilCleared) {
-  EXPECT_EQ(booked(script(), /*keep=*/false).episodes().size(), 0u);
+TEST(IntervalBooks, EpisodesAreKeptOnlyWhenAskedAndHandedOverByRobotOnce) {
+  EXPECT_EQ(booked(script(), /*keep=*/false).pending_episodes(), 0u);
   IntervalBooks books = booked(script());
-  books.clear_episodes();
-  EXPECT_EQ(books.episodes().size(), 0u);
-  books.record(resume(6.5, 0));
-  books.record(decision(7.0, 0, ObjectKind::kRobot));
-  ASSERT_EQ(books.episodes().size(), 1u);  // only the one completed since
-  EXPECT_EQ(books.episodes().conflict_time[0], 6.0);
-  EXPECT_EQ(books.episodes().active[0], 0.5);
-  EXPECT_EQ(books.episodes().passive[0], 0.5);
+  books.record(resume(6.5, 1));
+  books.record(decision(7.0, 1, ObjectKind::kRobot, 3));  // completes robot 1's episode after robot 0's
+  books.record(resume(7.25, 0));
+  books.record(decision(7.5, 0, ObjectKind::kRobot));
+  EXPECT_EQ(books.pending_episodes(), 4u);  // completed in robot order 0, 0, 1, 0
+  const Episodes taken = books.take_episodes();
+  EXPECT_EQ(taken.robot, (std::vector<std::int32_t>{0, 0, 0, 1}));  // by robot, each in time order
+  EXPECT_EQ(taken.conflict_time, (std::vector<double>{1.0, 4.0, 6.0, 3.0}));
+  EXPECT_EQ(taken.active, (std::vector<double>{0.5, 0.25, 1.25, 3.5}));
+  EXPECT_EQ(taken.passive, (std::vector<double>{2.5, 1.75, 0.25, 0.5}));
+  EXPECT_EQ(taken.action, (std::vector<std::int16_t>{2, 1, 0, 0}));
+  EXPECT_EQ(books.pending_episodes(), 0u);
+  EXPECT_EQ(books.take_episodes().size(), 0u);
+  books.record(resume(8.0, 1));
+  books.record(decision(9.0, 1, ObjectKind::kWall));
+  const Episodes later = books.take_episodes();  // only the one completed since
+  ASSERT_EQ(later.size(), 1u);
+  EXPECT_EQ(later.conflict_time[0], 7.0);
+  EXPECT_EQ(later.action[0], 3);
 }
 
 TEST(IntervalBooks, RestartClipsTheOpenIntervalsAndKeepsTheWholeRunTotal) {
@@ -117,16 +128,17 @@ TEST(IntervalBooks, RestartClipsTheOpenIntervalsAndKeepsTheWholeRunTotal) {
   EXPECT_EQ(books.conflicts()[1], 0);
   EXPECT_EQ(books.total_decisions(), 4);
   // Episodes are not clipped: robot 0's blocked decision at 4 completes with its whole intervals.
-  ASSERT_EQ(books.episodes().size(), 2u);
-  EXPECT_EQ(books.episodes().active[1], 0.25);
-  EXPECT_EQ(books.episodes().passive[1], 1.75);
+  const Episodes e = books.take_episodes();
+  ASSERT_EQ(e.size(), 2u);
+  EXPECT_EQ(e.active[1], 0.25);
+  EXPECT_EQ(e.passive[1], 1.75);
 }
 
 TEST(IntervalBooks, ABrokenPairingIsRememberedFirstOnly) {
   IntervalBooks unhandled = booked({decision(1.0, 0, ObjectKind::kRobot), decision(2.0, 0, ObjectKind::kRobot)});
   EXPECT_NE(unhandled.fault().find("robot 0 decided at 2 s"), std::string::npos) << unhandled.fault();
   EXPECT_NE(unhandled.fault().find("went unhandled"), std::string::npos);
-  EXPECT_EQ(unhandled.episodes().size(), 0u);
+  EXPECT_EQ(unhandled.pending_episodes(), 0u);
   unhandled.record(resume(3.0, 1));
   EXPECT_EQ(unhandled.fault().find("robot 1"), std::string::npos) << "a later fault replaced the first";
 
@@ -174,7 +186,7 @@ TEST(FleetIntervalBooks, BookEveryLoggedEventAsTheLogPairsUp) {
   }
   EXPECT_GT(decisions, 5u);
   EXPECT_EQ(books.total_decisions(), static_cast<std::int64_t>(decisions));
-  EXPECT_EQ(books.episodes().size(), episodes);
+  EXPECT_EQ(books.pending_episodes(), episodes);
   const Eigen::VectorXd got_active = books.active_seconds(now);
   const Eigen::VectorXd got_passive = books.passive_seconds(now);
   for (std::size_t r = 0; r < 4; ++r) {

@@ -39,8 +39,8 @@ EpisodeListener = Callable[
     None,
 ]
 """Receives the episodes completed since the last drain (``IntervalBooks.drain_episodes``): (robot, conflict
-time, active s, passive s, kernel action) in the order they completed, so each robot's in time order, and the
-time before which no further episode can start."""
+time, active s, passive s, kernel action) sorted by robot and in time order per robot, and the time before
+which no further episode can start."""
 
 # (robot, cost, action) of some episodes, each robot's in time order.
 _Episodes = tuple[npt.NDArray[np.int64], npt.NDArray[np.float64], npt.NDArray[np.int64]]

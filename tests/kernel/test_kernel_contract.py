@@ -299,6 +299,36 @@ def test_views_follow_the_fleet_and_keep_it_alive():
     assert positions[0, 0] > start[0, 0] + 30.0  # still readable: the view holds the fleet
 
 
+def test_interval_books_belong_to_the_fleet_and_keep_it_alive():
+    fleet = make_fleet()
+    books = fleet.interval_books
+    assert books.robot_count == 3 and books.total_decisions == 0 and not books.keep_episodes
+    conflicts = books.conflicts
+    assert conflicts.dtype == np.int64 and conflicts.shape == (3,) and not conflicts.flags.writeable
+    np.testing.assert_array_equal(books.passive_seconds(2.5), 2.5)  # the run's start counts as a resume
+    del fleet
+    gc.collect()
+    assert books.active_seconds(1.0).shape == (3,)  # still readable: the books hold the fleet
+
+
+def test_interval_books_check_what_they_are_given():
+    books = k.IntervalBooks(2)
+    with pytest.raises(ValueError, match="kind must be an event kind"):
+        books.record(1.0, 0, 6)
+    with pytest.raises(ValueError, match="other_kind must be one of"):
+        books.record(1.0, 0, k.CONFLICT, 4)
+    with pytest.raises(ValueError, match="robot out of range"):
+        books.record(1.0, 2, k.CONFLICT)
+    with pytest.raises(ValueError, match="time must be finite"):
+        books.record(float("nan"), 0, k.CONFLICT)
+    with pytest.raises(ValueError, match="robots must be >= 0"):
+        k.IntervalBooks(-1)
+    books.record(1.0, 0, k.MANOEUVRE_DONE)
+    assert "no decision started" in books.fault
+    with pytest.raises(RuntimeError, match="do not alternate: robot 0: a manoeuvre ended at 1 s"):
+        books.drain_episodes(1.0)
+
+
 def test_initial_state():
     fleet = make_fleet()
     np.testing.assert_array_equal(fleet.positions, CENTRES)
