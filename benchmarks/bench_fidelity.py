@@ -242,29 +242,22 @@ def pressed_against_wall(sim: Simulation, hit_wall_lately: npt.NDArray[np.bool_]
 def measure_run(family: str, world: str, spec: RunSpec) -> RunResult:
     """Run one spec to its end and collect its table's numbers (module level, for the process pool).
 
-    The tally listens to the same log chunks the Simulation hands its IntervalBook, by wrapping that one
-    method of this one instance: the run itself is untouched. The book's first restart after a warm-up is
-    the warm-up's end (the log drained up to it just before), where the tally starts again as the record's
-    counters do. Its counts must agree with the record's.
+    The tally listens to the log chunks the Simulation drains (its ``log_listener``): the run itself is
+    untouched. The chunk drained when the clock reaches the warm-up's end holds everything up to it, so the
+    tally starts again after that chunk, as the record's counters do. Its counts must agree with the record's.
     """
     sim = Simulation(spec)
     tally = EventTally(spec.robots, spec.end_s - PRESSED_WINDOW_S)
-    record_log, restart_book = sim.intervals.record, sim.intervals.restart
     warming_up = spec.warmup_s > 0.0
 
-    def record_and_tally(log: npt.NDArray[np.void]) -> None:
-        tally.add(log)
-        record_log(log)
-
-    def restart_and_forget(now: float) -> None:
+    def tally_and_restart(log: npt.NDArray[np.void]) -> None:
         nonlocal warming_up
-        if warming_up:
+        tally.add(log)
+        if warming_up and sim.fleet.time >= spec.warmup_s:
             tally.forget()
             warming_up = False
-        restart_book(now)
 
-    sim.intervals.record = record_and_tally  # type: ignore[method-assign]
-    sim.intervals.restart = restart_and_forget  # type: ignore[method-assign]
+    sim.log_listener = tally_and_restart
     summary = sim.run()
     collisions = {cause: int(summary["collisions"][cause]) for cause in CAUSES}
     logged = {
