@@ -33,9 +33,14 @@ void ReferenceQuadtree::moved(int disc, const Vec2& centre) {
   for (std::int32_t at = leaf; at >= 0; at = nodes_[static_cast<std::size_t>(at)].parent)
     --nodes_[static_cast<std::size_t>(at)].count;
   leaf = file(centre, +1);
+  settled_ = false;
 }
 
-void ReferenceQuadtree::rebalance(const Centres& centres) { reoptimise(0, centres); }
+void ReferenceQuadtree::rebalance(const Centres& centres) {
+  if (settled_) return;
+  reoptimise(0, centres);
+  settled_ = true;
+}
 
 // Splits a crowded leaf, rebalances its children, then merges children that ended up sparse leaves.
 void ReferenceQuadtree::reoptimise(std::int32_t index, const Centres& centres) {

@@ -30,6 +30,7 @@ class ReferenceQuadtree {
   void moved(int disc, const Vec2& centre);
 
   /// Rebalances the shape once, as the reference does at the end of a step; `centres` are every disc's.
+  /// A no-op (and skipped) when no disc has changed leaves since the last rebalance.
   void rebalance(const Centres& centres);
 
   /// Whether the leaf that files a disc centred at `centre` is among the leaves the lenient descent from a
@@ -58,6 +59,10 @@ class ReferenceQuadtree {
   std::vector<Node> nodes_;
   std::vector<std::int32_t> free_;     // first indices of released child quadruples, for reuse
   std::vector<std::int32_t> leaf_of_;  // per disc
+  // One rebalance leaves a shape that a second would not change (every leaf it leaves holds fewer than
+  // kSplitThreshold discs, and every node it leaves split fails the merge test), so only a refiling, which
+  // changes counts, can give the next rebalance work. Most steps refile nobody, least of all a bucket.
+  bool settled_ = false;
 };
 
 }  // namespace ei
