@@ -13,9 +13,6 @@ namespace {
 constexpr int kGridRebuildSteps = 4;
 constexpr int kAllPairsRebuildSteps = 8;
 
-// A carrier's list of stored buckets is remade once it has moved this many pads (bucket_list_of).
-constexpr double kBucketListSlack = 2.0;
-
 // Unordered pairs of n robots.
 std::size_t pair_count(std::size_t n) { return n * (n - std::min<std::size_t>(n, 1)) / 2; }
 
@@ -135,6 +132,7 @@ void NeighbourLists::rebuild(const FleetDiscs& discs, double step) {
   // Every pair within the reach lies in adjacent cells: count each robot's partners, then fill the lists
   // (a counting sort, no per-robot allocation). The test's outcome is unpredictable, so a candidate is always
   // written and only counted if it passes; pairs_ keeps its size between builds and holds `count` pairs.
+  // A candidate keeps its squared distance; its band is found once it is known to be kept.
   const auto n = static_cast<std::size_t>(at.rows());
   std::size_t count = 0;
   if (all_pairs_) {
@@ -146,7 +144,7 @@ void NeighbourLists::rebuild(const FleetDiscs& discs, double step) {
         const auto jj = static_cast<Eigen::Index>(j);
         const double dx = xi - at(jj, 0), dy = yi - at(jj, 1);
         const double squared = dx * dx + dy * dy;
-        pairs_[count] = {static_cast<std::int32_t>(i), static_cast<std::int32_t>(j), band(squared)};
+        pairs_[count] = {static_cast<std::int32_t>(i), static_cast<std::int32_t>(j), 0, squared};
         count += static_cast<std::size_t>(squared <= reach_squared);
       }
     }
@@ -162,7 +160,7 @@ void NeighbourLists::rebuild(const FleetDiscs& discs, double step) {
           const std::int32_t j = first[b];
           const double dx = xi - at(j, 0), dy = yi - at(j, 1);
           const double squared = dx * dx + dy * dy;
-          pairs_[count] = {i, j, band(squared)};
+          pairs_[count] = {i, j, 0, squared};
           count += static_cast<std::size_t>(squared <= reach_squared);
         }
       }
@@ -175,7 +173,8 @@ void NeighbourLists::rebuild(const FleetDiscs& discs, double step) {
   };
   near_start_.assign(slots + 1, 0);
   for (std::size_t k = 0; k < count; ++k) {
-    const NearPair& pair = pairs_[k];
+    NearPair& pair = pairs_[k];
+    pair.band = band(pair.squared);  // here, for the kept pairs only: about half the candidates
     ++near_start_[slot(pair.i, pair.band) + 1];
     ++near_start_[slot(pair.j, pair.band) + 1];
   }
@@ -199,11 +198,10 @@ void NeighbourLists::rebuild(const FleetDiscs& discs, double step) {
 // was made. Stored buckets stay put, so the list serves until the carrier has moved the slack away (robots
 // waiting in a queue keep theirs for long), or until the grid is refiled or the reach grows (a new
 // generation). Buckets are sparse, so a longer list costs less than remaking it every few steps.
-const std::vector<std::int32_t>& NeighbourLists::bucket_list_of(int robot, const FleetDiscs& discs) {
+const std::vector<std::int32_t>& NeighbourLists::remake_bucket_list(int robot, const FleetDiscs& discs) {
   BucketList& list = bucket_lists_[static_cast<std::size_t>(robot)];
   const Vec2 p = row_of(discs.robots, robot);
   const double slack = kBucketListSlack * pad_;
-  if (list.generation == bucket_generation_ && (p - list.origin).squaredNorm() <= slack * slack) return list.buckets;
   const double reach = bucket_core_reach_ + slack, reach_squared = reach * reach;
   list.buckets.clear();
   bucket_grid_.for_each_candidate(p, reach, [&](std::int32_t k) {

@@ -73,8 +73,15 @@ class NeighbourLists {
     return false;
   }
 
-  /// Makes sure a carrier's stored-bucket list is current for where it stands now.
-  const std::vector<std::int32_t>& bucket_list_of(int robot, const FleetDiscs& discs);
+  /// Makes sure a carrier's stored-bucket list is current for where it stands now. Inline: every carrier asks
+  /// twice per step, and its list nearly always still serves; only remaking it is out of line.
+  const std::vector<std::int32_t>& bucket_list_of(int robot, const FleetDiscs& discs) {
+    const BucketList& list = bucket_lists_[static_cast<std::size_t>(robot)];
+    const double slack = kBucketListSlack * pad_;
+    const Vec2 p = row_of(discs.robots, robot);
+    if (list.generation == bucket_generation_ && (p - list.origin).squaredNorm() <= slack * slack) return list.buckets;
+    return remake_bucket_list(robot, discs);
+  }
   /// The carrier's own queries: the stored buckets on its list as bucket_list_of last made it (skipping those
   /// picked up since) and those set down since the grid was filed, while pred is false. The caller makes
   /// sure the list is current for where the robot stands; then it covers every stored bucket within
@@ -104,6 +111,9 @@ class NeighbourLists {
   double bucket_reach() const { return bucket_core_reach_; }  ///< same for a carrier's stored buckets
 
  private:
+  /// A carrier's list is remade once it has moved this many pads from where the list was made.
+  static constexpr double kBucketListSlack = 2.0;
+  const std::vector<std::int32_t>& remake_bucket_list(int robot, const FleetDiscs& discs);
   void set_budget(double step);
   double robot_reach() const;
   double touch_reach() const;
@@ -125,6 +135,7 @@ class NeighbourLists {
 
   struct NearPair {
     std::int32_t i, j, band;
+    double squared;  // centre distance at the build, squared
   };
   std::vector<NearPair> pairs_;
   std::vector<std::int32_t> near_start_, near_, cursor_near_, stored_buckets_;
