@@ -492,7 +492,7 @@ void Fleet::close_step() {
 void Fleet::begin_turn(int robot) {
   turn_carrier_ = -1;
   if (carrying_[robot] >= 0 && params_.bucket_interaction) {
-    lists_.bucket_list_of(robot, discs());
+    refresh_bucket_list(robot);
     turn_carrier_ = robot;
   }
 }

@@ -264,8 +264,12 @@ class Fleet {
   template <class Predicate>
   bool any_listed_bucket(int robot, Predicate&& pred) const {
     // During its turn the carrier's list was made current by begin_turn; otherwise check it now.
-    if (robot != turn_carrier_) lists_.bucket_list_of(robot, discs());
+    if (robot != turn_carrier_) refresh_bucket_list(robot);
     return lists_.any_listed_bucket(robot, bucket_carrier_, pred);
+  }
+  /// Makes the carrier's stored-bucket list current; the FleetDiscs view is made only to remake it.
+  void refresh_bucket_list(int robot) const {
+    if (!lists_.bucket_list_serves(robot, row_of(positions_, robot))) lists_.bucket_list_of(robot, discs());
   }
   template <class Visit>
   bool any_near(int robot, Visit&& visit, int bands = NeighbourLists::kAllBands) const {

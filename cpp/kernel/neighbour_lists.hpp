@@ -76,11 +76,15 @@ class NeighbourLists {
   /// Makes sure a carrier's stored-bucket list is current for where it stands now. Inline: every carrier asks
   /// twice per step, and its list nearly always still serves; only remaking it is out of line.
   const std::vector<std::int32_t>& bucket_list_of(int robot, const FleetDiscs& discs) {
+    if (!bucket_list_serves(robot, row_of(discs.robots, robot))) return remake_bucket_list(robot, discs);
+    return bucket_lists_[static_cast<std::size_t>(robot)].buckets;
+  }
+  /// Whether a carrier's stored-bucket list is current for a carrier standing at `at`: what bucket_list_of
+  /// tests first, for a caller that would otherwise make a FleetDiscs only to learn that nothing is to do.
+  bool bucket_list_serves(int robot, const Vec2& at) const {
     const BucketList& list = bucket_lists_[static_cast<std::size_t>(robot)];
     const double slack = kBucketListSlack * pad_;
-    const Vec2 p = row_of(discs.robots, robot);
-    if (list.generation == bucket_generation_ && (p - list.origin).squaredNorm() <= slack * slack) return list.buckets;
-    return remake_bucket_list(robot, discs);
+    return list.generation == bucket_generation_ && (at - list.origin).squaredNorm() <= slack * slack;
   }
   /// The carrier's own queries: the stored buckets on its list as bucket_list_of last made it (skipping those
   /// picked up since) and those set down since the grid was filed, while pred is false. The caller makes

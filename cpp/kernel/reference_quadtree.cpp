@@ -22,14 +22,8 @@ std::int32_t ReferenceQuadtree::file(const Vec2& centre, int step) {
   }
 }
 
-void ReferenceQuadtree::moved(int disc, const Vec2& centre) {
+void ReferenceQuadtree::refile(int disc, const Vec2& centre) {
   std::int32_t& leaf = leaf_of_[static_cast<std::size_t>(disc)];
-  const Node& current = nodes_[static_cast<std::size_t>(leaf)];
-  // The reference files a disc left of a midline when x < mid, else right (and likewise top when y < mid),
-  // so a leaf holds the half-open box [x1, x2) x [y1, y2); the root holds everything.
-  if (current.parent < 0 || (centre.x() >= current.x1 && centre.x() < current.x2 && centre.y() >= current.y1 &&
-                             centre.y() < current.y2))
-    return;
   for (std::int32_t at = leaf; at >= 0; at = nodes_[static_cast<std::size_t>(at)].parent)
     --nodes_[static_cast<std::size_t>(at)].count;
   leaf = file(centre, +1);

@@ -25,9 +25,18 @@ class ReferenceQuadtree {
   /// A root leaf over the map holding `discs` discs (numbered 0 .. discs - 1).
   ReferenceQuadtree(const MapRect& map, Eigen::Index discs);
 
-  /// Disc `disc` is now at `centre`: it is refiled if it left its leaf (discs move a little per step, so
-  /// this is usually one containment test).
-  void moved(int disc, const Vec2& centre);
+  /// Disc `disc` is now at `centre`: it is refiled if it left its leaf. Inline: every move of a robot or a
+  /// carried bucket tells its tree, and discs move a little per step, so this is usually one containment test.
+  void moved(int disc, const Vec2& centre) {
+    const std::int32_t leaf = leaf_of_[static_cast<std::size_t>(disc)];
+    const Node& current = nodes_[static_cast<std::size_t>(leaf)];
+    // The reference files a disc left of a midline when x < mid, else right (and likewise top when y < mid),
+    // so a leaf holds the half-open box [x1, x2) x [y1, y2); the root holds everything.
+    if (current.parent < 0 || (centre.x() >= current.x1 && centre.x() < current.x2 && centre.y() >= current.y1 &&
+                               centre.y() < current.y2))
+      return;
+    refile(disc, centre);
+  }
 
   /// Rebalances the shape once, as the reference does at the end of a step; `centres` are every disc's.
   /// A no-op (and skipped) when no disc has changed leaves since the last rebalance.
@@ -52,6 +61,7 @@ class ReferenceQuadtree {
   };
   int child_of(const Node& node, const Vec2& centre) const;
   std::int32_t file(const Vec2& centre, int step);  // adds `step` to the counts on the path; returns the leaf
+  void refile(int disc, const Vec2& centre);  // moves a disc that left its leaf to the leaf of `centre`
   void reoptimise(std::int32_t node, const Centres& centres);
   void split(std::int32_t node, const Centres& centres);
   void merge(std::int32_t node);

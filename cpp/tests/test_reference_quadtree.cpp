@@ -66,5 +66,23 @@ TEST(ReferenceQuadtree, MovedDiscsAreRefiledAndSparseQuadrantsMergeBelowEight) {
   EXPECT_EQ(tree.leaf_count(), 4);
 }
 
+TEST(ReferenceQuadtree, ARebalanceAfterNoRefilingKeepsTheShapeAndARefilingRebalancesAgain) {
+  Centres centres = spread(6, 6);
+  ReferenceQuadtree tree = tree_of(centres);
+  ASSERT_EQ(tree.leaf_count(), 4);
+  tree.rebalance(centres);  // nothing moved
+  centres.row(0) << 11.0, 21.0;  // within its leaf
+  tree.moved(0, row_of(centres, 0));
+  tree.rebalance(centres);
+  EXPECT_EQ(tree.leaf_count(), 4);
+  // The six discs of the (right, bottom) quadrant move to the (left, top) one, which then holds 12 and splits.
+  for (int i = 6; i < 12; ++i) {
+    centres.row(i) << 60.0 + i, 100.0;
+    tree.moved(i, row_of(centres, i));
+  }
+  tree.rebalance(centres);
+  EXPECT_EQ(tree.leaf_count(), 7);
+}
+
 }  // namespace
 }  // namespace ei
