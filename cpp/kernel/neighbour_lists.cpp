@@ -132,7 +132,8 @@ void NeighbourLists::rebuild(const FleetDiscs& discs, double step) {
   // Every pair within the reach lies in adjacent cells: count each robot's partners, then fill the lists
   // (a counting sort, no per-robot allocation). The test's outcome is unpredictable, so a candidate is always
   // written and only counted if it passes; pairs_ keeps its size between builds and holds `count` pairs.
-  // A candidate keeps its squared distance; its band is found once it is known to be kept.
+  // A candidate keeps its squared distance; its band, and so its two segments, are found once it is kept (a
+  // quarter of the candidates at 100 robots).
   const auto n = static_cast<std::size_t>(at.rows());
   std::size_t count = 0;
   if (all_pairs_) {
@@ -144,7 +145,7 @@ void NeighbourLists::rebuild(const FleetDiscs& discs, double step) {
         const auto jj = static_cast<Eigen::Index>(j);
         const double dx = xi - at(jj, 0), dy = yi - at(jj, 1);
         const double squared = dx * dx + dy * dy;
-        pairs_[count] = {static_cast<std::int32_t>(i), static_cast<std::int32_t>(j), 0, squared};
+        pairs_[count].set(static_cast<std::int32_t>(i), static_cast<std::int32_t>(j), squared);
         count += static_cast<std::size_t>(squared <= reach_squared);
       }
     }
@@ -160,7 +161,7 @@ void NeighbourLists::rebuild(const FleetDiscs& discs, double step) {
           const std::int32_t j = first[b];
           const double dx = xi - at(j, 0), dy = yi - at(j, 1);
           const double squared = dx * dx + dy * dy;
-          pairs_[count] = {i, j, 0, squared};
+          pairs_[count].set(i, j, squared);
           count += static_cast<std::size_t>(squared <= reach_squared);
         }
       }
@@ -168,23 +169,22 @@ void NeighbourLists::rebuild(const FleetDiscs& discs, double step) {
   }
   // Segment (robot, band) is slot kAllBands * robot + band.
   const std::size_t slots = static_cast<std::size_t>(kAllBands) * n;
-  auto slot = [](std::int32_t robot, std::int32_t b) {
-    return static_cast<std::size_t>(kAllBands) * static_cast<std::size_t>(robot) + static_cast<std::size_t>(b);
-  };
   near_start_.assign(slots + 1, 0);
   for (std::size_t k = 0; k < count; ++k) {
     NearPair& pair = pairs_[k];
-    pair.band = band(pair.squared);  // here, for the kept pairs only: about half the candidates
-    ++near_start_[slot(pair.i, pair.band) + 1];
-    ++near_start_[slot(pair.j, pair.band) + 1];
+    const std::int32_t b = band(pair.squared);
+    pair.slot_i = kAllBands * pair.i + b;
+    pair.slot_j = kAllBands * pair.j + b;
+    ++near_start_[static_cast<std::size_t>(pair.slot_i) + 1];
+    ++near_start_[static_cast<std::size_t>(pair.slot_j) + 1];
   }
   for (std::size_t c = 0; c < slots; ++c) near_start_[c + 1] += near_start_[c];
   near_.resize(static_cast<std::size_t>(near_start_[slots]));
   cursor_near_.assign(near_start_.begin(), near_start_.end() - 1);
   for (std::size_t k = 0; k < count; ++k) {
     const NearPair& pair = pairs_[k];
-    near_[static_cast<std::size_t>(cursor_near_[slot(pair.i, pair.band)]++)] = pair.j;
-    near_[static_cast<std::size_t>(cursor_near_[slot(pair.j, pair.band)]++)] = pair.i;
+    near_[static_cast<std::size_t>(cursor_near_[static_cast<std::size_t>(pair.slot_i)]++)] = pair.j;
+    near_[static_cast<std::size_t>(cursor_near_[static_cast<std::size_t>(pair.slot_j)]++)] = pair.i;
   }
   const double bucket_core = carrier_bucket_reach();
   if (bucket_core != bucket_core_reach_) {

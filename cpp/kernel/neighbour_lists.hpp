@@ -138,8 +138,15 @@ class NeighbourLists {
   double pad_ = 0.0, skin_ = 0.0, core_reach_ = 0.0;
 
   struct NearPair {
-    std::int32_t i, j, band;
-    double squared;  // centre distance at the build, squared
+    std::int32_t i, j;
+    double squared;              // centre distance at the build, squared
+    std::int32_t slot_i, slot_j;  // the segments (robot, band) it goes to, set once the pair is kept
+    // A candidate sets only what the distance test needs: most candidates are dropped.
+    void set(std::int32_t first, std::int32_t second, double distance_squared) {
+      i = first;
+      j = second;
+      squared = distance_squared;
+    }
   };
   std::vector<NearPair> pairs_;
   std::vector<std::int32_t> near_start_, near_, cursor_near_, stored_buckets_;
