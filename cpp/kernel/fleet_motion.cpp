@@ -20,7 +20,9 @@ ObjectKind Fleet::move_blocker(int robot, const Vec2& centre, std::int32_t* othe
     return -1;
   };
   std::int32_t wall = wall_hit(centre, radius);
-  if (wall < 0 && bucket >= 0) wall = wall_hit(bucket_centre, bucket_radii_[bucket]);
+  // A carried bucket sits on its robot's centre, so one no wider than the robot (as in both worlds) lies
+  // within the robot's disc and passes wherever it passes (rounding is monotonic): only a wider one is tested.
+  if (wall < 0 && bucket >= 0 && bucket_radii_[bucket] > radius) wall = wall_hit(bucket_centre, bucket_radii_[bucket]);
   if (wall >= 0) {
     *other = wall;
     return ObjectKind::kWall;

@@ -52,6 +52,23 @@ def test_wall_rejection_from_python():
     assert log["time"].tolist() == pytest.approx([22 * DT])
 
 
+def test_a_carried_bucket_wider_than_its_robot_meets_the_wall_first():
+    bucket_radius = 6.0
+    at = np.array([[185.0, 150.0]])
+    fleet = k.Fleet(k.FleetParams(), k.Discs(at, np.array([R])), k.Discs(at, np.array([bucket_radius])))
+    assert fleet.pickup(0, 0, 0.5)
+    fleet.drive(0, 0.0, 50.0, 10.0)
+    assert fleet.advance(2.0) is None
+    collisions = fleet.drain_log()
+    collisions = collisions[collisions["kind"] == k.COLLIDED]
+    assert len(collisions) > 0
+    assert {(int(e["other_kind"]), int(e["other"])) for e in collisions} == {(k.WALL, k.EAST)}
+    # The bucket's disc stopped at the wall while the robot's own was still clear of it.
+    x = fleet.positions[0, 0]
+    assert x + bucket_radius <= 200.0 < x + bucket_radius + 50.0 * DT
+    assert x + R < 200.0
+
+
 def test_head_on_move_to_raises_conflicts_for_both():
     fleet = fleet_of([[100.0, 100.0], [100.0, 180.0]])
     fleet.move_to(0, 100.0, 180.0)
