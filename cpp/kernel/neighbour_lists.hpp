@@ -73,8 +73,19 @@ class NeighbourLists {
     return false;
   }
 
-  /// Makes sure a carrier's stored-bucket list is current for where it stands now.
-  const std::vector<std::int32_t>& bucket_list_of(int robot, const FleetDiscs& discs);
+  /// Makes sure a carrier's stored-bucket list is current for where it stands now. Inline: every carrier asks
+  /// twice per step, and its list nearly always still serves; only remaking it is out of line.
+  const std::vector<std::int32_t>& bucket_list_of(int robot, const FleetDiscs& discs) {
+    if (!bucket_list_serves(robot, row_of(discs.robots, robot))) return remake_bucket_list(robot, discs);
+    return bucket_lists_[static_cast<std::size_t>(robot)].buckets;
+  }
+  /// Whether a carrier's stored-bucket list is current for a carrier standing at `at`: what bucket_list_of
+  /// tests first, for a caller that would otherwise make a FleetDiscs only to learn that nothing is to do.
+  bool bucket_list_serves(int robot, const Vec2& at) const {
+    const BucketList& list = bucket_lists_[static_cast<std::size_t>(robot)];
+    const double slack = kBucketListSlack * pad_;
+    return list.generation == bucket_generation_ && (at - list.origin).squaredNorm() <= slack * slack;
+  }
   /// The carrier's own queries: the stored buckets on its list as bucket_list_of last made it (skipping those
   /// picked up since) and those set down since the grid was filed, while pred is false. The caller makes
   /// sure the list is current for where the robot stands; then it covers every stored bucket within
@@ -104,6 +115,9 @@ class NeighbourLists {
   double bucket_reach() const { return bucket_core_reach_; }  ///< same for a carrier's stored buckets
 
  private:
+  /// A carrier's list is remade once it has moved this many pads from where the list was made.
+  static constexpr double kBucketListSlack = 2.0;
+  const std::vector<std::int32_t>& remake_bucket_list(int robot, const FleetDiscs& discs);
   void set_budget(double step);
   double robot_reach() const;
   double touch_reach() const;
@@ -124,7 +138,15 @@ class NeighbourLists {
   double pad_ = 0.0, skin_ = 0.0, core_reach_ = 0.0;
 
   struct NearPair {
-    std::int32_t i, j, band;
+    std::int32_t i, j;
+    double squared;              // centre distance at the build, squared
+    std::int32_t slot_i, slot_j;  // the segments (robot, band) it goes to, set once the pair is kept
+    // A candidate sets only what the distance test needs: most candidates are dropped.
+    void set(std::int32_t first, std::int32_t second, double distance_squared) {
+      i = first;
+      j = second;
+      squared = distance_squared;
+    }
   };
   std::vector<NearPair> pairs_;
   std::vector<std::int32_t> near_start_, near_, cursor_near_, stored_buckets_;
