@@ -203,6 +203,10 @@ class TaskExecutor:
             self._on_station_request(station)
 
 
+# Longer than the kernel's time slack (1e-9 s), far shorter than its minimum step (1/60 s).
+_UNTIL_NEXT_EVALUATION_S = 1e-6
+
+
 class GreedyTaskExecutor(TaskExecutor):
     """The greedy world's tasks (``docs/greedy-world.md`` section 7) and its allocator's bookkeeping.
 
@@ -211,7 +215,8 @@ class GreedyTaskExecutor(TaskExecutor):
     is [route to the spot waypoint, set down], a random small move a free ``move_to``. The allocator keeps
     the books of section 8.7 through its event hooks: ``bucket_picked_up`` after a pickup,
     ``bucket_set_down`` after a set-down, ``task_aborted`` for a failed pickup or a transfer without a
-    bucket (then the robot asks for its next task at once, as the reference's idle state does).
+    bucket (then the robot stands for a step and asks for its next task at its next evaluation, as the
+    reference's driver does).
     """
 
     aborts_empty_transfers = True
@@ -258,7 +263,13 @@ class GreedyTaskExecutor(TaskExecutor):
         self.allocator.task_aborted(robot, task)
         self.tasks[robot] = None
         self.steps[robot].clear()
-        self._begin_next_task(robot, now)
+        # The reference's driver only clears its queue here and asks for a task at the robot's next
+        # evaluation, a step later (section 7). Asking at once would retry the same pickup against the same
+        # blocker many times in one instant, losing a request or bundle at each try. A hold of zero would
+        # end at once (the kernel re-runs an answered robot's command); one just past the kernel's time
+        # slack ends the robot's turn and finishes at its next evaluation (a step of the minimum length).
+        self.current[robot] = None
+        self.fleet.hold(robot, _UNTIL_NEXT_EVALUATION_S)
 
     def _picked_up(self, robot: int, bucket: int) -> None:
         self.allocator.bucket_picked_up(robot, bucket)

@@ -109,10 +109,45 @@ def test_a_transfer_without_a_bucket_aborts_the_task_through_the_allocator():
     executor.tasks[robot] = task
     assert sim.fleet.carrying[robot] < 0
     executor._start_step(robot, WordTransferStep(0, 2), 0.0)
-    assert aborted == [(robot, task)] and asked == [robot]
-    assert executor.tasks[robot] == Roam(50.0, 50.0)
+    assert aborted == [(robot, task)] and asked == []  # the next task comes at the next evaluation
+    assert executor.tasks[robot] is None
     assert executor.pickups_aborted == 0  # not a pickup
     assert sim.warehouse.word_stations[0].pending_requests == 0  # nothing was filed with the station
+    next_evaluation(sim, robot)
+    assert asked == [robot] and executor.tasks[robot] == Roam(50.0, 50.0)
+
+
+def next_evaluation(sim: Simulation, robot: int) -> None:
+    """Advance the kernel to the robot's next event and answer it; it must end the robot's hold at the
+    first step (the reference evaluates every robot at every step, the first one min_step long)."""
+    event = sim.fleet.advance(1.0, float("inf"), 1.0)
+    assert event is not None
+    t, who, kind, _, _ = event
+    assert (who, kind) == (robot, _kernel.COMMAND_DONE)
+    assert t == pytest.approx(sim.fleet.params.min_step)
+    sim.executor.step_finished(robot, t)
+
+
+def test_a_failed_pickup_asks_for_the_next_task_a_step_later_not_in_the_same_instant():
+    # Section 7: the driver's pickup state clears its queue on a failure and the robot picks a task at its
+    # next evaluation. Asking at once let a robot retry a blocked pickup many times in one instant.
+    sim = short_sim()
+    executor, robot, bucket = sim.executor, 1, 3
+    task = DeliverLetter(bucket, OpenRequest(letter=2, station=0))
+    aborted, asked = [], []
+    sim.allocator.task_aborted = lambda r, t: aborted.append((r, t))  # type: ignore[method-assign]
+    sim.allocator.next_task = lambda r: asked.append(r) or task  # type: ignore[method-assign]
+    executor._next_task = sim.allocator.next_task
+    executor.tasks[robot] = task
+    far = np.linalg.norm(sim.fleet.positions[robot] - sim.fleet.bucket_positions[bucket])
+    assert far > sim.spec.world.tolerance  # out of reach: the pickup fails
+    executor._start_step(robot, PickupStep(bucket), 0.0)
+    assert aborted == [(robot, task)] and asked == [] and executor.pickups_aborted == 1
+    assert executor.tasks[robot] is None and executor.current[robot] is None
+    next_evaluation(sim, robot)
+    # The same task again (the robot is still far): it is now routing to the bucket, with no second abort.
+    assert asked == [robot] and executor.tasks[robot] == task and len(aborted) == 1
+    assert isinstance(executor.current[robot], RouteStep)
 
 
 def test_the_state_is_both_views_with_the_layouts_waypoints():
