@@ -122,6 +122,28 @@ def test_carrier_under_a_bucket_set_down_on_its_own_is_rejected_every_step_until
     assert fleet.positions[0, 1] == pytest.approx(50.0 + 100 * DT * DT * 171)
 
 
+def test_trapped_carrier_is_freed_when_another_robot_picks_the_stored_bucket_up():
+    # The same trap, ended as it ends in the reference's GoThru runs (greedy-world.md, the fidelity result):
+    # a third robot, empty and at rest 1 unit from the stored bucket, lifts it. A carried bucket is tested
+    # only against stored ones, so robot 0 stands legally again: rejected at moves 1, 31, 61 and 91, its
+    # penalty ends at step 121, where it acts at rest and turns north; it sets off at step 122 and moves
+    # from step 123: 18 accelerating moves by step 140, 100 DT^2 (1 + ... + 18) in all.
+    robots, buckets = [[50.0, 50.0], [55.0, 50.0], [56.0, 50.0]], [[50.0, 50.0], [55.0, 50.0]]
+    fleet = fleet_of(robots, buckets, robot_interaction=False)
+    assert fleet.pickup(0, 0, 2.5) and fleet.pickup(1, 1, 2.5)
+    assert fleet.setdown(1)
+    fleet.move_to(0, 50.0, 150.0)
+    assert fleet.advance(100 * DT) is None
+    assert fleet.collisions[0].tolist() == [0, 4, 0]
+    assert fleet.positions[0].tolist() == [50.0, 50.0]
+    assert fleet.pickup(2, 1, 2.5)  # the empty robot snaps onto the stored bucket: nothing tests it there
+    assert fleet.positions[2].tolist() == [55.0, 50.0]
+    assert fleet.advance(140 * DT) is None
+    assert fleet.collisions[0].tolist() == [0, 4, 0]
+    assert fleet.headings[0] == pytest.approx(math.pi / 2)
+    assert fleet.positions[0, 1] == pytest.approx(50.0 + 100 * DT * DT * 171)
+
+
 # ------------------------------------------------------------------ a short busy run
 
 
