@@ -10,7 +10,8 @@ Rows, all 100 robots on the reference map, 600 s, dt 1/60 s, same seed, each the
   learner draws from its own stream), so the difference is the cost of a learning decision;
 * ``stateless_q over paper_base`` and ``multistate_q over paper_base, state [position]``: the paper's
   configurations (the issue target); these change the robots' behaviour, hence the number of conflicts,
-  so their time is compared per simulated second.
+  so their time is compared per simulated second;
+* ``hierarchical_q over paper_sweep``: Figures 5 and 8's learner, class then member over 64 actions.
 
 Every learning row runs twice: decided by the kernel learner (the default) and on the Python path
 (``use_kernel_learner=False``, the reference implementation), for comparison. The two paths draw the same
@@ -43,6 +44,8 @@ def learning_specs(base: RunSpec) -> list[tuple[str, RunSpec, bool]]:
     paper_base = configured_action_set("paper_base")
     stateless = _choice(LEARNERS, "stateless_q", "learner")
     multistate = _choice(LEARNERS, "multistate_q", "learner")
+    hierarchical = _choice(LEARNERS, "hierarchical_q", "learner")
+    paper_sweep = configured_action_set("paper_sweep")
     position = (_choice(STATE_FEATURES, "position", "state"),)
     learning = [
         ("stateless_q over [original]", dataclasses.replace(base, learner=stateless), True),
@@ -56,6 +59,11 @@ def learning_specs(base: RunSpec) -> list[tuple[str, RunSpec, bool]]:
             dataclasses.replace(
                 base, learner=multistate, actions=paper_base, actions_name="paper_base", state=position
             ),
+            False,
+        ),
+        (
+            "hierarchical_q over paper_sweep",
+            dataclasses.replace(base, learner=hierarchical, actions=paper_sweep, actions_name="paper_sweep"),
             False,
         ),
     ]
@@ -104,7 +112,7 @@ def learning_table(base: RunSpec, repeats: int = 3) -> list[str]:
         ratio = wall / baseline_wall
         conflicts = record["conflicts"]
         per_decision = (wall - baseline_wall) / conflicts * 1e6 if same and ratio != 1 else None
-        learning = label.startswith(("stateless_q", "multistate_q"))
+        learning = label.startswith(("stateless_q", "multistate_q", "hierarchical_q"))
         verdict = ("PASS" if ratio <= LEARNING_TARGET else "FAIL") if learning else ""
         lines.append(
             "| "

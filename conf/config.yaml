@@ -23,7 +23,7 @@ window: 300.0         # the last `window` seconds are the measurement window
 warmup: 0.0           # simulated seconds before `duration`, unmeasured: every statistic restarts at its end
 dt: reference         # reference: to the earliest robot or station event, in [1/60, 0.144] s; or a fixed step in seconds
 use_reflexes: true    # let the kernel apply fixed methods' answers itself (identical results, faster)
-use_kernel_learner: true  # let the kernel run stateless_q/multistate_q/random itself (identical results, faster)
+use_kernel_learner: true  # let the kernel run stateless_q/multistate_q/hierarchical_q/random itself (identical results, faster)
 render: none          # none | png | gif: a picture of the first replication
 results_file: results.jsonl
 world_suffix: ""      # ends each experiment's folder name (multirun/fig2), so that each world's results land apart

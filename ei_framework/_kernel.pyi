@@ -84,6 +84,15 @@ class Random:
     def randrange(self, n: int) -> int:
         """Uniform integer in [0, n), unbiased; ValueError if n <= 0."""
 
+class MersenneRandom:
+    """CPython's ``random.Random(seed)`` stream (MT19937): the kernel learner's draws with ``mersenne``."""
+
+    def __init__(self, seed: int) -> None: ...
+    def random(self) -> float:
+        """``random.Random.random()``."""
+    def randrange(self, n: int) -> int:
+        """``random.Random.randrange(n)``; ValueError unless 0 < n < 2**32."""
+
 class StateFeature:
     """One discrete feature of a kernel learner's state, the same formula as the Python feature."""
 
@@ -143,8 +152,17 @@ class LearnerParams:
     epsilon: float  # exploration probability
     gamma: float  # discount; multistate only
     multistate: bool  # False: one row per robot (stateless); True: a row per state, bootstrapped
+    # Per action its class (hierarchical: class first, then member; stateless only); empty: flat.
+    classes: list[int]
+    mersenne: bool  # draw from random.Random's stream (MersenneRandom) instead of Random
     def __init__(
-        self, rho: float = 0.5, epsilon: float = 0.1, gamma: float = 0.0, multistate: bool = False
+        self,
+        rho: float = 0.5,
+        epsilon: float = 0.1,
+        gamma: float = 0.0,
+        multistate: bool = False,
+        classes: list[int] = ...,
+        mersenne: bool = False,
     ) -> None: ...
 
 class FleetParams:
@@ -309,8 +327,9 @@ class Fleet:
         Per decision, exactly the Coordinator's Python order: the EI of the robot's previous choice (from
         its previous conflict to its latest resume, and from then to now; none at its first conflict), the
         update (stateless: Q(a) += rho (R - Q(a)); multistate: Q(s,a) += rho (R + gamma min Q(s') - Q(s,a))),
-        epsilon-greedy on the smallest Q with this seed's own stream, then action a's reflex for the
-        trigger (``action_reflexes[a]`` = (on CONFLICT, on BLOCKED), none REFLEX_ASK). The state is the
+        epsilon-greedy on the smallest Q with this seed's own stream (with ``params.classes``: over the
+        classes' Q, then over the chosen class's members; one cost updates both), then action a's reflex for
+        the trigger (``action_reflexes[a]`` = (on CONFLICT, on BLOCKED), none REFLEX_ASK). The state is the
         features' mixed-radix combination in list order. Reflexes from set_reflex are then unused.
         """
     def set_task_state(self, robot: int, value: int) -> None:
@@ -322,7 +341,11 @@ class Fleet:
     def learner_states(self, robot: int) -> list[int]:
         """The states whose rows exist (visited by a choice or an update), ascending."""
     def learner_greedy(self, robot: int, state: int) -> int:
-        """The smallest Q of the state, first on ties, without drawing."""
+        """The smallest Q of the state, first on ties, without drawing (classes: best class, best member)."""
+    def learner_greedy_member(self, robot: int, cls: int) -> int:
+        """With classes: the action of class ``cls`` with the smallest Q, first on ties, without drawing."""
+    def learner_class_q(self, robot: int) -> list[float]:
+        """With classes: a copy of the robot's class Q values, one per class."""
     def set_aggression(self, robot: int, value: float) -> None:
         """Stage a robot's latest aggression draw, in [0, 1] or NaN for none."""
     def set_heading(self, robot: int, heading: float) -> None: ...

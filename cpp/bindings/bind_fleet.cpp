@@ -261,6 +261,13 @@ void bind_fleet(py::module_& m) {
       .def(
           "learner_greedy", [](const ei::Fleet& f, int robot, int state) { return learner_of(f).greedy(robot, state); },
           py::arg("robot"), py::arg("state"))
+      .def(
+          "learner_greedy_member",
+          [](const ei::Fleet& f, int robot, int cls) { return learner_of(f).greedy_member(robot, cls); },
+          py::arg("robot"), py::arg("cls"))
+      .def(
+          "learner_class_q", [](const ei::Fleet& f, int robot) { return learner_of(f).class_q(robot); },
+          py::arg("robot"))
       .def("set_aggression", &ei::Fleet::set_aggression, py::arg("robot"), py::arg("value"))
       .def("set_heading", &ei::Fleet::set_heading, py::arg("robot"), py::arg("heading"))
       .def("pickup", &ei::Fleet::pickup, py::arg("robot"), py::arg("bucket"), py::arg("reach"))

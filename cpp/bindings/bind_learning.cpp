@@ -1,6 +1,9 @@
 // Bindings of the kernel learner's parts: its random generator, its state features and its parameters.
 #include "arguments.hpp"
 
+#include <pybind11/stl.h>
+
+#include "mersenne_random.hpp"
 #include "random.hpp"
 #include "state_features.hpp"
 #include "tabular_learner.hpp"
@@ -23,6 +26,18 @@ void bind_learning(py::module_& m) {
           },
           py::arg("n"));
 
+  // CPython's random.Random stream, for the tests that hold the kernel to it.
+  py::class_<ei::MersenneRandom>(m, "MersenneRandom")
+      .def(py::init<std::uint64_t>(), py::arg("seed"))
+      .def("random", [](ei::MersenneRandom& r) { return r.uniform(); })
+      .def(
+          "randrange",
+          [](ei::MersenneRandom& r, std::int64_t n) {
+            if (n <= 0 || n >= (std::int64_t{1} << 32)) bad("randrange(" + std::to_string(n) + ") needs 0 < n < 2**32");
+            return static_cast<std::int64_t>(r.index(static_cast<std::uint64_t>(n)));
+          },
+          py::arg("n"));
+
   py::class_<ei::StateFeature>(m, "StateFeature")
       .def_static("position", &ei::StateFeature::position, py::arg("x_cells"), py::arg("y_cells"), py::arg("width"),
                   py::arg("height"))
@@ -38,20 +53,26 @@ void bind_learning(py::module_& m) {
           py::arg("x"), py::arg("y"), py::arg("heading"), py::arg("task"));
 
   py::class_<ei::LearnerParams>(m, "LearnerParams")
-      .def(py::init([](double rho, double epsilon, double gamma, bool multistate) {
-             return ei::LearnerParams{rho, epsilon, gamma, multistate};
+      .def(py::init([](double rho, double epsilon, double gamma, bool multistate, std::vector<int> classes,
+                       bool mersenne) {
+             return ei::LearnerParams{rho, epsilon, gamma, multistate, std::move(classes), mersenne};
            }),
            py::arg("rho") = ei::LearnerParams{}.rho, py::arg("epsilon") = ei::LearnerParams{}.epsilon,
-           py::arg("gamma") = ei::LearnerParams{}.gamma, py::arg("multistate") = ei::LearnerParams{}.multistate)
+           py::arg("gamma") = ei::LearnerParams{}.gamma, py::arg("multistate") = ei::LearnerParams{}.multistate,
+           py::arg("classes") = std::vector<int>{}, py::arg("mersenne") = false)
       .def_readwrite("rho", &ei::LearnerParams::rho)
       .def_readwrite("epsilon", &ei::LearnerParams::epsilon)
       .def_readwrite("gamma", &ei::LearnerParams::gamma)
       .def_readwrite("multistate", &ei::LearnerParams::multistate)
+      .def_readwrite("classes", &ei::LearnerParams::classes)
+      .def_readwrite("mersenne", &ei::LearnerParams::mersenne)
       .def("__repr__", [](const ei::LearnerParams& p) {
         return "LearnerParams(rho=" + std::string(py::repr(py::float_(p.rho))) +
                ", epsilon=" + std::string(py::repr(py::float_(p.epsilon))) +
                ", gamma=" + std::string(py::repr(py::float_(p.gamma))) +
-               ", multistate=" + (p.multistate ? "True" : "False") + ")";
+               ", multistate=" + (p.multistate ? "True" : "False") +
+               (p.classes.empty() ? std::string() : ", classes=" + std::string(py::repr(py::cast(p.classes)))) +
+               (p.mersenne ? ", mersenne=True" : "") + ")";
       });
 }
 

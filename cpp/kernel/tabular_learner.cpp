@@ -26,7 +26,7 @@ double effectiveness_index(double active_s, double passive_s) {
 
 TabularLearner::TabularLearner(const LearnerParams& params, int n_robots, int n_states, int n_actions,
                                std::uint64_t seed)
-    : params_(params), n_states_(n_states), n_actions_(n_actions), random_(seed) {
+    : params_(params), n_states_(n_states), n_actions_(n_actions), random_(seed), mersenne_(seed) {
   require(is_rate(params.rho), "rho must be in [0, 1]");
   require(is_rate(params.epsilon), "epsilon must be in [0, 1]");
   require(is_rate(params.gamma), "gamma must be in [0, 1]");
@@ -43,6 +43,18 @@ TabularLearner::TabularLearner(const LearnerParams& params, int n_robots, int n_
   previous_action_.assign(static_cast<std::size_t>(n_robots), -1);
   previous_state_.assign(static_cast<std::size_t>(n_robots), 0);
   ties_.reserve(static_cast<std::size_t>(n_actions));
+  if (params.classes.empty()) return;
+  require(params.classes.size() == static_cast<std::size_t>(n_actions), "classes must give one class per action");
+  require(!params.multistate && n_states == 1, "a learner with classes is stateless (one state, no bootstrap)");
+  for (int a = 0; a < n_actions; ++a) {
+    const int cls = params.classes[static_cast<std::size_t>(a)];
+    require(cls >= 0 && cls < n_actions, "a class index must be in [0, actions)");
+    if (static_cast<std::size_t>(cls) >= members_.size()) members_.resize(static_cast<std::size_t>(cls) + 1);
+    members_[static_cast<std::size_t>(cls)].push_back(a);
+  }
+  for (const auto& members : members_) require(!members.empty(), "every class index below the largest needs an action");
+  class_values_.assign(static_cast<std::size_t>(n_robots) * members_.size(), 0.0);
+  scratch_.reserve(static_cast<std::size_t>(n_actions));
 }
 
 void TabularLearner::check(int robot, int state) const {
@@ -108,28 +120,68 @@ void TabularLearner::update(int robot, int action, double cost, int state, int n
   }
   double& q = row(robot, state)[action];
   q += params_.rho * (target - q);
+  if (!members_.empty()) {
+    double& c = class_values_[static_cast<std::size_t>(robot) * members_.size() +
+                              static_cast<std::size_t>(params_.classes[static_cast<std::size_t>(action)])];
+    c += params_.rho * (cost - c);
+  }
+}
+
+int TabularLearner::epsilon_greedy(const double* q, int n) {
+  if (draw_uniform() < params_.epsilon) return static_cast<int>(draw_index(static_cast<std::uint64_t>(n)));
+  const double smallest = *std::min_element(q, q + n);
+  ties_.clear();
+  for (int a = 0; a < n; ++a) {
+    if (q[a] == smallest) ties_.push_back(a);
+  }
+  if (ties_.size() == 1) return ties_.front();
+  return ties_[draw_index(ties_.size())];
 }
 
 int TabularLearner::choose(int robot, int state) {
   check(robot, state);
   const double* q = row(robot, state);
-  if (random_.uniform() < params_.epsilon) {
-    return static_cast<int>(random_.index(static_cast<std::uint64_t>(n_actions_)));
+  if (members_.empty()) return epsilon_greedy(q, n_actions_);
+  const int cls = epsilon_greedy(class_values_.data() + static_cast<std::size_t>(robot) * members_.size(),
+                                 class_count());
+  const auto& members = members_[static_cast<std::size_t>(cls)];
+  scratch_.clear();
+  for (const int a : members) scratch_.push_back(q[a]);
+  return members[static_cast<std::size_t>(epsilon_greedy(scratch_.data(), static_cast<int>(members.size())))];
+}
+
+int TabularLearner::greedy_of_class(const double* actions_q, int cls) const {
+  const auto& members = members_[static_cast<std::size_t>(cls)];
+  if (actions_q == nullptr) return members.front();  // an unvisited row is all zeros
+  int best = members.front();
+  for (const int a : members) {
+    if (actions_q[a] < actions_q[best]) best = a;
   }
-  const double smallest = *std::min_element(q, q + n_actions_);
-  ties_.clear();
-  for (int a = 0; a < n_actions_; ++a) {
-    if (q[a] == smallest) ties_.push_back(a);
-  }
-  if (ties_.size() == 1) return ties_.front();
-  return ties_[random_.index(ties_.size())];
+  return best;
 }
 
 int TabularLearner::greedy(int robot, int state) const {
   check(robot, state);
   const double* q = find_row(robot, state);
+  if (!members_.empty()) {
+    const double* c = class_values_.data() + static_cast<std::size_t>(robot) * members_.size();
+    return greedy_of_class(q, static_cast<int>(std::min_element(c, c + members_.size()) - c));
+  }
   if (q == nullptr) return 0;  // an unvisited row is all zeros
   return static_cast<int>(std::min_element(q, q + n_actions_) - q);
+}
+
+int TabularLearner::greedy_member(int robot, int cls) const {
+  check(robot, 0);
+  require(cls >= 0 && cls < class_count(), "greedy_member needs a class of a learner with classes");
+  return greedy_of_class(find_row(robot, 0), cls);
+}
+
+std::vector<double> TabularLearner::class_q(int robot) const {
+  check(robot, 0);
+  require(!members_.empty(), "class_q needs a learner with classes");
+  const double* c = class_values_.data() + static_cast<std::size_t>(robot) * members_.size();
+  return {c, c + members_.size()};
 }
 
 std::vector<double> TabularLearner::q_row(int robot, int state) const {

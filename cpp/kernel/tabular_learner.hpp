@@ -8,8 +8,12 @@
 //     - Q(s,a)); R is a cost (lower is better), so every choice is an argmin;
 //   * epsilon-greedy on the smallest Q: one uniform draw against epsilon; exploring, one index draw; else the
 //     tied minima, and only if there are several, one draw among them.
+// With action classes (hierarchical_q, paper section 4.2.2; stateless only) a robot keeps a class row beside
+// its action row: the choice is epsilon-greedy over the classes, then epsilon-greedy over the chosen class's
+// members (in action order), and one cost updates both the class's Q and the action's.
 #pragma once
 
+#include "mersenne_random.hpp"
 #include "random.hpp"
 
 #include <cstdint>
@@ -23,6 +27,11 @@ struct LearnerParams {
   double epsilon = 0.1;  ///< exploration probability in [0, 1]
   double gamma = 0.0;    ///< discount in [0, 1]; multistate only
   bool multistate = false;
+  /// Per action its class index (0 .. classes-1, each used); empty for a flat learner.
+  std::vector<int> classes;
+  /// Draw from CPython's random.Random stream (MersenneRandom) instead of the kernel's Random: the stream
+  /// the Python learner itself draws from, so that both paths choose alike.
+  bool mersenne = false;
 };
 
 /// EI = active / (active + passive), and 1 when both are 0 (the answer bought no task time); seconds >= 0.
@@ -41,8 +50,14 @@ class TabularLearner {
   void update(int robot, int action, double cost, int state, int next_state);
   /// Epsilon-greedy choice on the smallest Q of `state`.
   int choose(int robot, int state);
-  /// The smallest Q of `state`, first on ties, without drawing (telemetry).
+  /// The smallest Q of `state`, first on ties, without drawing (telemetry); with classes, the best class's
+  /// best member.
   int greedy(int robot, int state) const;
+  /// With classes: the best member of class `cls` (first on ties), without drawing (telemetry).
+  int greedy_member(int robot, int cls) const;
+  /// With classes: a robot's class Q values (zeros before its first choice).
+  std::vector<double> class_q(int robot) const;
+  int class_count() const { return static_cast<int>(members_.size()); }
 
   /// Q values of one row (zeros for a state never visited); states visited so far, ascending.
   std::vector<double> q_row(int robot, int state) const;
@@ -58,10 +73,16 @@ class TabularLearner {
   double* row(int robot, int state);  // created at 0 on first visit
   std::size_t dense_row(int robot, int state) const;
   const double* find_row(int robot, int state) const;
+  double draw_uniform() { return params_.mersenne ? mersenne_.uniform() : random_.uniform(); }
+  std::uint64_t draw_index(std::uint64_t n) { return params_.mersenne ? mersenne_.index(n) : random_.index(n); }
+  // Epsilon-greedy on the smallest of n values: the position chosen, 0 .. n-1.
+  int epsilon_greedy(const double* q, int n);
+  int greedy_of_class(const double* actions_q, int cls) const;
 
   LearnerParams params_;
   int n_states_, n_actions_;
   Random random_;
+  MersenneRandom mersenne_;  // seeded alike; used instead of random_ with params.mersenne
   // Small tables (the paper's: 40 positions x a handful of actions x 100 robots) are dense, so a decision
   // costs no hashing; visited_ marks the rows the Python learner would have created. Large state spaces
   // (position x heading x task at 1000 robots) keep rows only once visited: per robot, state -> offset of its
@@ -73,6 +94,9 @@ class TabularLearner {
   std::vector<double> values_;
   std::vector<int> previous_action_, previous_state_;  // -1: no conflict yet
   std::vector<int> ties_;
+  std::vector<std::vector<int>> members_;  // with classes: per class its actions, in action order
+  std::vector<double> class_values_;       // with classes: robot-major rows of class Q values
+  std::vector<double> scratch_;            // one class's member values, gathered for the choice
 };
 
 }  // namespace ei

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -39,20 +40,20 @@ TEST(EffectivenessIndex, PaperExamplesAndEdgeCases) {
 // ------------------------------------------------------------------ learning rules
 
 TEST(TabularLearner, StatelessUpdateSequence) {
-  TabularLearner q(LearnerParams{0.5, 0.0, 0.0, false}, 2, 1, 3, 0);
+  TabularLearner q(LearnerParams{0.5, 0.0, 0.0, false, {}, false}, 2, 1, 3, 0);
   q.update(0, 1, 0.8, 0, 0);  // 0 + 0.5 (0.8 - 0) = 0.4
   q.update(0, 1, 0.2, 0, 0);  // 0.4 + 0.5 (0.2 - 0.4) = 0.3
   q.update(0, 1, 1.0, 0, 0);  // 0.3 + 0.5 (1 - 0.3) = 0.65
   q.update(0, 2, 0.1, 0, 0);  // 0.05
   EXPECT_EQ(q.q_row(0, 0), (std::vector<double>{0.0, 0.65, 0.05}));
   EXPECT_EQ(q.q_row(1, 0), (std::vector<double>{0.0, 0.0, 0.0})) << "robots learn independently";
-  TabularLearner slow(LearnerParams{0.1, 0.0, 0.7, false}, 1, 1, 1, 0);
+  TabularLearner slow(LearnerParams{0.1, 0.0, 0.7, false, {}, false}, 1, 1, 1, 0);
   slow.update(0, 0, 1.0, 0, 0);  // gamma is ignored by the stateless rule
   EXPECT_DOUBLE_EQ(slow.q_row(0, 0)[0], 0.1);
 }
 
 TEST(TabularLearner, MultistateUpdateSequence) {
-  TabularLearner q(LearnerParams{0.5, 0.0, 0.7, true}, 1, 2, 2, 0);
+  TabularLearner q(LearnerParams{0.5, 0.0, 0.7, true, {}, false}, 1, 2, 2, 0);
   q.update(0, 0, 1.0, 0, 1);  // Q(1) = [0 0]: target 1, Q(0,0) = 0.5
   EXPECT_DOUBLE_EQ(q.q_row(0, 0)[0], 0.5);
   q.update(0, 0, 0.6, 1, 0);  // min Q(0) = 0: target 0.6, Q(1,0) = 0.3
@@ -68,7 +69,7 @@ TEST(TabularLearner, MultistateUpdateSequence) {
 }
 
 TEST(TabularLearner, RowsExistOnlyOnceVisitedAndGreedyIsFirstOnTies) {
-  TabularLearner q(LearnerParams{0.5, 0.0, 0.7, true}, 1, 40, 3, 0);
+  TabularLearner q(LearnerParams{0.5, 0.0, 0.7, true, {}, false}, 1, 40, 3, 0);
   EXPECT_TRUE(q.visited_states(0).empty());
   EXPECT_EQ(q.greedy(0, 7), 0);
   q.update(0, 0, 1.0, 12, 30);  // visits 12 and 30
@@ -79,12 +80,12 @@ TEST(TabularLearner, RowsExistOnlyOnceVisitedAndGreedyIsFirstOnTies) {
   EXPECT_EQ(q.greedy(0, 12), 2);
   EXPECT_THROW(q.choose(0, 40), std::invalid_argument);
   EXPECT_THROW(q.choose(1, 0), std::invalid_argument);
-  EXPECT_THROW(TabularLearner(LearnerParams{1.5, 0.1, 0.0, false}, 1, 1, 1, 0), std::invalid_argument);
-  EXPECT_THROW(TabularLearner(LearnerParams{0.5, 0.1, 0.0, false}, 1, 1, 0, 0), std::invalid_argument);
+  EXPECT_THROW(TabularLearner(LearnerParams{1.5, 0.1, 0.0, false, {}, false}, 1, 1, 1, 0), std::invalid_argument);
+  EXPECT_THROW(TabularLearner(LearnerParams{0.5, 0.1, 0.0, false, {}, false}, 1, 1, 0, 0), std::invalid_argument);
 }
 
 TEST(TabularLearner, DecideSkipsTheFirstUpdateThenLearnsThePreviousChoicesEi) {
-  TabularLearner q(LearnerParams{0.5, 0.0, 0.0, false}, 2, 1, 2, 3);
+  TabularLearner q(LearnerParams{0.5, 0.0, 0.0, false, {}, false}, 2, 1, 2, 3);
   const int first = q.decide(0, 0, 123.0, 456.0);  // intervals before any conflict are ignored
   EXPECT_EQ(q.q_row(0, 0), (std::vector<double>{0.0, 0.0}));
   const int second = q.decide(0, 0, 1.0, 3.0);  // EI 0.25 for `first`: Q = 0.125
@@ -98,7 +99,7 @@ TEST(TabularLearner, DecideSkipsTheFirstUpdateThenLearnsThePreviousChoicesEi) {
 // ------------------------------------------------------------------ epsilon-greedy
 
 TEST(TabularLearner, EpsilonGreedyFrequencies) {
-  TabularLearner q(LearnerParams{1.0, 0.3, 0.0, false}, 1, 1, 3, 11);
+  TabularLearner q(LearnerParams{1.0, 0.3, 0.0, false, {}, false}, 1, 1, 3, 11);
   q.update(0, 0, 0.5, 0, 0);
   q.update(0, 1, 0.1, 0, 0);
   q.update(0, 2, 0.9, 0, 0);
@@ -111,13 +112,13 @@ TEST(TabularLearner, EpsilonGreedyFrequencies) {
 }
 
 TEST(TabularLearner, TiesAmongTheSmallestAreBrokenUniformly) {
-  TabularLearner cold(LearnerParams{1.0, 0.0, 0.0, false}, 1, 1, 4, 5);
+  TabularLearner cold(LearnerParams{1.0, 0.0, 0.0, false, {}, false}, 1, 1, 4, 5);
   const int n = 100000;
   int counts[4] = {0, 0, 0, 0};
   for (int i = 0; i < n; ++i) ++counts[cold.choose(0, 0)];
   for (int a = 0; a < 4; ++a) expect_frequency(counts[a], n, 0.25, "all four tied");
 
-  TabularLearner some(LearnerParams{1.0, 0.0, 0.0, false}, 1, 1, 4, 6);
+  TabularLearner some(LearnerParams{1.0, 0.0, 0.0, false, {}, false}, 1, 1, 4, 6);
   some.update(0, 0, 0.3, 0, 0);
   some.update(0, 3, 0.3, 0, 0);
   int tied[4] = {0, 0, 0, 0};
@@ -131,7 +132,7 @@ TEST(TabularLearner, TiesAmongTheSmallestAreBrokenUniformly) {
 // several. Any extra or missing draw desynchronises the two streams within a few choices.
 TEST(TabularLearner, DrawStructureMatchesThePythonReference) {
   const std::uint64_t seed = 2024;
-  TabularLearner q(LearnerParams{0.5, 0.25, 0.0, false}, 1, 1, 3, seed);
+  TabularLearner q(LearnerParams{0.5, 0.25, 0.0, false, {}, false}, 1, 1, 3, seed);
   Random replay(seed);
   std::vector<double> table(3, 0.0);
   for (int i = 0; i < 5000; ++i) {
@@ -156,7 +157,7 @@ TEST(TabularLearner, DrawStructureMatchesThePythonReference) {
 
 // A state space too large for dense tables keeps rows in hash maps; both layouts must decide alike.
 TEST(TabularLearner, SparseRowsDecideAsDenseOnes) {
-  const LearnerParams params{0.5, 0.3, 0.7, true};
+  const LearnerParams params{0.5, 0.3, 0.7, true, {}, false};
   const int huge_states = 1 << 22;  // x 2 robots x 3 actions: far beyond the dense limit
   TabularLearner dense(params, 2, 64, 3, 11), sparse(params, 2, huge_states, 3, 11);
   Random scenario(5);
@@ -188,6 +189,82 @@ TEST(RandomIndex, InRangeUniformAndRejectsZero) {
   for (int k = 0; k < 7; ++k) expect_frequency(counts[k], n, 1.0 / 7.0, "index(7)");
   EXPECT_EQ(rng.index(1), 0u);
   EXPECT_THROW(rng.index(0), std::invalid_argument);
+}
+
+// ------------------------------------------------------------------ classes (hierarchical_q)
+
+LearnerParams with_classes(double rho, double epsilon, std::vector<int> classes) {
+  LearnerParams p;
+  p.rho = rho;
+  p.epsilon = epsilon;
+  p.classes = std::move(classes);
+  return p;
+}
+
+TEST(HierarchicalLearner, OneCostUpdatesTheClassAndTheAction) {
+  // Actions 0, 1 in class 0; actions 2, 3, 4 in class 1 (classes need not be contiguous in action order).
+  TabularLearner q(with_classes(0.5, 0.0, {0, 1, 0, 1, 1}), 2, 1, 5, 0);
+  ASSERT_EQ(q.class_count(), 2);
+  q.update(0, 3, 0.75, 0, 0);  // class 1: 0.375; action 3: 0.375
+  q.update(0, 4, 0.25, 0, 0);  // class 1: 0.375 + 0.5 (0.25 - 0.375) = 0.3125; action 4: 0.125
+  q.update(0, 0, 0.5, 0, 0);   // class 0: 0.25; action 0: 0.25
+  EXPECT_EQ(q.class_q(0), (std::vector<double>{0.25, 0.3125}));
+  EXPECT_EQ(q.q_row(0, 0), (std::vector<double>{0.25, 0.0, 0.0, 0.375, 0.125}));
+  EXPECT_EQ(q.class_q(1), (std::vector<double>{0.0, 0.0})) << "robots learn independently";
+  // Greedy: class 0 (0.25 < 0.3125), then its member 2 (0.0 < 0.25).
+  EXPECT_EQ(q.greedy(0, 0), 2);
+  EXPECT_EQ(q.greedy_member(0, 1), 1);  // actions 1, 3, 4 hold 0.0, 0.375, 0.125
+  q.update(0, 1, 1.0, 0, 0);            // class 1: 0.65625; action 1: 0.5
+  EXPECT_EQ(q.greedy_member(0, 1), 4);
+  EXPECT_EQ(q.class_q(0)[1], 0.65625);
+  TabularLearner tied(with_classes(0.5, 0.0, {0, 0, 1}), 1, 1, 3, 0);
+  EXPECT_EQ(tied.greedy(0, 0), 0) << "first on ties at both levels";
+  EXPECT_EQ(q.greedy(1, 0), 0) << "an untouched robot: class 0's first member";
+}
+
+// The draw order of HierarchicalQ.choose: epsilon-greedy over the classes, then over the chosen class's
+// members, each with epsilon_greedy_min's draws. Replayed on a generator with the same seed.
+TEST(HierarchicalLearner, DrawStructureIsClassThenMember) {
+  const std::uint64_t seed = 99;
+  const std::vector<int> classes{0, 0, 1, 1, 1, 2};
+  TabularLearner q(with_classes(0.5, 0.3, classes), 1, 1, 6, seed);
+  Random replay(seed);
+  const std::vector<std::vector<int>> members{{0, 1}, {2, 3, 4}, {5}};
+  std::vector<double> class_q(3, 0.0), action_q(6, 0.0);
+  auto pick = [&replay](const std::vector<double>& values) {
+    if (replay.uniform() < 0.3) return static_cast<int>(replay.index(values.size()));
+    const double smallest = *std::min_element(values.begin(), values.end());
+    std::vector<int> ties;
+    for (std::size_t k = 0; k < values.size(); ++k)
+      if (values[k] == smallest) ties.push_back(static_cast<int>(k));
+    return ties.size() == 1 ? ties.front() : ties[replay.index(ties.size())];
+  };
+  for (int i = 0; i < 5000; ++i) {
+    const int cls = pick(class_q);
+    std::vector<double> values;
+    for (const int a : members[static_cast<std::size_t>(cls)]) values.push_back(action_q[static_cast<std::size_t>(a)]);
+    const int expected = members[static_cast<std::size_t>(cls)][static_cast<std::size_t>(pick(values))];
+    ASSERT_EQ(q.choose(0, 0), expected) << "choice " << i;
+    const double cost = (i * 37 % 11) / 10.0;  // costs with ties and changes
+    q.update(0, expected, cost, 0, 0);
+    action_q[static_cast<std::size_t>(expected)] += 0.5 * (cost - action_q[static_cast<std::size_t>(expected)]);
+    class_q[static_cast<std::size_t>(cls)] += 0.5 * (cost - class_q[static_cast<std::size_t>(cls)]);
+  }
+  EXPECT_EQ(q.q_row(0, 0), action_q);
+  EXPECT_EQ(q.class_q(0), class_q);
+}
+
+TEST(HierarchicalLearner, RefusesClassesThatDoNotFit) {
+  EXPECT_THROW(TabularLearner(with_classes(0.5, 0.1, {0, 1}), 1, 1, 3, 0), std::invalid_argument);  // 2 for 3 actions
+  EXPECT_THROW(TabularLearner(with_classes(0.5, 0.1, {0, 2, 2}), 1, 1, 3, 0), std::invalid_argument);  // class 1 empty
+  EXPECT_THROW(TabularLearner(with_classes(0.5, 0.1, {0, -1, 0}), 1, 1, 3, 0), std::invalid_argument);
+  EXPECT_THROW(TabularLearner(with_classes(0.5, 0.1, {0, 1, 0}), 1, 4, 3, 0), std::invalid_argument);  // states
+  LearnerParams multistate = with_classes(0.5, 0.1, {0, 1, 0});
+  multistate.multistate = true;
+  EXPECT_THROW(TabularLearner(multistate, 1, 1, 3, 0), std::invalid_argument);
+  TabularLearner flat(LearnerParams{}, 1, 1, 3, 0);
+  EXPECT_THROW(flat.class_q(0), std::invalid_argument);
+  EXPECT_THROW(flat.greedy_member(0, 0), std::invalid_argument);
 }
 
 // ------------------------------------------------------------------ state features
@@ -250,7 +327,7 @@ const std::vector<std::array<Reflex, 2>> kActions{
 };
 
 TEST(FleetLearner, DecidesInTheKernelAsTheCallerWouldHave) {
-  const LearnerParams params{0.5, 0.2, 0.7, true};
+  const LearnerParams params{0.5, 0.2, 0.7, true, {}, false};
   const std::vector<StateFeature> features{StateFeature::position(10, 4, 200.0, 200.0), StateFeature::heading(8)};
   // Kernel-decided: only arrivals stop the stepper.
   Fleet kernel = crossing_fleet();

@@ -98,8 +98,15 @@ class KernelQ:
     Stateless: Q(a) <- Q(a) + rho (R - Q(a)); multistate: Q(s,a) <- Q(s,a) + rho (R + gamma min Q(s') -
     Q(s,a)); tables start at 0 and rows exist once visited; the choice is epsilon-greedy on the smallest Q
     with the draws of ``epsilon_greedy_min`` (one ``random()`` against epsilon, then one ``randrange``
-    over all actions, or over the tied minima only if there are several), from a ``_kernel.Random(seed)``;
-    ``greedy_action`` is the smallest Q, first on ties.
+    over all actions, or over the tied minima only if there are several), from the learner's own
+    ``random_source(seed)``: ``_kernel.Random`` or the standard library's ``random.Random``, which the kernel
+    reproduces (a learner with any other source keeps the Python path); ``greedy_action`` is the smallest Q,
+    first on ties.
+
+    Hierarchical (``classes`` non-empty, stateless only): per robot a class row beside the action row; the
+    choice is that epsilon-greedy draw over the classes' Q, then over the chosen class's members (actions
+    in set order), and one cost updates both the class's Q and the action's; ``greedy_action`` is the best
+    class's best member, first on ties at both levels.
     """
 
     multistate: bool
@@ -107,6 +114,8 @@ class KernelQ:
     epsilon: float
     gamma: float = 0.0
     seed: int = 0
+    #: Per action its class index (``ActionSet.class_of``) for the hierarchical rule; empty: flat.
+    classes: tuple[int, ...] = ()
 
 
 class KernelReward(enum.Enum):

@@ -17,6 +17,7 @@ column. The Python classes remain the reference; everything else takes the Pytho
 
 from __future__ import annotations
 
+import random
 from collections import deque
 from numbers import Integral
 
@@ -93,6 +94,7 @@ class Coordinator:
             fleet.set_reflex(-1, trigger, reflex if reflex is not None else ASK)
         # The task feature's kernel value is pushed at each task change (see task_changed), if one is used.
         self.task_feature: StateFeature | None = None
+        self.kernel_classes = False  # whether the installed kernel learner chooses class, then member
         self.kernel_learner = (
             use_reflexes
             and use_kernel_learner
@@ -105,6 +107,10 @@ class Coordinator:
         learner = self.learner
         program = learner.kernel_program()
         if program is None:
+            return False
+        # The kernel draws either of the two streams a learner may declare, seeded as the learner's own.
+        source = type(learner).random_source
+        if source is not _kernel.Random and source is not random.Random:
             return False
         answers: list[tuple[Reflex, Reflex]] = []
         for action in self.actions:
@@ -126,12 +132,18 @@ class Coordinator:
             return False
         self.fleet.install_learner(
             _kernel.LearnerParams(
-                rho=program.rho, epsilon=program.epsilon, gamma=program.gamma, multistate=program.multistate
+                rho=program.rho,
+                epsilon=program.epsilon,
+                gamma=program.gamma,
+                multistate=program.multistate,
+                classes=list(program.classes),
+                mersenne=source is random.Random,
             ),
             [_kernel_feature(spec) for spec in specs],
             answers,
             program.seed,
         )
+        self.kernel_classes = bool(program.classes)
         for feature, spec in zip(features, specs, strict=True):
             if isinstance(spec, KernelTask):
                 self.task_feature = feature
@@ -149,6 +161,15 @@ class Coordinator:
         if self.kernel_learner:
             return self.fleet.learner_greedy(robot, state)
         return self.learner.greedy_action(robot, state)
+
+    def greedy_member(self, robot: int, cls: int) -> int | None:
+        """The learner's member of class ``cls`` now (None if it does not choose members).
+
+        From the kernel's tables when the kernel decides: the Python learner's tables then never learn.
+        """
+        if self.kernel_learner and self.kernel_classes:
+            return self.fleet.learner_greedy_member(robot, cls)
+        return self.learner.greedy_member(robot, cls)
 
     def state_of(self, robot: int) -> int:
         """Mixed-radix combination of the state features (0 when there are none)."""

@@ -200,22 +200,26 @@ class LearningTelemetry:
             "timeline": timeline,
             "final_greedy": final_greedy,
         }
-        final_parameter = final_parameters(learner)
+        final_parameter = final_parameters(learner, coordinator.greedy_member)
         if final_parameter is not None:
             record["final_parameter"] = final_parameter
         return record
 
 
-def final_parameters(learner: Learner) -> dict[str, str] | None:
+def final_parameters(
+    learner: Learner, greedy_member: Callable[[int, int], int | None] | None = None
+) -> dict[str, str] | None:
     """Per class, the member most robots would use now; None for a learner that does not choose members.
 
     The paper fixes each method's parameter at what learning converged to: the most common greedy member
-    of each class across robots.
+    of each class across robots. ``greedy_member`` (robot, class -> action) reads the tables that learned,
+    the kernel's when the kernel decided; by default the learner's own.
     """
+    member_of = learner.greedy_member if greedy_member is None else greedy_member
     labels = learner.actions.labels
     chosen: dict[str, str] = {}
     for c, name in enumerate(learner.actions.classes):
-        members = [learner.greedy_member(r, c) for r in range(learner.n_robots)]
+        members = [member_of(r, c) for r in range(learner.n_robots)]
         known = [m for m in members if m is not None]
         if len(known) < len(members):
             return None

@@ -10,6 +10,7 @@ Also checked: which configurations may use the kernel, and that forcing the Pyth
 from __future__ import annotations
 
 import dataclasses
+import random
 
 import numpy as np
 import pytest
@@ -98,6 +99,40 @@ def test_kernel_learner_equals_the_python_learner_on_the_same_stream(case):
         assert kernel.fleet.learner_q(robot, s).tolist() == row, f"robot {robot}, state {s}"
 
 
+def test_kernel_hierarchical_learner_equals_the_python_one():
+    """Class then member, over the paper's sweep of 4 classes x 16 durations, draw for draw.
+
+    The Python learner draws from random.Random, as it always has; the kernel from its MersenneRandom.
+    """
+    sweep = configured_action_set("paper_sweep")
+    spec = dataclasses.replace(learning_spec("hierarchical_q", actions=sweep), actions_name="paper_sweep")
+    kernel = Simulation(spec)
+    assert kernel.coordinator.kernel_learner and kernel.coordinator.kernel_classes
+    kernel_summary = comparable(kernel.run())
+    python = Simulation(dataclasses.replace(spec, use_kernel_learner=False))
+    assert not python.fleet.has_learner
+    assert type(python.coordinator.learner.random) is random.Random
+    python_summary = comparable(python.run())
+
+    assert kernel_summary.pop("python_decisions") == 0
+    # Longer manoeuvres than paper_base's: fewer conflicts in the same 60 s.
+    assert python_summary.pop("python_decisions") == python_summary["conflicts"] > 500
+    assert kernel_summary == python_summary
+    learning = kernel_summary["learning"]
+    assert set(learning["final_parameter"]) == {"repel", "noise", "aggression", "best_evade"}
+    assert len(learning["per_action_window"]) > 16, "members of several classes were tried"
+
+    learner = python.coordinator.learner
+    for robot in range(20):
+        assert kernel.fleet.learner_class_q(robot) == learner.class_q[robot]
+        row = kernel.fleet.learner_q(robot, 0).tolist()
+        for cls, members in enumerate(learner.members):
+            assert [row[a] for a in members] == learner.member_q[robot][cls]
+            assert kernel.fleet.learner_greedy_member(robot, cls) == learner.greedy_member(robot, cls)
+        assert kernel.fleet.learner_greedy(robot, 0) == learner.greedy_action(robot, 0)
+    assert any(any(q) for q in learner.class_q), "the tables learned"
+
+
 def test_the_log_carries_the_kernel_learners_choices_only():
     spec = learning_spec("stateless_q")
     for use_kernel_learner in (True, False):
@@ -146,8 +181,13 @@ class HalfEi(Reward):
         ("use_reflexes=false sends everything to Python", {"use_reflexes": False}, False),
         ("use_kernel_learner=false", {"use_kernel_learner": False}, False),
         (
-            "hierarchical_q: no kernel program",
+            "hierarchical_q: class, then member",
             {"learner": choice(LEARNERS, "hierarchical_q", "learner")},
+            True,
+        ),
+        (
+            "a learner without a kernel program",
+            {"learner": choice(LEARNERS, "hierarchical_q", "learner"), "learner_without_program": True},
             False,
         ),
         ("random: always exploring", {"learner": choice(LEARNERS, "random", "learner")}, True),
@@ -159,7 +199,10 @@ class HalfEi(Reward):
         ("fixed uses the method's reflex, not a learner", {"learner": PluginChoice("fixed", None)}, False),
     ],
 )
-def test_which_configurations_the_kernel_decides(label, changes, kernel):
+def test_which_configurations_the_kernel_decides(label, changes, kernel, monkeypatch):
+    changes = dict(changes)
+    if changes.pop("learner_without_program", False):
+        monkeypatch.setattr(LEARNERS.get("hierarchical_q"), "kernel_program", lambda self: None)
     spec = dataclasses.replace(learning_spec("stateless_q"), **changes)
     sim = Simulation(spec)
     assert sim.coordinator.kernel_learner is kernel, label
@@ -194,6 +237,41 @@ def test_kernel_random_draws_like_the_learner_needs():
     assert all(abs(picks.count(k) - 1000) < 4 * np.sqrt(3000 * 2 / 9) for k in range(3))
     with pytest.raises(ValueError, match="empty range"):
         a.randrange(0)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2**32 - 1, 2**32, 2**63 - 1, 8_417_325_096_153_227_412])
+def test_mersenne_random_draws_as_the_standard_library(seed):
+    """hierarchical_q keeps random.Random; the kernel learner must draw that very stream."""
+    ours, theirs = _kernel.MersenneRandom(seed), random.Random(seed)
+    for k in range(3000):  # past several refills of the 624-word state
+        if k % 3:
+            n = 1 + k % 70
+            assert ours.randrange(n) == theirs.randrange(n), (seed, k, n)
+        else:
+            assert ours.random() == theirs.random(), (seed, k)
+    with pytest.raises(ValueError, match="0 < n < 2"):
+        ours.randrange(0)
+
+
+def test_a_learner_with_another_generator_keeps_the_python_path(monkeypatch):
+    class Counter:
+        """A generator the kernel cannot reproduce."""
+
+        def __init__(self, seed: int) -> None:
+            self.k = seed
+
+        def random(self) -> float:
+            self.k += 1
+            return (self.k % 97) / 97
+
+        def randrange(self, n: int) -> int:
+            self.k += 1
+            return self.k % n
+
+    monkeypatch.setattr(LEARNERS.get("stateless_q"), "random_source", Counter)
+    sim = Simulation(learning_spec("stateless_q"))
+    assert not sim.coordinator.kernel_learner and not sim.fleet.has_learner
+    assert isinstance(sim.coordinator.learner.random, Counter)
 
 
 def test_reward_and_features_describe_themselves_for_the_kernel():

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from ei_framework.api import Learner, register_learner
+from ei_framework.api import KernelQ, Learner, register_learner
 from ei_plugins.learners.epsilon_greedy import epsilon_greedy_min, greedy_min
 from ei_plugins.learners.stateless_q import QParams
 
@@ -54,3 +54,10 @@ class HierarchicalQ(Learner):
     def greedy_member(self, robot: int, cls: int) -> int:
         """The parameter a robot would use for a class now (the paper fixes parameters from these)."""
         return self.members[cls][greedy_min(self.member_q[robot][cls])]
+
+    def kernel_program(self) -> KernelQ:
+        """Exactly this rule and draw order, so the kernel may run it (this class stays the reference)."""
+        p = self.params
+        return KernelQ(
+            multistate=False, rho=p.rho, epsilon=p.epsilon, seed=self.seed, classes=self.actions.class_of
+        )
