@@ -12,13 +12,23 @@ Part B times ``Fleet.advance`` under a busy workload: every robot has a random m
 blocked robots evade by kernel reflexes, and each ARRIVED stops the stepper so that a new goal is issued.
 The time per step is the wall time of the advance loop divided by the steps taken.
 
+Part B side by side (``--baseline-python P --baseline-script S``): the fleet step only, timed ``--rounds``
+times in turn in this install and in another one (``P``, an interpreter with, say, the previous main
+installed, and ``S``, that version's own copy of this script, whose ``bench_fleet`` builds the same scene
+from the same seed through its own API). Each round is a fresh process per side; the table gives per fleet
+size both sides' fastest and median ms per step and their ratios, so a claim of "no slower" rests on the
+same scenes measured alternately in one run, not on numbers from different sessions.
+
 Usage: python benchmarks/bench_kernel.py [--quick] [--seed N]
+       python benchmarks/bench_kernel.py --baseline-python P --baseline-script S [--rounds 5] [--quick]
 """
 
 import argparse
+import json
 import math
 import os
 import statistics
+import subprocess
 import sys
 import time
 
@@ -246,10 +256,75 @@ def print_table(rows):
         print("| " + " | ".join(str(row[key]) for key, _ in COLUMNS) + " |")
 
 
+# Runs in either interpreter: imports the given copy of this script and times part B only, one scene per
+# size from its own seeded generator, printing {size: ms per step} as JSON.
+FLEET_WORKER = r"""
+import importlib.util, json, sys
+spec = importlib.util.spec_from_file_location("bench_kernel_copy", sys.argv[1])
+bench = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(bench)
+import numpy as np
+seed, sizes = int(sys.argv[2]), json.loads(sys.argv[3])
+out = {}
+for n, seconds in sizes:
+    row = bench.bench_fleet(int(n), np.random.default_rng(seed), float(seconds))
+    out[str(n)] = float(row["ours"])
+print(json.dumps(out))
+"""
+
+
+def fleet_round(python: str, script: str, seed: int, sizes: dict[int, float]) -> dict[int, float]:
+    """One fresh process of ``python`` timing ``script``'s part B: ms per step by fleet size."""
+    done = subprocess.run(
+        [python, "-c", FLEET_WORKER, script, str(seed), json.dumps(list(sizes.items()))],
+        capture_output=True,
+        text=True,
+        cwd="/",  # never import a source tree from the working directory instead of the install
+        env={**os.environ, "OPENBLAS_NUM_THREADS": "1"},
+    )
+    if done.returncode != 0:
+        sys.exit(f"bench_kernel: {python} {script} failed:\n{done.stderr[-3000:]}")
+    return {int(n): ms for n, ms in json.loads(done.stdout.strip().splitlines()[-1]).items()}
+
+
+def compare_fleet(args, sizes: dict[int, float]) -> int:
+    """Part B in this install and the baseline's, alternately, ``--rounds`` times: print the table."""
+    ours_script = os.path.abspath(__file__)
+    ours: dict[int, list[float]] = {n: [] for n in sizes}
+    base: dict[int, list[float]] = {n: [] for n in sizes}
+    for r in range(args.rounds):
+        # Alternate which side goes first, so a slow spell at the start of a round hits both alike.
+        order = [(sys.executable, ours_script, ours), (args.baseline_python, args.baseline_script, base)]
+        for python, script, into in order if r % 2 == 0 else order[::-1]:
+            for n, ms in fleet_round(python, script, args.seed, sizes).items():
+                into[n].append(ms)
+        print(f"  round {r + 1}/{args.rounds} done", file=sys.stderr)
+    load = os.getloadavg()
+    print(
+        f"Part B, fleet step (ms per step), this install ({sys.executable}) against the baseline "
+        f"({args.baseline_python}, {args.baseline_script}), {args.rounds} alternating rounds, seed "
+        f"{args.seed}; load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f}."
+    )
+    print()
+    columns = ["N", "ours fastest", "base fastest", "ours / base (fastest)", "ours median", "base median"]
+    print("| " + " | ".join([*columns, "ours / base (median)"]) + " |")
+    print("|---|---|---|---|---|---|---|")
+    for n in sizes:
+        of, bf = min(ours[n]), min(base[n])
+        om, bm = statistics.median(ours[n]), statistics.median(base[n])
+        print(f"| {n} | {of:.4f} | {bf:.4f} | {of / bf:.3f} | {om:.4f} | {bm:.4f} | {om / bm:.3f} |")
+    return 0
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="smaller sizes and shorter timings (smoke run)")
     parser.add_argument("--seed", type=int, default=1, help="seed of the random scenes")
+    parser.add_argument("--baseline-python", help="interpreter of another install: part B side by side")
+    parser.add_argument(
+        "--baseline-script", help="that version's own bench_kernel.py (its API builds the scene)"
+    )
+    parser.add_argument("--rounds", type=int, default=5, help="alternating rounds per side (with a baseline)")
     args = parser.parse_args(argv)
     rng = np.random.default_rng(args.seed)
     if args.quick:
@@ -258,6 +333,12 @@ def main(argv=None):
     else:
         pair_sizes, budget, brute_limit = [20, 100, 1000, 10000, 100000], 0.8, 10000
         fleet_sizes = {20: 30.0, 100: 20.0, 1000: 10.0, 10000: 4.0}
+    if (args.baseline_python is None) != (args.baseline_script is None):
+        parser.error("--baseline-python and --baseline-script go together")
+    if args.rounds < 1:
+        parser.error(f"--rounds must be >= 1, got {args.rounds}")
+    if args.baseline_python is not None:
+        return compare_fleet(args, fleet_sizes)
     rows = [bench_pairs(n, rng, budget, brute_limit) for n in pair_sizes]
     rows += [bench_fleet(n, rng, seconds) for n, seconds in fleet_sizes.items()]
     print(
