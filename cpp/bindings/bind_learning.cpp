@@ -9,34 +9,36 @@
 #include "tabular_learner.hpp"
 
 namespace ei_bind {
+namespace {
+
+// A seeded generator with random() and randrange(n); `index_bits` > 0 bounds n below 2^index_bits.
+template <class Generator>
+void bind_generator(py::module_& m, const char* name, int index_bits) {
+  py::class_<Generator>(m, name)
+      .def(py::init<std::uint64_t>(), py::arg("seed"))
+      .def("random", [](Generator& r) { return r.uniform(); })
+      .def(
+          "randrange",
+          [index_bits](Generator& r, std::int64_t n) {
+            if (n <= 0) bad("empty range for randrange(" + std::to_string(n) + ")");
+            if (index_bits > 0 && n >= (std::int64_t{1} << index_bits)) {
+              bad("randrange(" + std::to_string(n) + ") needs n < 2**" + std::to_string(index_bits));
+            }
+            return static_cast<std::int64_t>(r.index(static_cast<std::uint64_t>(n)));
+          },
+          py::arg("n"));
+}
+
+}  // namespace
 
 void bind_learning(py::module_& m) {
   m.attr("FEATURE_POSITION") = static_cast<int>(ei::FeatureKind::kPosition);
   m.attr("FEATURE_HEADING") = static_cast<int>(ei::FeatureKind::kHeading);
   m.attr("FEATURE_TASK") = static_cast<int>(ei::FeatureKind::kTask);
 
-  py::class_<ei::Random>(m, "Random")
-      .def(py::init<std::uint64_t>(), py::arg("seed"))
-      .def("random", [](ei::Random& r) { return r.uniform(); })
-      .def(
-          "randrange",
-          [](ei::Random& r, std::int64_t n) {
-            if (n <= 0) bad("empty range for randrange(" + std::to_string(n) + ")");
-            return static_cast<std::int64_t>(r.index(static_cast<std::uint64_t>(n)));
-          },
-          py::arg("n"));
-
+  bind_generator<ei::Random>(m, "Random", 0);
   // CPython's random.Random stream, for the tests that hold the kernel to it.
-  py::class_<ei::MersenneRandom>(m, "MersenneRandom")
-      .def(py::init<std::uint64_t>(), py::arg("seed"))
-      .def("random", [](ei::MersenneRandom& r) { return r.uniform(); })
-      .def(
-          "randrange",
-          [](ei::MersenneRandom& r, std::int64_t n) {
-            if (n <= 0 || n >= (std::int64_t{1} << 32)) bad("randrange(" + std::to_string(n) + ") needs 0 < n < 2**32");
-            return static_cast<std::int64_t>(r.index(static_cast<std::uint64_t>(n)));
-          },
-          py::arg("n"));
+  bind_generator<ei::MersenneRandom>(m, "MersenneRandom", 32);
 
   py::class_<ei::StateFeature>(m, "StateFeature")
       .def_static("position", &ei::StateFeature::position, py::arg("x_cells"), py::arg("y_cells"), py::arg("width"),

@@ -249,8 +249,10 @@ def test_mersenne_random_draws_as_the_standard_library(seed):
             assert ours.randrange(n) == theirs.randrange(n), (seed, k, n)
         else:
             assert ours.random() == theirs.random(), (seed, k)
-    with pytest.raises(ValueError, match="0 < n < 2"):
+    with pytest.raises(ValueError, match="empty range"):
         ours.randrange(0)
+    with pytest.raises(ValueError, match=r"needs n < 2\*\*32"):
+        ours.randrange(2**32)
 
 
 def test_a_learner_with_another_generator_keeps_the_python_path(monkeypatch):
