@@ -3,6 +3,10 @@
 One stateless Q learner chooses among the classes of the action set (methods by name); for the chosen
 class a second stateless Q learner chooses among that class's members (its parameter values). Both are
 updated with the same EI, with the same rate, simultaneously.
+
+The kernel runs this rule too (``kernel_program``). This class keeps the standard library's generator, which
+the kernel reproduces draw for draw (``_kernel.MersenneRandom``), so Figures 5 and 8 give the runs they always
+gave whichever path decides; switching to ``_kernel.Random`` would change every hierarchical result.
 """
 
 from __future__ import annotations
