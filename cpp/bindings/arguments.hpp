@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <cstring>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -31,6 +32,44 @@ inline std::string describe(const py::array& a) {
   for (py::ssize_t k = 0; k < a.ndim(); ++k) shape += (k ? ", " : "") + std::to_string(a.shape(k));
   if (a.ndim() == 1) shape += ",";
   return std::string(py::str(a.dtype())) + " array of shape " + shape + ")";
+}
+
+/// "Type(key=value, ...)" with each value as Python writes it (a float as repr prints it, a tuple, True), so
+/// that every bound type prints alike and its repr reads back in Python. A field with an empty key is
+/// positional and written as its str (an enum-like name).
+inline std::string fields_repr(const char* type, const std::vector<std::pair<const char*, py::object>>& fields) {
+  std::string out = std::string(type) + "(";
+  for (std::size_t k = 0; k < fields.size(); ++k) {
+    if (k > 0) out += ", ";
+    const auto& [key, value] = fields[k];
+    out += *key == '\0' ? std::string(py::str(value)) : std::string(key) + "=" + std::string(py::repr(value));
+  }
+  return out + ")";
+}
+
+/// A read-only property that is a numpy view of an array the bound object owns, kept alive by that object:
+/// Python reads the fleet's state and the graph's counts at every event, so they are never copied. A
+/// std::vector becomes a 1-D view; an Eigen matrix goes through pybind11's Eigen caster (include
+/// <pybind11/eigen.h> where one is bound), which makes a view of a const reference read-only.
+template <class T>
+struct is_std_vector : std::false_type {};
+template <class T, class A>
+struct is_std_vector<std::vector<T, A>> : std::true_type {};
+
+template <class Class, class Array>
+void owned_view(py::class_<Class>& cls, const char* name, const Array& (Class::*getter)() const) {
+  cls.def_property_readonly(name, [getter](py::object self) -> py::object {
+    const Array& values = (self.cast<const Class&>().*getter)();
+    if constexpr (is_std_vector<Array>::value) {
+      using T = typename Array::value_type;
+      py::array_t<T> view({static_cast<py::ssize_t>(values.size())}, {static_cast<py::ssize_t>(sizeof(T))},
+                          values.data(), self);
+      view.attr("flags").attr("writeable") = false;
+      return std::move(view);
+    } else {
+      return py::cast(values, py::return_value_policy::reference_internal, self);
+    }
+  });
 }
 
 using FloatArray = py::array_t<double, py::array::c_style>;

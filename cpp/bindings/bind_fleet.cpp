@@ -35,13 +35,26 @@ py::array events_to_array(const std::vector<ei::Event>& events) {
   return out;
 }
 
-/// A read-write property of FleetParams for a field of one of its nested structs (map, cone, best_evade).
-template <class Outer, class T>
-void nested_field(py::class_<ei::FleetParams>& cls, const char* name, Outer ei::FleetParams::*outer, T Outer::*inner) {
-  cls.def_property(
-      name, [outer, inner](const ei::FleetParams& p) { return p.*outer.*inner; },
-      [outer, inner](ei::FleetParams& p, T value) { p.*outer.*inner = value; });
-}
+/// Read-write properties of FleetParams for the fields of one of its nested structs (map, cone, best_evade,
+/// move_rules), flat in Python as the world config writes them.
+template <class Outer>
+class NestedFields {
+ public:
+  NestedFields(py::class_<ei::FleetParams>& cls, Outer ei::FleetParams::*outer) : cls_(cls), outer_(outer) {}
+
+  template <class T>
+  NestedFields& field(const char* name, T Outer::*inner) {
+    const auto outer = outer_;
+    cls_.def_property(
+        name, [outer, inner](const ei::FleetParams& p) { return p.*outer.*inner; },
+        [outer, inner](ei::FleetParams& p, T value) { p.*outer.*inner = value; });
+    return *this;
+  }
+
+ private:
+  py::class_<ei::FleetParams>& cls_;
+  Outer ei::FleetParams::*outer_;
+};
 
 /// An event kind from Python; its meaning (which kinds a call accepts) is the fleet's to check.
 ei::EventKind event_kind(int value, const char* name) {
@@ -58,8 +71,6 @@ ei::Obstacle met_obstacle(int other_kind, int other) {
   }
   return ei::Obstacle{static_cast<ei::ObjectKind>(other_kind), other, 0.0};
 }
-
-std::string float_repr(double x) { return py::repr(py::float_(x)); }
 
 py::tuple reflex_fields(const ei::Reflex& r) {
   return py::make_tuple(static_cast<int>(r.kind), r.duration, r.speed, r.angle, r.spread);
@@ -89,9 +100,11 @@ void bind_reflex(py::module_& m) {
       .def("__hash__", [](const ei::Reflex& r) { return py::hash(reflex_fields(r)); })
       .def("__repr__",
            [](const ei::Reflex& r) {
-             return std::string("Reflex(") + ei::reflex_kind_name(r.kind) + ", duration_s=" + float_repr(r.duration) +
-                    ", speed=" + float_repr(r.speed) + ", angle_rad=" + float_repr(r.angle) +
-                    ", spread_rad=" + float_repr(r.spread) + ")";
+             return fields_repr("Reflex", {{"", py::str(ei::reflex_kind_name(r.kind))},
+                                           {"duration_s", py::float_(r.duration)},
+                                           {"speed", py::float_(r.speed)},
+                                           {"angle_rad", py::float_(r.angle)},
+                                           {"spread_rad", py::float_(r.spread)}});
            })
       .def(py::pickle([](const ei::Reflex& r) { return reflex_fields(r); },
                       [](const py::tuple& t) {
@@ -104,15 +117,6 @@ void bind_reflex(py::module_& m) {
 const ei::TabularLearner& learner_of(const ei::Fleet& f) {
   if (f.learner() == nullptr) throw py::value_error("no kernel learner is installed (install_learner)");
   return *f.learner();
-}
-
-/// A read-only numpy view of one of the fleet's arrays, kept alive by the fleet object.
-template <class Matrix>
-void state_view(py::class_<ei::Fleet>& cls, const char* name, const Matrix& (ei::Fleet::*getter)() const) {
-  cls.def_property_readonly(name, [getter](py::object self) {
-    const ei::Fleet& fleet = self.cast<const ei::Fleet&>();
-    return py::cast((fleet.*getter)(), py::return_value_policy::reference_internal, self);
-  });
 }
 
 }  // namespace
@@ -163,27 +167,27 @@ void bind_fleet(py::module_& m) {
       .def_readwrite("seed", &ei::FleetParams::seed)
       .def_readwrite("stop_mask", &ei::FleetParams::stop_mask);
   // Fields of the nested structs, flat in Python.
-  nested_field(params, "width", &ei::FleetParams::map, &ei::MapRect::width);
-  nested_field(params, "height", &ei::FleetParams::map, &ei::MapRect::height);
-  nested_field(params, "cone_half_angle", &ei::FleetParams::cone, &ei::ConeRule::half_angle);
-  nested_field(params, "cone_lookahead", &ei::FleetParams::cone, &ei::ConeRule::lookahead);
-  nested_field(params, "cone_walls", &ei::FleetParams::cone, &ei::ConeRule::walls);
-  nested_field(params, "evade_radius", &ei::FleetParams::best_evade, &ei::BestEvadeOptions::radius);
-  nested_field(params, "south_wall_quirk", &ei::FleetParams::best_evade, &ei::BestEvadeOptions::south_wall_quirk);
-  nested_field(params, "walls_alone_make_gap", &ei::FleetParams::best_evade,
-               &ei::BestEvadeOptions::walls_alone_make_gap);
-  nested_field(params, "arrival_first", &ei::FleetParams::move_rules, &ei::MoveRules::arrival_first);
-  nested_field(params, "commitment_evade_test_only", &ei::FleetParams::move_rules,
-               &ei::MoveRules::commitment_evade_test_only);
-  nested_field(params, "evade_test_needs_sight", &ei::FleetParams::move_rules, &ei::MoveRules::evade_test_needs_sight);
-  nested_field(params, "lookahead_floor_radii", &ei::FleetParams::move_rules, &ei::MoveRules::lookahead_floor_radii);
-  nested_field(params, "horizon_floor", &ei::FleetParams::move_rules, &ei::MoveRules::horizon_floor);
-  nested_field(params, "stale_horizon_quirk", &ei::FleetParams::move_rules, &ei::MoveRules::stale_horizon_quirk);
-  nested_field(params, "scaled_cruise_estimate", &ei::FleetParams::move_rules,
-               &ei::MoveRules::scaled_cruise_estimate);
-  nested_field(params, "evade_renews_commitment", &ei::FleetParams::move_rules,
-               &ei::MoveRules::evade_renews_commitment);
-  nested_field(params, "evade_exit_resnaps", &ei::FleetParams::move_rules, &ei::MoveRules::evade_exit_resnaps);
+  NestedFields(params, &ei::FleetParams::map)
+      .field("width", &ei::MapRect::width)
+      .field("height", &ei::MapRect::height);
+  NestedFields(params, &ei::FleetParams::cone)
+      .field("cone_half_angle", &ei::ConeRule::half_angle)
+      .field("cone_lookahead", &ei::ConeRule::lookahead)
+      .field("cone_walls", &ei::ConeRule::walls);
+  NestedFields(params, &ei::FleetParams::best_evade)
+      .field("evade_radius", &ei::BestEvadeOptions::radius)
+      .field("south_wall_quirk", &ei::BestEvadeOptions::south_wall_quirk)
+      .field("walls_alone_make_gap", &ei::BestEvadeOptions::walls_alone_make_gap);
+  NestedFields(params, &ei::FleetParams::move_rules)
+      .field("arrival_first", &ei::MoveRules::arrival_first)
+      .field("commitment_evade_test_only", &ei::MoveRules::commitment_evade_test_only)
+      .field("evade_test_needs_sight", &ei::MoveRules::evade_test_needs_sight)
+      .field("lookahead_floor_radii", &ei::MoveRules::lookahead_floor_radii)
+      .field("horizon_floor", &ei::MoveRules::horizon_floor)
+      .field("stale_horizon_quirk", &ei::MoveRules::stale_horizon_quirk)
+      .field("scaled_cruise_estimate", &ei::MoveRules::scaled_cruise_estimate)
+      .field("evade_renews_commitment", &ei::MoveRules::evade_renews_commitment)
+      .field("evade_exit_resnaps", &ei::MoveRules::evade_exit_resnaps);
   // The greedy world's driver in one call: its move rules and its walls-alone gap seeking.
   params.def("use_driver_rules", [](ei::FleetParams& p) {
     p.move_rules = ei::MoveRules::driver();
@@ -319,26 +323,26 @@ void bind_fleet(py::module_& m) {
       .def_property_readonly("bucket_count", &ei::Fleet::bucket_count)
       .def_property_readonly("params", &ei::Fleet::params);
   // Read-only numpy views of the fleet state, valid while the fleet lives.
-  state_view(fleet, "positions", &ei::Fleet::positions);
-  state_view(fleet, "velocities", &ei::Fleet::velocities);
-  state_view(fleet, "headings", &ei::Fleet::headings);
-  state_view(fleet, "target_speeds", &ei::Fleet::target_speeds);
-  state_view(fleet, "goals", &ei::Fleet::goals);
-  state_view(fleet, "frozen_until", &ei::Fleet::frozen_until);
-  state_view(fleet, "distance_travelled", &ei::Fleet::distance_travelled);
-  state_view(fleet, "last_conflict_time", &ei::Fleet::last_conflict_time);
-  state_view(fleet, "last_resume_time", &ei::Fleet::last_resume_time);
-  state_view(fleet, "collisions", &ei::Fleet::collisions);
-  state_view(fleet, "carrying", &ei::Fleet::carrying);
-  state_view(fleet, "task_kinds", &ei::Fleet::task_kinds);
-  state_view(fleet, "manoeuvre_kinds", &ei::Fleet::manoeuvre_kinds);
-  state_view(fleet, "bucket_positions", &ei::Fleet::bucket_positions);
-  state_view(fleet, "aggression", &ei::Fleet::aggression);
-  state_view(fleet, "bucket_carriers", &ei::Fleet::bucket_carriers);
-  state_view(fleet, "robot_radii", &ei::Fleet::robot_radii);
-  state_view(fleet, "bucket_radii", &ei::Fleet::bucket_radii);
-  state_view(fleet, "current_waypoints", &ei::Fleet::current_waypoints);
-  state_view(fleet, "route_destinations", &ei::Fleet::route_destinations);
+  owned_view(fleet, "positions", &ei::Fleet::positions);
+  owned_view(fleet, "velocities", &ei::Fleet::velocities);
+  owned_view(fleet, "headings", &ei::Fleet::headings);
+  owned_view(fleet, "target_speeds", &ei::Fleet::target_speeds);
+  owned_view(fleet, "goals", &ei::Fleet::goals);
+  owned_view(fleet, "frozen_until", &ei::Fleet::frozen_until);
+  owned_view(fleet, "distance_travelled", &ei::Fleet::distance_travelled);
+  owned_view(fleet, "last_conflict_time", &ei::Fleet::last_conflict_time);
+  owned_view(fleet, "last_resume_time", &ei::Fleet::last_resume_time);
+  owned_view(fleet, "collisions", &ei::Fleet::collisions);
+  owned_view(fleet, "carrying", &ei::Fleet::carrying);
+  owned_view(fleet, "task_kinds", &ei::Fleet::task_kinds);
+  owned_view(fleet, "manoeuvre_kinds", &ei::Fleet::manoeuvre_kinds);
+  owned_view(fleet, "bucket_positions", &ei::Fleet::bucket_positions);
+  owned_view(fleet, "aggression", &ei::Fleet::aggression);
+  owned_view(fleet, "bucket_carriers", &ei::Fleet::bucket_carriers);
+  owned_view(fleet, "robot_radii", &ei::Fleet::robot_radii);
+  owned_view(fleet, "bucket_radii", &ei::Fleet::bucket_radii);
+  owned_view(fleet, "current_waypoints", &ei::Fleet::current_waypoints);
+  owned_view(fleet, "route_destinations", &ei::Fleet::route_destinations);
 }
 
 }  // namespace ei_bind

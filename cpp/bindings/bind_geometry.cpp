@@ -17,11 +17,7 @@
 namespace ei_bind {
 namespace {
 
-std::string float_repr(double x) { return py::repr(py::float_(x)); }
-
 std::pair<double, double> as_pair(const ei::Vec2& p) { return {p.x(), p.y()}; }
-
-std::string pair_repr(const ei::Vec2& p) { return "(" + float_repr(p.x()) + ", " + float_repr(p.y()) + ")"; }
 
 /// The robot a dynamic window is evaluated for.
 struct DynamicWindowRobot {
@@ -96,7 +92,7 @@ void bind_query_types(py::module_& m) {
       .def_readonly("width", &ei::MapRect::width)
       .def_readonly("height", &ei::MapRect::height)
       .def("__repr__", [](const ei::MapRect& r) {
-        return "MapRect(width=" + float_repr(r.width) + ", height=" + float_repr(r.height) + ")";
+        return fields_repr("MapRect", {{"width", py::float_(r.width)}, {"height", py::float_(r.height)}});
       });
 
   py::class_<Discs>(m, "Discs")
@@ -113,8 +109,9 @@ void bind_query_types(py::module_& m) {
       .def_property_readonly("velocity", [](const MovingDisc& d) { return as_pair(d.velocity); })
       .def_readonly("radius", &MovingDisc::radius)
       .def("__repr__", [](const MovingDisc& d) {
-        return "MovingDisc(position=" + pair_repr(d.position) + ", velocity=" + pair_repr(d.velocity) +
-               ", radius=" + float_repr(d.radius) + ")";
+        return fields_repr("MovingDisc", {{"position", py::cast(as_pair(d.position))},
+                                          {"velocity", py::cast(as_pair(d.velocity))},
+                                          {"radius", py::float_(d.radius)}});
       });
 
   py::class_<NeighbourQuery>(m, "NeighbourQuery")
@@ -128,8 +125,10 @@ void bind_query_types(py::module_& m) {
       .def_readonly("gap", &NeighbourQuery::gap)
       .def_readonly("exclude", &NeighbourQuery::exclude)
       .def("__repr__", [](const NeighbourQuery& q) {
-        return "NeighbourQuery(centre=" + pair_repr(q.centre) + ", radius=" + float_repr(q.radius) +
-               ", gap=" + float_repr(q.gap) + ", exclude=" + std::to_string(q.exclude) + ")";
+        return fields_repr("NeighbourQuery", {{"centre", py::cast(as_pair(q.centre))},
+                                              {"radius", py::float_(q.radius)},
+                                              {"gap", py::float_(q.gap)},
+                                              {"exclude", py::int_(q.exclude)}});
       });
 
   const ei::ConeRule cone;
@@ -245,8 +244,10 @@ void bind_dynamic_window(py::module_& m) {
       .def_readonly("radius", &DynamicWindowRobot::radius)
       .def_property_readonly("goal", [](const DynamicWindowRobot& r) { return as_pair(r.goal); })
       .def("__repr__", [](const DynamicWindowRobot& r) {
-        return "DynamicWindowRobot(position=" + pair_repr(r.position) + ", velocity=" + pair_repr(r.velocity) +
-               ", radius=" + float_repr(r.radius) + ", goal=" + pair_repr(r.goal) + ")";
+        return fields_repr("DynamicWindowRobot", {{"position", py::cast(as_pair(r.position))},
+                                                  {"velocity", py::cast(as_pair(r.velocity))},
+                                                  {"radius", py::float_(r.radius)},
+                                                  {"goal", py::cast(as_pair(r.goal))}});
       });
 
   py::class_<MovingDiscs>(m, "MovingDiscs")
@@ -293,9 +294,11 @@ void bind_dynamic_window(py::module_& m) {
       .def_readonly("score", &ei::DynamicWindowResult::score)
       .def_readonly("candidates_kept", &ei::DynamicWindowResult::candidates_kept)
       .def("__repr__", [](const ei::DynamicWindowResult& r) {
-        return std::string("DynamicWindowResult(found=") + (r.found ? "True" : "False") +
-               ", heading=" + float_repr(r.heading) + ", speed=" + float_repr(r.speed) +
-               ", score=" + float_repr(r.score) + ", candidates_kept=" + std::to_string(r.candidates_kept) + ")";
+        return fields_repr("DynamicWindowResult", {{"found", py::bool_(r.found)},
+                                                   {"heading", py::float_(r.heading)},
+                                                   {"speed", py::float_(r.speed)},
+                                                   {"score", py::float_(r.score)},
+                                                   {"candidates_kept", py::int_(r.candidates_kept)}});
       });
 
   m.def(

@@ -69,12 +69,14 @@ void bind_learning(py::module_& m) {
       .def_readwrite("classes", &ei::LearnerParams::classes)
       .def_readwrite("mersenne", &ei::LearnerParams::mersenne)
       .def("__repr__", [](const ei::LearnerParams& p) {
-        return "LearnerParams(rho=" + std::string(py::repr(py::float_(p.rho))) +
-               ", epsilon=" + std::string(py::repr(py::float_(p.epsilon))) +
-               ", gamma=" + std::string(py::repr(py::float_(p.gamma))) +
-               ", multistate=" + (p.multistate ? "True" : "False") +
-               (p.classes.empty() ? std::string() : ", classes=" + std::string(py::repr(py::cast(p.classes)))) +
-               (p.mersenne ? ", mersenne=True" : "") + ")";
+        // The hierarchical fields only when set, so a flat learner's repr stays short.
+        std::vector<std::pair<const char*, py::object>> fields{{"rho", py::float_(p.rho)},
+                                                               {"epsilon", py::float_(p.epsilon)},
+                                                               {"gamma", py::float_(p.gamma)},
+                                                               {"multistate", py::bool_(p.multistate)}};
+        if (!p.classes.empty()) fields.emplace_back("classes", py::cast(p.classes));
+        if (p.mersenne) fields.emplace_back("mersenne", py::bool_(true));
+        return fields_repr("LearnerParams", fields);
       });
 }
 

@@ -51,17 +51,6 @@ ei::WaypointGraph make_graph(const py::handle& positions, const py::handle& out_
 }
 
 /// A read-only int32 numpy view of one of the graph's vectors, kept alive by the graph object.
-void int_view(py::class_<ei::WaypointGraph>& cls, const char* name,
-              const std::vector<std::int32_t>& (ei::WaypointGraph::*getter)() const) {
-  cls.def_property_readonly(name, [getter](py::object self) {
-    const auto& values = (self.cast<const ei::WaypointGraph&>().*getter)();
-    py::array_t<std::int32_t> view({static_cast<py::ssize_t>(values.size())}, {sizeof(std::int32_t)},
-                                   values.data(), self);
-    view.attr("flags").attr("writeable") = false;
-    return view;
-  });
-}
-
 }  // namespace
 
 void bind_waypoints(py::module_& m) {
@@ -84,8 +73,8 @@ void bind_waypoints(py::module_& m) {
       .def_property_readonly("crowding_penalty", &ei::WaypointGraph::crowding_penalty)
       .def_property_readonly("max_expansions", &ei::WaypointGraph::max_expansions)
       .def_property_readonly("seed", &ei::WaypointGraph::seed);
-  int_view(cls, "robot_counts", &ei::WaypointGraph::robot_counts);
-  int_view(cls, "tie_priority", &ei::WaypointGraph::tie_priority);
+  owned_view(cls, "robot_counts", &ei::WaypointGraph::robot_counts);
+  owned_view(cls, "tie_priority", &ei::WaypointGraph::tie_priority);
 }
 
 }  // namespace ei_bind
