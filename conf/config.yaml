@@ -26,6 +26,7 @@ use_reflexes: true    # let the kernel apply fixed methods' answers itself (iden
 use_kernel_learner: true  # let the kernel run stateless_q/multistate_q/hierarchical_q/random itself (identical results, faster)
 render: none          # none | png | gif: a picture of the first replication
 results_file: results.jsonl
+run_cache: null       # a folder of finished replications that jobs share (relative: from where ei-run starts); the paper's experiments use multirun/run_cache
 world_suffix: ""      # ends each experiment's folder name (multirun/fig2), so that each world's results land apart
 
 hydra:

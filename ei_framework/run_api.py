@@ -126,10 +126,16 @@ def run(
         from ei_framework.cli.run import run_job
 
         specs_from_config(cfg)  # refuse a bad config before the directory is made
+        launch_dir = Path.cwd()  # where a relative run_cache starts, as for ei-run
         Path(output_dir).mkdir(parents=True, exist_ok=True)
         with _working_directory(Path(output_dir)):
-            return run_job(cfg)
+            return run_job(cfg, launch_dir=launch_dir)
     specs = specs_from_config(cfg)
+    if cfg["run_cache"] is not None:
+        raise ConfigError(
+            f"run_cache={cfg['run_cache']!r} reads and files results on disk: pass output_dir to "
+            "ei_framework.run, or leave run_cache=null"
+        )
     if cfg["render"] != "none":
         raise ConfigError(
             f"render={cfg['render']} draws files into the job's directory: pass output_dir to "

@@ -12,6 +12,7 @@ defaults:
 duration: 600.0
 window: 300.0
 replications: 10
+run_cache: multirun/run_cache   # runs this figure shares with others are simulated once (docs/reproduction.md)
 
 hydra:
   mode: MULTIRUN
@@ -21,7 +22,7 @@ hydra:
   job:
     config:
       override_dirname:
-        exclude_keys: [experiment, replications, jobs]
+        exclude_keys: [experiment, replications, jobs, run_cache]
   sweeper:
     params:
       robots: 10,20,30,40,50,60,70,80,90,100

@@ -8,6 +8,7 @@ defaults:
 duration: 600.0      # simulated seconds per run (paper: 10 minutes)
 window: 300.0        # measured over the latter 5 minutes
 replications: 60     # seeds per point (the paper's count)
+run_cache: multirun/run_cache   # runs this figure shares with others are simulated once (docs/reproduction.md)
 
 hydra:
   mode: MULTIRUN
@@ -17,7 +18,7 @@ hydra:
   job:
     config:
       override_dirname:
-        exclude_keys: [experiment, replications, jobs]
+        exclude_keys: [experiment, replications, jobs, run_cache]
   sweeper:
     params:
       robots: 10,20,30,40,50,60,70,80,90,100

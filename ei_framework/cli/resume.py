@@ -3,7 +3,7 @@
 A sweep re-run with the same command lands every job in the same folder (the experiment configs name the
 folder after the job's overrides). A record counts as finished when its resolved config equals the job's
 config up to the keys that do not change a replication's result (how many seeds the job has, how many
-processes run them, rendering, the results file name) and its seed is one the job asks for.
+processes run them, rendering, the results file name, the run cache) and its seed is one the job asks for.
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ from ei_framework.results_file import RESULTS_SUFFIX, load_keeping_good, locked,
 log = logging.getLogger("ei_framework.run")  # ei-run's messages go to its log (and run.log)
 
 # Keys of the job config that do not change any single replication's record.
-VOLATILE_KEYS = frozenset({"replications", "jobs", "render", "results_file", "seed"})
+VOLATILE_KEYS = frozenset({"replications", "jobs", "render", "results_file", "run_cache", "seed"})
 
 
 def comparable(config: dict[str, Any]) -> dict[str, Any]:

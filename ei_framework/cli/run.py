@@ -27,6 +27,7 @@ from ei_framework.cli.conf_dir import conf_dir
 from ei_framework.cli.job_progress import replication_progress
 from ei_framework.cli.pool import pooled
 from ei_framework.cli.resume import add_record, finished_records, results_path, write_error
+from ei_framework.cli.run_cache import RunCache, cache_dir
 from ei_framework.cli.run_config import specs_from_config
 from ei_framework.cli.summary import format_summary
 from ei_framework.cli.sweep_dirs import register as register_sweep_dir_resolver
@@ -74,25 +75,47 @@ def _results(specs: Sequence[RunSpec], jobs: int, render: str) -> Iterator[dict[
     yield from pooled(run_one, specs, min(jobs, len(specs)))
 
 
-def run_job(cfg: dict[str, Any], output_dir: Path | None = None) -> list[dict[str, Any]]:
+def run_job(
+    cfg: dict[str, Any], output_dir: Path | None = None, launch_dir: Path | None = None
+) -> list[dict[str, Any]]:
     """Validate, simulate the replications not yet in the results file, write after each one, summarise.
 
-    Replications already in ``results_file`` for the same config (see ``resume``) are kept, not re-run.
+    Replications already in ``results_file`` for the same config (see ``resume``) are kept, not re-run;
+    with ``run_cache`` set, those another job already simulated are read from there (``run_cache``).
     ``output_dir`` is the job's folder (default: the working directory, where Hydra puts the job); the
-    results file must lie inside it, and is checked before the first replication starts.
+    results file must lie inside it, and is checked before the first replication starts. ``launch_dir`` is
+    where relative ``run_cache`` paths start (default: the working directory).
     """
     specs = specs_from_config(cfg)
     path = results_path(cfg["results_file"], Path.cwd() if output_dir is None else output_dir)
+    folder = cache_dir(cfg["run_cache"], Path.cwd() if launch_dir is None else launch_dir)
+    cache = None if folder is None else RunCache(folder)
     records = finished_records(path, cfg, specs.seeds)
     done = {record["seed"] for record in records}
+    render = cfg["render"] if specs[0].seed not in done else "none"
+    reused = 0
+    if cache is not None:
+        for seed in specs.seeds:
+            if seed in done or (render != "none" and seed == specs[0].seed):
+                continue  # a rendered replication is simulated again: its pictures need the run
+            record = cache.get(cfg, seed)
+            if record is not None:
+                add_record(path, record)
+                records.append(record)
+                done.add(seed)
+                reused += 1
     todo = specs.without_seeds(done)
     if not todo:
         log.info("ei-run: already done: %d replications in %s", len(records), path)
     elif records:
         log.info("ei-run: resuming: %d replications done, running %d more", len(records), len(todo))
-    render = cfg["render"] if todo and todo[0].seed == specs[0].seed else "none"
+    if reused:
+        log.info("ei-run: %d replications read from the run cache %s", reused, folder)
+    render = render if todo and todo[0].seed == specs[0].seed else "none"
     for record in replication_progress(_results(todo, cfg["jobs"], render), len(todo)):
         add_record(path, record)
+        if cache is not None:
+            cache.put(record)
         records.append(record)
     records.sort(key=lambda r: r["seed"])
     log.info("%s", format_summary(records))
@@ -133,7 +156,7 @@ def _hydra_main(cfg: DictConfig) -> float:
         )
         raise SystemExit(2)
     try:
-        records = run_job(config, output_dir)
+        records = run_job(config, output_dir, Path(hydra_config.runtime.cwd))
         Path("error.json").unlink(missing_ok=True)  # a re-run that succeeds clears an earlier failure
         return objective(records)
     except (ConfigError, PluginError) as error:

@@ -54,6 +54,7 @@ TOP_LEVEL_KEYS = frozenset(
         "use_kernel_learner",
         "render",
         "results_file",
+        "run_cache",
         "world_suffix",
     }
 )

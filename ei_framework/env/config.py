@@ -16,8 +16,8 @@ def env_spec(overrides: Overrides) -> RunSpec:
 
     The environment's caller is the learner, each ``reset`` is one replication (the next seed, or the one
     passed), and ``render()`` draws on request; so ``learner``, ``replications``, ``jobs`` and ``render``
-    must keep their defaults rather than be silently ignored. ``results_file`` is unused: the environment
-    writes no file (``summary()`` returns the record).
+    must keep their defaults rather than be silently ignored, as must ``run_cache``. ``results_file`` is
+    unused: the environment writes no file (``summary()`` returns the record).
     """
     cfg = compose_config(overrides)
     default_learner = plugin_node("fixed", LEARNERS.get("fixed"))
@@ -30,6 +30,7 @@ def env_spec(overrides: Overrides) -> RunSpec:
         "replications": (1, "each reset() runs one replication: the next seed, or reset(seed=...)"),
         "jobs": (1, "the environment runs in the caller's process"),
         "render": ("none", "pass render_mode='rgb_array' to the environment and call render()"),
+        "run_cache": (None, "the environment files no results; each reset() simulates"),
     }
     for key, (allowed, instead) in fixed.items():
         if cfg[key] != allowed:

@@ -30,8 +30,8 @@ TINY = [
 ]
 
 
-def _sweep(tmp: Path) -> str:
-    return run([*console("ei-run"), *TINY, f"hydra.sweep.dir={tmp / 'sweep'}"], cwd=tmp).stdout
+def _sweep(tmp: Path, *more: str) -> str:
+    return run([*console("ei-run"), *TINY, f"hydra.sweep.dir={tmp / 'sweep'}", *more], cwd=tmp).stdout
 
 
 @pytest.fixture(scope="module")
@@ -82,27 +82,50 @@ def test_report_writes_one_csv_row_per_run_a_figure_and_the_means(swept):
             assert cell in line
 
 
-def test_a_rerun_skips_finished_jobs_and_runs_only_missing_seeds(swept):
-    tmp, _ = swept
-    sweep = tmp / "sweep"
+def _drop_last_seed(sweep: Path) -> tuple[dict[Path, list[dict]], dict[Path, int], Path]:
+    """Drop one finished seed from one job, as an interrupted sweep would leave it."""
     before = _records(sweep)
     stamps = {p: p.stat().st_mtime_ns for p in before}
-    # Drop one finished seed from one job, as an interrupted sweep would leave it.
     partial = next(iter(before))
     write_jsonl_atomically(partial, before[partial][:1])
     os.utime(partial, ns=(stamps[partial], stamps[partial]))
-    out = _sweep(tmp)
-    assert out.count("ei-run: already done") == 3
-    assert out.count("ei-run: resuming: 1 replications done, running 1 more") == 1
-    after = _records(sweep)
+    return before, stamps, partial
+
+
+def _untouched_but(partial: Path, before: dict, stamps: dict, after: dict) -> None:
     for path, records in before.items():
         assert [r["seed"] for r in after[path]] == [0, 1]
         if path != partial:
             assert path.stat().st_mtime_ns == stamps[path]  # never rewritten
             assert after[path] == records
-    # Same seed, same config: the re-simulated replication equals the lost one except its wall time.
-    strip = lambda r: {k: v for k, v in r.items() if k != "wall_seconds"}  # noqa: E731
+
+
+def test_a_rerun_skips_finished_jobs_and_reads_a_lost_seed_from_the_run_cache(swept):
+    tmp, _ = swept
+    sweep = tmp / "sweep"
+    before, stamps, partial = _drop_last_seed(sweep)
+    out = _sweep(tmp)
+    assert out.count("ei-run: already done") == 4
+    assert out.count("ei-run: 1 replications read from the run cache") == 1
+    after = _records(sweep)
+    _untouched_but(partial, before, stamps, after)
+    assert after[partial] == before[partial]  # the filed record itself, its wall time included
+
+
+def test_a_rerun_without_the_run_cache_simulates_only_the_missing_seeds(swept):
+    tmp, _ = swept
+    sweep = tmp / "sweep"
+    before, stamps, partial = _drop_last_seed(sweep)
+    out = _sweep(tmp, "run_cache=null")
+    assert out.count("ei-run: already done") == 3
+    assert out.count("ei-run: resuming: 1 replications done, running 1 more") == 1
+    after = _records(sweep)
+    _untouched_but(partial, before, stamps, after)
+    # Same seed, same config: the re-simulated replication equals the lost one except its wall time and
+    # the run_cache key, which does not change a result.
+    strip = lambda r: {k: v for k, v in r.items() if k not in ("wall_seconds", "config")}  # noqa: E731
     assert strip(after[partial][1]) == strip(before[partial][1])
+    assert after[partial][1]["config"] == {**before[partial][1]["config"], "run_cache": None}
 
 
 def test_a_failing_job_leaves_error_json_and_the_others_finish(tmp_path):

@@ -33,6 +33,7 @@ template: |-
     state=[]           state features of multistate_q: position, heading, task
     use_reflexes=true, use_kernel_learner=true   kernel fast paths (identical results)
     results_file=results.jsonl
+    run_cache=null     a folder of finished replications jobs share (the experiments: multirun/run_cache)
     world_suffix=""    ends each experiment's folder (world=greedy: multirun/fig2_greedy)
 
   == Config groups (choose one with group=option; set a parameter with group.key=value) ==
