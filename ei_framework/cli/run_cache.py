@@ -18,13 +18,13 @@ from __future__ import annotations
 
 import functools
 import hashlib
+import importlib.util
 import inspect
 import json
 import sys
 from pathlib import Path
 from typing import Any
 
-import ei_framework
 from ei_framework.api import ALLOCATORS, LEARNERS, METHODS, REWARDS, STATE_FEATURES, ConfigError
 from ei_framework.cli.resume import comparable
 from ei_framework.results_file import is_record, write_jsonl_atomically
@@ -69,9 +69,9 @@ def code_identity() -> str:
     Computed once per process (a few hundred small files). A plugin registered from a lone module counts
     by that module's file, and the compiled kernel by its own file wherever the install put it.
     """
-    from ei_framework import _kernel  # an editable install keeps the compiled kernel outside the sources
-
-    roots = {Path(ei_framework.__file__).resolve().parent, Path(_kernel.__file__).resolve()}
+    package = Path(__file__).resolve().parents[1]
+    kernel = importlib.util.find_spec("ei_framework._kernel")  # an editable install keeps it apart
+    roots = {package} | ({Path(kernel.origin).resolve()} if kernel is not None and kernel.origin else set())
     for registry in (METHODS, ALLOCATORS, LEARNERS, REWARDS, STATE_FEATURES):
         for _, cls in registry.items():
             root = _package_root(cls.__module__)
