@@ -17,6 +17,7 @@ std::int32_t ReferenceQuadtree::file(const Vec2& centre, int step) {
   for (;;) {
     Node& node = nodes_[static_cast<std::size_t>(at)];
     node.count += step;
+    node.dirty = true;
     if (node.first_child < 0) return at;
     at = node.first_child + child_of(node, centre);
   }
@@ -24,8 +25,10 @@ std::int32_t ReferenceQuadtree::file(const Vec2& centre, int step) {
 
 void ReferenceQuadtree::refile(int disc, const Vec2& centre) {
   std::int32_t& leaf = leaf_of_[static_cast<std::size_t>(disc)];
-  for (std::int32_t at = leaf; at >= 0; at = nodes_[static_cast<std::size_t>(at)].parent)
+  for (std::int32_t at = leaf; at >= 0; at = nodes_[static_cast<std::size_t>(at)].parent) {
     --nodes_[static_cast<std::size_t>(at)].count;
+    nodes_[static_cast<std::size_t>(at)].dirty = true;
+  }
   leaf = file(centre, +1);
   settled_ = false;
 }
@@ -38,12 +41,14 @@ void ReferenceQuadtree::rebalance(const Centres& centres) {
 
 // Splits a crowded leaf, rebalances its children, then merges children that ended up sparse leaves.
 void ReferenceQuadtree::reoptimise(std::int32_t index, const Centres& centres) {
+  nodes_[static_cast<std::size_t>(index)].dirty = false;
   if (nodes_[static_cast<std::size_t>(index)].first_child < 0 &&
       nodes_[static_cast<std::size_t>(index)].count >= kSplitThreshold)
     split(index, centres);
   const std::int32_t first = nodes_[static_cast<std::size_t>(index)].first_child;
   if (first < 0) return;
-  for (std::int32_t k = 0; k < 4; ++k) reoptimise(first + k, centres);
+  for (std::int32_t k = 0; k < 4; ++k)
+    if (nodes_[static_cast<std::size_t>(first + k)].dirty) reoptimise(first + k, centres);
   int total = 0;
   for (std::int32_t k = 0; k < 4; ++k) {
     const Node& child = nodes_[static_cast<std::size_t>(first + k)];

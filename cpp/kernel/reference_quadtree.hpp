@@ -39,7 +39,8 @@ class ReferenceQuadtree {
   }
 
   /// Rebalances the shape once, as the reference does at the end of a step; `centres` are every disc's.
-  /// A no-op (and skipped) when no disc has changed leaves since the last rebalance.
+  /// A no-op (and skipped) when no disc has changed leaves since the last rebalance; otherwise only the nodes
+  /// whose counts changed, and the quadrants of the leaves it splits, are visited.
   void rebalance(const Centres& centres);
 
   /// Whether the leaf that files a disc centred at `centre` is among the leaves the lenient descent from a
@@ -56,6 +57,9 @@ class ReferenceQuadtree {
     std::int32_t first_child = -1;  // children are four consecutive nodes: (left, top), (right, top),
                                     // (left, bottom), (right, bottom), "top" being the smaller y
     int count = 0;                  // discs filed under this node
+    // Its count changed, or it is new, since the last rebalance. A rebalance leaves every other node as the
+    // full walk would (settled_), and dirty nodes' ancestors are dirty, so it descends into dirty nodes only.
+    bool dirty = true;
     double mid_x() const { return x1 + (x2 - x1) / 2; }
     double mid_y() const { return y1 + (y2 - y1) / 2; }
   };
