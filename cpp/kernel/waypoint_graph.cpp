@@ -101,6 +101,8 @@ WaypointGraph::WaypointGraph(const Centres& positions, const std::vector<std::in
     priority_[static_cast<std::size_t>(order[rank])] = static_cast<std::int32_t>(rank);
   }
 
+  index_cells();
+
   g_.assign(rows, 0.0f);
   h_.assign(rows, 0.0f);
   parent_.assign(rows, kNoWaypoint);
@@ -192,7 +194,59 @@ int WaypointGraph::next_waypoint(int current, int destination, bool carrying) {
   return kNoWaypoint;
 }
 
-int WaypointGraph::nearest(double x, double y) const {
+// nearest() looks only at the waypoints in cells around the point, but must return what the scan returns: the
+// lowest (length, index), lengths by hypot. Within kCellReach map units of the origin every rounding in the
+// cell geometry is far below kCellMargin, so a waypoint outside the cells looked at is at least the
+// margin-reduced gap away; beyond that reach there are no cells and nearest() scans.
+namespace {
+constexpr double kCellReach = 1e6, kCellMargin = 1e-6;
+// A squared length this much above another's cannot belong to a length at most as long, for all the roundings
+// of both: hypot need not be asked. Squares near under- or overflow are left to hypot.
+constexpr double kSurelyFarther = 1.0 + 1e-12, kTinySquare = 1e-290, kHugeSquare = 1e300;
+}  // namespace
+
+void WaypointGraph::NearestSoFar::offer(int w, double dx, double dy) {
+  const double s = dx * dx + dy * dy;
+  if (s > squared * kSurelyFarther && s > kTinySquare && s < kHugeSquare) return;
+  const double l = std::hypot(dx, dy);
+  if (l < length || (l == length && w < waypoint)) {
+    waypoint = w;
+    length = l;
+    squared = s;
+  }
+}
+
+// About two waypoints per cell over the waypoints' bounding box.
+void WaypointGraph::index_cells() {
+  const Eigen::Index n = positions_.rows();
+  const double x0 = positions_.col(0).minCoeff(), x1 = positions_.col(0).maxCoeff();
+  const double y0 = positions_.col(1).minCoeff(), y1 = positions_.col(1).maxCoeff();
+  if (!(std::max({std::abs(x0), std::abs(x1), std::abs(y0), std::abs(y1)}) <= kCellReach)) return;
+  const double width = x1 - x0, height = y1 - y0;
+  const double per_cell = 2.0 / static_cast<double>(n);
+  double cell = std::max({std::sqrt(width * height * per_cell), std::max(width, height) * per_cell, kCellMargin});
+  auto count_of = [&](double extent) { return static_cast<int>(std::min(extent / cell, double(n))) + 1; };
+  cell_x0_ = x0;
+  cell_y0_ = y0;
+  cell_size_ = cell;
+  inverse_cell_size_ = 1.0 / cell;
+  cell_columns_ = count_of(width);
+  cell_rows_ = count_of(height);
+  auto cell_of = [&](Eigen::Index w) {
+    const int cx = std::min(static_cast<int>((positions_(w, 0) - x0) * inverse_cell_size_), cell_columns_ - 1);
+    const int cy = std::min(static_cast<int>((positions_(w, 1) - y0) * inverse_cell_size_), cell_rows_ - 1);
+    return static_cast<std::size_t>(cy) * static_cast<std::size_t>(cell_columns_) + static_cast<std::size_t>(cx);
+  };
+  const std::size_t cells = static_cast<std::size_t>(cell_columns_) * static_cast<std::size_t>(cell_rows_);
+  cell_start_.assign(cells + 1, 0);
+  for (Eigen::Index w = 0; w < n; ++w) ++cell_start_[cell_of(w) + 1];
+  for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_members_.resize(static_cast<std::size_t>(n));
+  std::vector<std::int32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+  for (Eigen::Index w = 0; w < n; ++w) cell_members_[static_cast<std::size_t>(fill[cell_of(w)]++)] = static_cast<std::int32_t>(w);
+}
+
+int WaypointGraph::nearest_by_scan(double x, double y) const {
   require(std::isfinite(x) && std::isfinite(y), "nearest needs a finite point");
   int best = 0;
   double best_length = std::numeric_limits<double>::infinity();
@@ -204,6 +258,47 @@ int WaypointGraph::nearest(double x, double y) const {
     }
   }
   return best;
+}
+
+// Rings of cells around the point's cell, until every waypoint not yet looked at lies surely farther than the
+// nearest found.
+int WaypointGraph::nearest(double x, double y) const {
+  require(std::isfinite(x) && std::isfinite(y), "nearest needs a finite point");
+  if (cell_columns_ == 0 || !(std::abs(x) <= kCellReach && std::abs(y) <= kCellReach)) return nearest_by_scan(x, y);
+  auto clamped = [](double cell, int count) { return cell < 0.0 ? 0 : cell >= count - 1 ? count - 1 : static_cast<int>(cell); };
+  const int cx = clamped((x - cell_x0_) * inverse_cell_size_, cell_columns_);
+  const int cy = clamped((y - cell_y0_) * inverse_cell_size_, cell_rows_);
+  NearestSoFar best;
+  auto visit_cell = [&](int column, int row) {
+    const std::size_t c = static_cast<std::size_t>(row) * static_cast<std::size_t>(cell_columns_) + static_cast<std::size_t>(column);
+    for (std::int32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+      const std::int32_t w = cell_members_[static_cast<std::size_t>(k)];
+      best.offer(w, positions_(w, 0) - x, positions_(w, 1) - y);
+    }
+  };
+  const double infinity = std::numeric_limits<double>::infinity();
+  for (int r = 0;; ++r) {
+    const int c0 = std::max(cx - r, 0), c1 = std::min(cx + r, cell_columns_ - 1);
+    const int r0 = std::max(cy - r, 0), r1 = std::min(cy + r, cell_rows_ - 1);
+    for (int row = r0; row <= r1; ++row) {
+      if (row == cy - r || row == cy + r) {
+        for (int column = c0; column <= c1; ++column) visit_cell(column, row);
+      } else {
+        if (cx - r >= 0) visit_cell(cx - r, row);
+        if (cx + r < cell_columns_) visit_cell(cx + r, row);
+      }
+    }
+    // The gap from the point to the nearest cell not looked at yet.
+    const double west = cx - r > 0 ? x - (cell_x0_ + (cx - r) * cell_size_) : infinity;
+    const double east = cx + r < cell_columns_ - 1 ? cell_x0_ + (cx + r + 1) * cell_size_ - x : infinity;
+    const double south = cy - r > 0 ? y - (cell_y0_ + (cy - r) * cell_size_) : infinity;
+    const double north = cy + r < cell_rows_ - 1 ? cell_y0_ + (cy + r + 1) * cell_size_ - y : infinity;
+    const double gap = std::min({west, east, south, north});
+    if (gap == infinity) break;
+    const double sure = gap - kCellMargin;
+    if (sure > kCellMargin && sure * sure > best.squared * (1.0 + 1e-9)) break;
+  }
+  return best.waypoint;
 }
 
 void WaypointGraph::add_robot(int w) {

@@ -30,6 +30,7 @@
 #include "geometry.hpp"
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace ei {
@@ -67,6 +68,8 @@ class WaypointGraph {
   /// @brief The waypoint nearest to (x, y): the first strictly nearer in waypoint order, lengths compared in
   /// double precision (as WaypointLayout.nearest_waypoint does).
   int nearest(double x, double y) const;
+  /// @brief The same by looking at every waypoint, as nearest() did before its cell index (tests compare them).
+  int nearest_by_scan(double x, double y) const;
 
   /// @brief Robots whose current waypoint w is: one more, one fewer (throws if none), or exactly `count`.
   void add_robot(int w);
@@ -101,8 +104,23 @@ class WaypointGraph {
   float distance(int w, int destination) const;
   void open(int node, float g, float h, int parent);
   int first_step(int node) const;
+  void index_cells();
+
+  /// The nearest-waypoint search so far: the lowest (hypot length, index), and that waypoint's squared length.
+  struct NearestSoFar {
+    int waypoint = -1;
+    double length = std::numeric_limits<double>::infinity();
+    double squared = std::numeric_limits<double>::infinity();
+    void offer(int w, double dx, double dy);
+  };
 
   Centres positions_;
+  // Waypoints filed by cell for nearest(): cell (column, row) holds cell_members_[cell_start_[c] ..
+  // cell_start_[c + 1]), c = row * cell_columns_ + column. No cells (cell_columns_ 0) on a map too large for
+  // nearest()'s rounding margin, which then scans.
+  double cell_x0_ = 0.0, cell_y0_ = 0.0, cell_size_ = 1.0, inverse_cell_size_ = 1.0;
+  int cell_columns_ = 0, cell_rows_ = 0;
+  std::vector<std::int32_t> cell_start_, cell_members_;
   std::vector<float> x_, y_;  // positions rounded to float, for the estimate
   std::vector<std::int32_t> offsets_, targets_;
   std::vector<float> weights_;

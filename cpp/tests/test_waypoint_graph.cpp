@@ -234,6 +234,39 @@ TEST(WaypointGraphNearest, FirstStrictlyNearerInWaypointOrder) {
   EXPECT_THROW(g.nearest(std::nan(""), 0), std::invalid_argument);
 }
 
+// The cell index must answer exactly as the scan: on a lattice with many exact ties, near and far from it,
+// on points that round differently, with coincident waypoints, one waypoint, and one row.
+TEST(WaypointGraphNearest, CellsAnswerAsTheScan) {
+  std::uint64_t state = 12345;
+  auto uniform = [&](double lo, double hi) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return lo + (hi - lo) * static_cast<double>(state >> 11) * 0x1.0p-53;
+  };
+  std::vector<Centres> layouts;
+  Centres lattice(21 * 14, 2);
+  for (int k = 0; k < lattice.rows(); ++k) lattice.row(k) << 5.0 + 10.0 * (k % 21), 7.5 + 20.0 * (k / 21);
+  layouts.push_back(lattice);
+  Centres scattered(300, 2);
+  for (int k = 0; k < scattered.rows(); ++k) scattered.row(k) << uniform(0, 200), uniform(0, 300);
+  scattered.row(7) = scattered.row(3);  // coincident: the lower index wins
+  layouts.push_back(scattered);
+  layouts.push_back(Centres::Constant(1, 2, 4.0));
+  Centres row(50, 2);
+  for (int k = 0; k < row.rows(); ++k) row.row(k) << 3.0 * k, 1.0;
+  layouts.push_back(row);
+  for (const Centres& positions : layouts) {
+    const auto g = build(test::compressed_rows(positions, {}, {}));
+    for (int k = 0; k < 4000; ++k) {
+      const double x = k % 4 == 0 ? std::round(uniform(-20, 230)) : uniform(-300, 500);
+      const double y = k % 4 == 0 ? std::round(uniform(-20, 330)) * 0.5 : uniform(-300, 600);
+      ASSERT_EQ(g.nearest(x, y), g.nearest_by_scan(x, y)) << "at (" << x << ", " << y << ")";
+    }
+    for (Eigen::Index w = 0; w < positions.rows(); ++w)
+      ASSERT_EQ(g.nearest(positions(w, 0), positions(w, 1)), g.nearest_by_scan(positions(w, 0), positions(w, 1)));
+    EXPECT_EQ(g.nearest(-1e7, 3e8), g.nearest_by_scan(-1e7, 3e8));
+  }
+}
+
 // ------------------------------------------------------------------ validation
 
 TEST(WaypointGraphValidation, BadIndicesInQueries) {
