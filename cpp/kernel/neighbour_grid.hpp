@@ -77,6 +77,8 @@ class NeighbourGrid {
     }
   }
 
+  /// The filed disc indices in cell order: what for_each_adjacent_block's `first` points to.
+  const std::vector<std::int32_t>& filed_in_cell_order() const { return sorted_; }
   double cell_size() const { return cell_size_; }
   int columns() const { return columns_; }
   int rows() const { return rows_; }

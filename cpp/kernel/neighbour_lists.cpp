@@ -133,7 +133,8 @@ void NeighbourLists::rebuild(const FleetDiscs& discs, double step) {
   // (a counting sort, no per-robot allocation). The test's outcome is unpredictable, so a candidate is always
   // written and only counted if it passes; pairs_ keeps its size between builds and holds `count` pairs.
   // A candidate keeps its squared distance; its band, and so its two segments, are found once it is kept (a
-  // quarter of the candidates at 100 robots).
+  // quarter of the candidates at 100 robots). The grid sweep reads centres copied in cell order, and its
+  // candidates name their robots by place in that order until they are kept.
   const auto n = static_cast<std::size_t>(at.rows());
   std::size_t count = 0;
   if (all_pairs_) {
@@ -150,22 +151,34 @@ void NeighbourLists::rebuild(const FleetDiscs& discs, double step) {
       }
     }
   } else {
-    robot_grid_.for_each_adjacent_block([&](const std::int32_t* first, std::int32_t a0, std::int32_t a1,
-                                            std::int32_t b0, std::int32_t b1, bool same_cell) {
+    const std::vector<std::int32_t>& order = robot_grid_.filed_in_cell_order();
+    swept_x_.resize(order.size());
+    swept_y_.resize(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      swept_x_[k] = at(order[k], 0);
+      swept_y_[k] = at(order[k], 1);
+    }
+    const double* xs = swept_x_.data();
+    const double* ys = swept_y_.data();
+    robot_grid_.for_each_adjacent_block([&](const std::int32_t*, std::int32_t a0, std::int32_t a1, std::int32_t b0,
+                                            std::int32_t b1, bool same_cell) {
       const auto most = static_cast<std::size_t>(a1 - a0) * static_cast<std::size_t>(b1 - b0);
       if (count + most > pairs_.size()) pairs_.resize(2 * (count + most));
+      NearPair* out = pairs_.data();
       for (std::int32_t a = a0; a < a1; ++a) {
-        const std::int32_t i = first[a];
-        const double xi = at(i, 0), yi = at(i, 1);
+        const double xi = xs[a], yi = ys[a];
         for (std::int32_t b = same_cell ? a + 1 : b0; b < b1; ++b) {
-          const std::int32_t j = first[b];
-          const double dx = xi - at(j, 0), dy = yi - at(j, 1);
+          const double dx = xi - xs[b], dy = yi - ys[b];
           const double squared = dx * dx + dy * dy;
-          pairs_[count].set(i, j, squared);
+          out[count].set(a, b, squared);
           count += static_cast<std::size_t>(squared <= reach_squared);
         }
       }
     });
+    for (std::size_t k = 0; k < count; ++k) {
+      pairs_[k].i = order[static_cast<std::size_t>(pairs_[k].i)];
+      pairs_[k].j = order[static_cast<std::size_t>(pairs_[k].j)];
+    }
   }
   // Segment (robot, band) is slot kAllBands * robot + band.
   const std::size_t slots = static_cast<std::size_t>(kAllBands) * n;

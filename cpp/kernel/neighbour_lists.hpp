@@ -149,6 +149,7 @@ class NeighbourLists {
     }
   };
   std::vector<NearPair> pairs_;
+  std::vector<double> swept_x_, swept_y_;  // the robots' centres in the grid's cell order, for the sweep
   std::vector<std::int32_t> near_start_, near_, cursor_near_, stored_buckets_;
   std::vector<std::int32_t> loose_buckets_;  // set down since the bucket grid was built
   struct BucketList {
