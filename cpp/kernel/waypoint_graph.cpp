@@ -243,7 +243,8 @@ void WaypointGraph::index_cells() {
   for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
   cell_members_.resize(static_cast<std::size_t>(n));
   std::vector<std::int32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-  for (Eigen::Index w = 0; w < n; ++w) cell_members_[static_cast<std::size_t>(fill[cell_of(w)]++)] = static_cast<std::int32_t>(w);
+  for (Eigen::Index w = 0; w < n; ++w)
+    cell_members_[static_cast<std::size_t>(fill[cell_of(w)]++)] = static_cast<std::int32_t>(w);
 }
 
 int WaypointGraph::nearest_by_scan(double x, double y) const {
@@ -265,12 +266,15 @@ int WaypointGraph::nearest_by_scan(double x, double y) const {
 int WaypointGraph::nearest(double x, double y) const {
   require(std::isfinite(x) && std::isfinite(y), "nearest needs a finite point");
   if (cell_columns_ == 0 || !(std::abs(x) <= kCellReach && std::abs(y) <= kCellReach)) return nearest_by_scan(x, y);
-  auto clamped = [](double cell, int count) { return cell < 0.0 ? 0 : cell >= count - 1 ? count - 1 : static_cast<int>(cell); };
+  auto clamped = [](double cell, int count) {
+    return cell < 0.0 ? 0 : cell >= count - 1 ? count - 1 : static_cast<int>(cell);
+  };
   const int cx = clamped((x - cell_x0_) * inverse_cell_size_, cell_columns_);
   const int cy = clamped((y - cell_y0_) * inverse_cell_size_, cell_rows_);
   NearestSoFar best;
   auto visit_cell = [&](int column, int row) {
-    const std::size_t c = static_cast<std::size_t>(row) * static_cast<std::size_t>(cell_columns_) + static_cast<std::size_t>(column);
+    const std::size_t c =
+        static_cast<std::size_t>(row) * static_cast<std::size_t>(cell_columns_) + static_cast<std::size_t>(column);
     for (std::int32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
       const std::int32_t w = cell_members_[static_cast<std::size_t>(k)];
       best.offer(w, positions_(w, 0) - x, positions_(w, 1) - y);
