@@ -105,12 +105,12 @@ def run_job(
                 done.add(seed)
                 reused += 1
     todo = specs.without_seeds(done)
+    if reused:
+        log.info("ei-run: %d replications read from the run cache %s", reused, folder)
     if not todo:
         log.info("ei-run: already done: %d replications in %s", len(records), path)
     elif records:
         log.info("ei-run: resuming: %d replications done, running %d more", len(records), len(todo))
-    if reused:
-        log.info("ei-run: %d replications read from the run cache %s", reused, folder)
     render = render if todo and todo[0].seed == specs[0].seed else "none"
     for record in replication_progress(_results(todo, cfg["jobs"], render), len(todo)):
         add_record(path, record)
