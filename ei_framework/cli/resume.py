@@ -54,7 +54,8 @@ def results_path(value: object, output_dir: Path) -> Path:
     return path
 
 
-def _same_run(record: dict[str, Any], mine: dict[str, Any], seed: int) -> bool:
+def same_run(record: dict[str, Any], mine: dict[str, Any], seed: int) -> bool:
+    """Whether ``record`` is the replication ``seed`` of the config whose ``comparable`` form is ``mine``."""
     return record.get("seed") == seed and comparable(record.get("config", {})) == mine
 
 
@@ -78,16 +79,24 @@ def finished_records(path: Path, config: dict[str, Any], seeds: list[int]) -> li
 
 
 def add_record(path: Path, record: dict[str, Any]) -> None:
-    """Add one finished replication to ``path``, keeping whatever other writers put there meanwhile.
+    """Add one finished replication to ``path`` (``add_records``)."""
+    add_records(path, [record])
 
-    Under the file's lock: re-read, add the record unless the same config and seed is already there (two
+
+def add_records(path: Path, new: list[dict[str, Any]]) -> None:
+    """Add finished replications to ``path`` in one rewrite, keeping what other writers put there meanwhile.
+
+    Under the file's lock: re-read, add each record unless the same config and seed is already there (two
     identical jobs racing compute the same, deterministic record), rewrite atomically.
     """
+    if not new:
+        return
     with locked(path):
         records = load_keeping_good(path, log.warning)
-        mine = comparable(record["config"])
-        if not any(_same_run(r, mine, record["seed"]) for r in records):
-            records.append(record)
+        for record in new:
+            mine = comparable(record["config"])
+            if not any(same_run(r, mine, record["seed"]) for r in records):
+                records.append(record)
         records.sort(key=lambda r: r["seed"])
         write_jsonl_atomically(path, records)
 

@@ -26,7 +26,7 @@ from ei_framework.api import ConfigError, PluginError
 from ei_framework.cli.conf_dir import conf_dir
 from ei_framework.cli.job_progress import replication_progress
 from ei_framework.cli.pool import pooled
-from ei_framework.cli.resume import add_record, finished_records, results_path, write_error
+from ei_framework.cli.resume import add_record, add_records, finished_records, results_path, write_error
 from ei_framework.cli.run_cache import RunCache, cache_dir
 from ei_framework.cli.run_config import specs_from_config
 from ei_framework.cli.summary import format_summary
@@ -92,26 +92,22 @@ def run_job(
     cache = None if folder is None else RunCache(folder)
     records = finished_records(path, cfg, specs.seeds)
     done = {record["seed"] for record in records}
-    render = cfg["render"] if specs[0].seed not in done else "none"
-    reused = 0
     if cache is not None:
-        for seed in specs.seeds:
-            if seed in done or (render != "none" and seed == specs[0].seed):
-                continue  # a rendered replication is simulated again: its pictures need the run
-            record = cache.get(cfg, seed)
-            if record is not None:
-                add_record(path, record)
-                records.append(record)
-                done.add(seed)
-                reused += 1
+        # A rendered replication is simulated again: its pictures need the run.
+        rendered = specs[0].seed if cfg["render"] != "none" else None
+        wanted = [seed for seed in specs.seeds if seed not in done and seed != rendered]
+        reused = [r for r in (cache.get(cfg, seed) for seed in wanted) if r is not None]
+        if reused:
+            add_records(path, reused)
+            records.extend(reused)
+            done.update(r["seed"] for r in reused)
+            log.info("ei-run: %d replications read from the run cache %s", len(reused), folder)
     todo = specs.without_seeds(done)
-    if reused:
-        log.info("ei-run: %d replications read from the run cache %s", reused, folder)
     if not todo:
         log.info("ei-run: already done: %d replications in %s", len(records), path)
     elif records:
         log.info("ei-run: resuming: %d replications done, running %d more", len(records), len(todo))
-    render = render if todo and todo[0].seed == specs[0].seed else "none"
+    render = cfg["render"] if todo and todo[0].seed == specs[0].seed else "none"
     for record in replication_progress(_results(todo, cfg["jobs"], render), len(todo)):
         add_record(path, record)
         if cache is not None:

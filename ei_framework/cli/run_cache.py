@@ -26,7 +26,7 @@ from pathlib import Path
 from typing import Any
 
 from ei_framework.api import ALLOCATORS, LEARNERS, METHODS, REWARDS, STATE_FEATURES, ConfigError
-from ei_framework.cli.resume import comparable
+from ei_framework.cli.resume import comparable, same_run
 from ei_framework.results_file import is_record, write_jsonl_atomically
 
 CODE_SUFFIXES = frozenset({".py", ".so", ".pyd", ".yaml"})
@@ -109,11 +109,7 @@ class RunCache:
             record = json.loads(lines[0]) if len(lines) == 1 else None
         except (OSError, ValueError):
             return None
-        if not (
-            is_record(record)
-            and record["seed"] == seed
-            and comparable(record["config"]) == comparable(config)
-        ):
+        if not (is_record(record) and same_run(record, comparable(config), seed)):
             return None
         return {**record, "config": config}
 
