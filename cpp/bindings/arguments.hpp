@@ -47,15 +47,15 @@ inline std::string fields_repr(const char* type, const std::vector<std::pair<con
   return out + ")";
 }
 
-/// A read-only property that is a numpy view of an array the bound object owns, kept alive by that object:
-/// Python reads the fleet's state and the graph's counts at every event, so they are never copied. A
-/// std::vector becomes a 1-D view; an Eigen matrix goes through pybind11's Eigen caster (include
-/// <pybind11/eigen.h> where one is bound), which makes a view of a const reference read-only.
 template <class T>
 struct is_std_vector : std::false_type {};
 template <class T, class A>
 struct is_std_vector<std::vector<T, A>> : std::true_type {};
 
+/// A read-only property that is a numpy view of an array the bound object owns, kept alive by that object:
+/// Python reads the fleet's state and the graph's counts at every event, so they are never copied. A
+/// std::vector becomes a 1-D view; an Eigen matrix goes through pybind11's Eigen caster (include
+/// <pybind11/eigen.h> where one is bound), which makes a view of a const reference read-only.
 template <class Class, class Array>
 void owned_view(py::class_<Class>& cls, const char* name, const Array& (Class::*getter)() const) {
   cls.def_property_readonly(name, [getter](py::object self) -> py::object {

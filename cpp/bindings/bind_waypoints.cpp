@@ -50,7 +50,6 @@ ei::WaypointGraph make_graph(const py::handle& positions, const py::handle& out_
                            flag_vector(is_storage, "is_storage"), crowding_penalty, max_expansions, seed);
 }
 
-/// A read-only int32 numpy view of one of the graph's vectors, kept alive by the graph object.
 }  // namespace
 
 void bind_waypoints(py::module_& m) {
