@@ -72,6 +72,36 @@ void owned_view(py::class_<Class>& cls, const char* name, const Array& (Class::*
   });
 }
 
+/// A member to bind under its own C++ name; EI_FIELD writes both from the one name, so that a Python attribute
+/// cannot drift from the member it reads. The functions below bind a list of them, packed several to a line.
+template <class Pointer>
+struct Field {
+  const char* name;
+  Pointer pointer;
+};
+#define EI_FIELD(Type, member) ::ei_bind::Field<decltype(&Type::member)>{#member, &Type::member}
+
+template <class Class, class... Pointers>
+void readwrite_fields(py::class_<Class>& cls, const Field<Pointers>&... fields) {
+  (cls.def_readwrite(fields.name, fields.pointer), ...);
+}
+
+template <class Class, class... Pointers>
+void readonly_fields(py::class_<Class>& cls, const Field<Pointers>&... fields) {
+  (cls.def_readonly(fields.name, fields.pointer), ...);
+}
+
+/// Read-only properties from const getters.
+template <class Class, class... Getters>
+void getter_properties(py::class_<Class>& cls, const Field<Getters>&... getters) {
+  (cls.def_property_readonly(getters.name, getters.pointer), ...);
+}
+
+template <class Class, class... Getters>
+void owned_views(py::class_<Class>& cls, const Field<Getters>&... getters) {
+  (owned_view(cls, getters.name, getters.pointer), ...);
+}
+
 using FloatArray = py::array_t<double, py::array::c_style>;
 
 /// Checks a float64 array argument (columns 0: shape (N,), else (N, columns)) and returns a C-contiguous,

@@ -51,6 +51,13 @@ class NestedFields {
     return *this;
   }
 
+  /// Fields whose Python name is their C++ name (EI_FIELD).
+  template <class... Pointers>
+  NestedFields& fields(const Field<Pointers>&... inner) {
+    (field(inner.name, inner.pointer), ...);
+    return *this;
+  }
+
  private:
   py::class_<ei::FleetParams>& cls_;
   Outer ei::FleetParams::*outer_;
@@ -144,28 +151,14 @@ void bind_fleet(py::module_& m) {
   bind_reflex(m);
 
   py::class_<ei::FleetParams> params(m, "FleetParams");
-  params
-      .def(py::init<>())
-      .def_readwrite("dt", &ei::FleetParams::dt)
-      .def_readwrite("reference_steps", &ei::FleetParams::reference_steps)
-      .def_readwrite("min_step", &ei::FleetParams::min_step)
-      .def_readwrite("max_step", &ei::FleetParams::max_step)
-      .def_readwrite("max_speed", &ei::FleetParams::max_speed)
-      .def_readwrite("max_accel", &ei::FleetParams::max_accel)
-      .def_readwrite("collision_penalty", &ei::FleetParams::collision_penalty)
-      .def_readwrite("arrival_tolerance", &ei::FleetParams::arrival_tolerance)
-      .def_readwrite("evade_wait_probability", &ei::FleetParams::evade_wait_probability)
-      .def_readwrite("evade_exit_probability", &ei::FleetParams::evade_exit_probability)
-      .def_readwrite("reference_dt", &ei::FleetParams::reference_dt)
-      .def_readwrite("conflict_commit", &ei::FleetParams::conflict_commit)
-      .def_readwrite("stuck_evaluations", &ei::FleetParams::stuck_evaluations)
-      .def_readwrite("cruise_estimate_quirk", &ei::FleetParams::cruise_estimate_quirk)
-      .def_readwrite("float_velocity_quirk", &ei::FleetParams::float_velocity_quirk)
-      .def_readwrite("quadtree_wait_quirk", &ei::FleetParams::quadtree_wait_quirk)
-      .def_readwrite("robot_interaction", &ei::FleetParams::robot_interaction)
-      .def_readwrite("bucket_interaction", &ei::FleetParams::bucket_interaction)
-      .def_readwrite("seed", &ei::FleetParams::seed)
-      .def_readwrite("stop_mask", &ei::FleetParams::stop_mask);
+  using P = ei::FleetParams;
+  params.def(py::init<>());
+  readwrite_fields(params, EI_FIELD(P, dt), EI_FIELD(P, reference_steps), EI_FIELD(P, min_step),
+      EI_FIELD(P, max_step), EI_FIELD(P, max_speed), EI_FIELD(P, max_accel), EI_FIELD(P, collision_penalty),
+      EI_FIELD(P, arrival_tolerance), EI_FIELD(P, evade_wait_probability), EI_FIELD(P, evade_exit_probability),
+      EI_FIELD(P, reference_dt), EI_FIELD(P, conflict_commit), EI_FIELD(P, stuck_evaluations),
+      EI_FIELD(P, cruise_estimate_quirk), EI_FIELD(P, float_velocity_quirk), EI_FIELD(P, quadtree_wait_quirk),
+      EI_FIELD(P, robot_interaction), EI_FIELD(P, bucket_interaction), EI_FIELD(P, seed), EI_FIELD(P, stop_mask));
   // Fields of the nested structs, flat in Python.
   NestedFields(params, &ei::FleetParams::map)
       .field("width", &ei::MapRect::width)
@@ -179,15 +172,11 @@ void bind_fleet(py::module_& m) {
       .field("south_wall_quirk", &ei::BestEvadeOptions::south_wall_quirk)
       .field("walls_alone_make_gap", &ei::BestEvadeOptions::walls_alone_make_gap);
   NestedFields(params, &ei::FleetParams::move_rules)
-      .field("arrival_first", &ei::MoveRules::arrival_first)
-      .field("commitment_evade_test_only", &ei::MoveRules::commitment_evade_test_only)
-      .field("evade_test_needs_sight", &ei::MoveRules::evade_test_needs_sight)
-      .field("lookahead_floor_radii", &ei::MoveRules::lookahead_floor_radii)
-      .field("horizon_floor", &ei::MoveRules::horizon_floor)
-      .field("stale_horizon_quirk", &ei::MoveRules::stale_horizon_quirk)
-      .field("scaled_cruise_estimate", &ei::MoveRules::scaled_cruise_estimate)
-      .field("evade_renews_commitment", &ei::MoveRules::evade_renews_commitment)
-      .field("evade_exit_resnaps", &ei::MoveRules::evade_exit_resnaps);
+      .fields(EI_FIELD(ei::MoveRules, arrival_first), EI_FIELD(ei::MoveRules, commitment_evade_test_only),
+          EI_FIELD(ei::MoveRules, evade_test_needs_sight), EI_FIELD(ei::MoveRules, lookahead_floor_radii),
+          EI_FIELD(ei::MoveRules, horizon_floor), EI_FIELD(ei::MoveRules, stale_horizon_quirk),
+          EI_FIELD(ei::MoveRules, scaled_cruise_estimate), EI_FIELD(ei::MoveRules, evade_renews_commitment),
+          EI_FIELD(ei::MoveRules, evade_exit_resnaps));
   // The greedy world's driver in one call: its move rules and its walls-alone gap seeking.
   params.def("use_driver_rules", [](ei::FleetParams& p) {
     p.move_rules = ei::MoveRules::driver();
@@ -195,6 +184,7 @@ void bind_fleet(py::module_& m) {
   });
 
   py::class_<ei::Fleet> fleet(m, "Fleet");
+  using F = ei::Fleet;
   fleet
       .def(py::init([](const ei::FleetParams& params, const Discs& robots, const Discs& buckets) {
              map_rect(params.map.width, params.map.height);
@@ -316,33 +306,16 @@ void bind_fleet(py::module_& m) {
       .def(
           "cone_obstacle", [](const ei::Fleet& f, int robot) { const ei::Obstacle o = f.cone_obstacle_of(robot);
             return py::make_tuple(static_cast<int>(o.kind), o.index, o.distance); },
-          py::arg("robot"))
-      .def_property_readonly("time", &ei::Fleet::time)
-      .def_property_readonly("steps_taken", &ei::Fleet::steps_taken)
-      .def_property_readonly("robot_count", &ei::Fleet::robot_count)
-      .def_property_readonly("bucket_count", &ei::Fleet::bucket_count)
-      .def_property_readonly("params", &ei::Fleet::params);
+          py::arg("robot"));
+  getter_properties(fleet, EI_FIELD(F, time), EI_FIELD(F, steps_taken), EI_FIELD(F, robot_count),
+      EI_FIELD(F, bucket_count), EI_FIELD(F, params));
   // Read-only numpy views of the fleet state, valid while the fleet lives.
-  owned_view(fleet, "positions", &ei::Fleet::positions);
-  owned_view(fleet, "velocities", &ei::Fleet::velocities);
-  owned_view(fleet, "headings", &ei::Fleet::headings);
-  owned_view(fleet, "target_speeds", &ei::Fleet::target_speeds);
-  owned_view(fleet, "goals", &ei::Fleet::goals);
-  owned_view(fleet, "frozen_until", &ei::Fleet::frozen_until);
-  owned_view(fleet, "distance_travelled", &ei::Fleet::distance_travelled);
-  owned_view(fleet, "last_conflict_time", &ei::Fleet::last_conflict_time);
-  owned_view(fleet, "last_resume_time", &ei::Fleet::last_resume_time);
-  owned_view(fleet, "collisions", &ei::Fleet::collisions);
-  owned_view(fleet, "carrying", &ei::Fleet::carrying);
-  owned_view(fleet, "task_kinds", &ei::Fleet::task_kinds);
-  owned_view(fleet, "manoeuvre_kinds", &ei::Fleet::manoeuvre_kinds);
-  owned_view(fleet, "bucket_positions", &ei::Fleet::bucket_positions);
-  owned_view(fleet, "aggression", &ei::Fleet::aggression);
-  owned_view(fleet, "bucket_carriers", &ei::Fleet::bucket_carriers);
-  owned_view(fleet, "robot_radii", &ei::Fleet::robot_radii);
-  owned_view(fleet, "bucket_radii", &ei::Fleet::bucket_radii);
-  owned_view(fleet, "current_waypoints", &ei::Fleet::current_waypoints);
-  owned_view(fleet, "route_destinations", &ei::Fleet::route_destinations);
+  owned_views(fleet, EI_FIELD(F, positions), EI_FIELD(F, velocities), EI_FIELD(F, headings),
+      EI_FIELD(F, target_speeds), EI_FIELD(F, goals), EI_FIELD(F, frozen_until), EI_FIELD(F, distance_travelled),
+      EI_FIELD(F, last_conflict_time), EI_FIELD(F, last_resume_time), EI_FIELD(F, collisions), EI_FIELD(F, carrying),
+      EI_FIELD(F, task_kinds), EI_FIELD(F, manoeuvre_kinds), EI_FIELD(F, bucket_positions), EI_FIELD(F, aggression),
+      EI_FIELD(F, bucket_carriers), EI_FIELD(F, robot_radii), EI_FIELD(F, bucket_radii),
+      EI_FIELD(F, current_waypoints), EI_FIELD(F, route_destinations));
 }
 
 }  // namespace ei_bind

@@ -262,7 +262,8 @@ void bind_dynamic_window(py::module_& m) {
 
   // Immutable, like Reflex: checked once, when made.
   const ei::DynamicWindowParams defaults;
-  py::class_<ei::DynamicWindowParams>(m, "DynamicWindowParams")
+  py::class_<ei::DynamicWindowParams> window_params(m, "DynamicWindowParams");
+  window_params
       .def(py::init([](double max_speed, double max_accel, double window, double horizon, int headings, int speeds,
                        double weight_goal, double weight_clearance, double weight_speed, double clearance_cap) {
              const ei::DynamicWindowParams p{max_speed,   max_accel,        window,       horizon,      headings,
@@ -275,31 +276,23 @@ void bind_dynamic_window(py::module_& m) {
            py::arg("window") = defaults.window, py::arg("horizon") = defaults.horizon,
            py::arg("headings") = defaults.headings, py::arg("speeds") = defaults.speeds,
            py::arg("weight_goal") = defaults.weight_goal, py::arg("weight_clearance") = defaults.weight_clearance,
-           py::arg("weight_speed") = defaults.weight_speed, py::arg("clearance_cap") = defaults.clearance_cap)
-      .def_property_readonly("max_speed", [](const ei::DynamicWindowParams& p) { return p.max_speed; })
-      .def_property_readonly("max_accel", [](const ei::DynamicWindowParams& p) { return p.max_accel; })
-      .def_property_readonly("window", [](const ei::DynamicWindowParams& p) { return p.window; })
-      .def_property_readonly("horizon", [](const ei::DynamicWindowParams& p) { return p.horizon; })
-      .def_property_readonly("headings", [](const ei::DynamicWindowParams& p) { return p.headings; })
-      .def_property_readonly("speeds", [](const ei::DynamicWindowParams& p) { return p.speeds; })
-      .def_property_readonly("weight_goal", [](const ei::DynamicWindowParams& p) { return p.weight_goal; })
-      .def_property_readonly("weight_clearance", [](const ei::DynamicWindowParams& p) { return p.weight_clearance; })
-      .def_property_readonly("weight_speed", [](const ei::DynamicWindowParams& p) { return p.weight_speed; })
-      .def_property_readonly("clearance_cap", [](const ei::DynamicWindowParams& p) { return p.clearance_cap; });
+           py::arg("weight_speed") = defaults.weight_speed, py::arg("clearance_cap") = defaults.clearance_cap);
+  using W = ei::DynamicWindowParams;
+  readonly_fields(window_params, EI_FIELD(W, max_speed), EI_FIELD(W, max_accel), EI_FIELD(W, window),
+      EI_FIELD(W, horizon), EI_FIELD(W, headings), EI_FIELD(W, speeds), EI_FIELD(W, weight_goal),
+      EI_FIELD(W, weight_clearance), EI_FIELD(W, weight_speed), EI_FIELD(W, clearance_cap));
 
-  py::class_<ei::DynamicWindowResult>(m, "DynamicWindowResult")
-      .def_readonly("found", &ei::DynamicWindowResult::found)
-      .def_readonly("heading", &ei::DynamicWindowResult::heading)
-      .def_readonly("speed", &ei::DynamicWindowResult::speed)
-      .def_readonly("score", &ei::DynamicWindowResult::score)
-      .def_readonly("candidates_kept", &ei::DynamicWindowResult::candidates_kept)
-      .def("__repr__", [](const ei::DynamicWindowResult& r) {
-        return fields_repr("DynamicWindowResult", {{"found", py::bool_(r.found)},
-                                                   {"heading", py::float_(r.heading)},
-                                                   {"speed", py::float_(r.speed)},
-                                                   {"score", py::float_(r.score)},
-                                                   {"candidates_kept", py::int_(r.candidates_kept)}});
-      });
+  py::class_<ei::DynamicWindowResult> window_result(m, "DynamicWindowResult");
+  using R = ei::DynamicWindowResult;
+  readonly_fields(window_result, EI_FIELD(R, found), EI_FIELD(R, heading), EI_FIELD(R, speed), EI_FIELD(R, score),
+      EI_FIELD(R, candidates_kept));
+  window_result.def("__repr__", [](const ei::DynamicWindowResult& r) {
+    return fields_repr("DynamicWindowResult", {{"found", py::bool_(r.found)},
+                                               {"heading", py::float_(r.heading)},
+                                               {"speed", py::float_(r.speed)},
+                                               {"score", py::float_(r.score)},
+                                               {"candidates_kept", py::int_(r.candidates_kept)}});
+  });
 
   m.def(
       "evaluate_dynamic_window",

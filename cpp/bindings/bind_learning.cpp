@@ -54,30 +54,28 @@ void bind_learning(py::module_& m) {
           },
           py::arg("x"), py::arg("y"), py::arg("heading"), py::arg("task"));
 
-  py::class_<ei::LearnerParams>(m, "LearnerParams")
+  py::class_<ei::LearnerParams> learner_params(m, "LearnerParams");
+  learner_params
       .def(py::init([](double rho, double epsilon, double gamma, bool multistate, std::vector<int> classes,
                        bool mersenne) {
              return ei::LearnerParams{rho, epsilon, gamma, multistate, std::move(classes), mersenne};
            }),
            py::arg("rho") = ei::LearnerParams{}.rho, py::arg("epsilon") = ei::LearnerParams{}.epsilon,
            py::arg("gamma") = ei::LearnerParams{}.gamma, py::arg("multistate") = ei::LearnerParams{}.multistate,
-           py::arg("classes") = std::vector<int>{}, py::arg("mersenne") = false)
-      .def_readwrite("rho", &ei::LearnerParams::rho)
-      .def_readwrite("epsilon", &ei::LearnerParams::epsilon)
-      .def_readwrite("gamma", &ei::LearnerParams::gamma)
-      .def_readwrite("multistate", &ei::LearnerParams::multistate)
-      .def_readwrite("classes", &ei::LearnerParams::classes)
-      .def_readwrite("mersenne", &ei::LearnerParams::mersenne)
-      .def("__repr__", [](const ei::LearnerParams& p) {
-        // The hierarchical fields only when set, so a flat learner's repr stays short.
-        std::vector<std::pair<const char*, py::object>> fields{{"rho", py::float_(p.rho)},
-                                                               {"epsilon", py::float_(p.epsilon)},
-                                                               {"gamma", py::float_(p.gamma)},
-                                                               {"multistate", py::bool_(p.multistate)}};
-        if (!p.classes.empty()) fields.emplace_back("classes", py::cast(p.classes));
-        if (p.mersenne) fields.emplace_back("mersenne", py::bool_(true));
-        return fields_repr("LearnerParams", fields);
-      });
+           py::arg("classes") = std::vector<int>{}, py::arg("mersenne") = false);
+  using L = ei::LearnerParams;
+  readwrite_fields(learner_params, EI_FIELD(L, rho), EI_FIELD(L, epsilon), EI_FIELD(L, gamma),
+      EI_FIELD(L, multistate), EI_FIELD(L, classes), EI_FIELD(L, mersenne));
+  learner_params.def("__repr__", [](const ei::LearnerParams& p) {
+    // The hierarchical fields only when set, so a flat learner's repr stays short.
+    std::vector<std::pair<const char*, py::object>> fields{{"rho", py::float_(p.rho)},
+                                                           {"epsilon", py::float_(p.epsilon)},
+                                                           {"gamma", py::float_(p.gamma)},
+                                                           {"multistate", py::bool_(p.multistate)}};
+    if (!p.classes.empty()) fields.emplace_back("classes", py::cast(p.classes));
+    if (p.mersenne) fields.emplace_back("mersenne", py::bool_(true));
+    return fields_repr("LearnerParams", fields);
+  });
 }
 
 }  // namespace ei_bind

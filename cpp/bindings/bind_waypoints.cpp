@@ -66,14 +66,11 @@ void bind_waypoints(py::module_& m) {
       .def("remove_robot", &ei::WaypointGraph::remove_robot, py::arg("waypoint"))
       .def("set_robot_count", &ei::WaypointGraph::set_robot_count, py::arg("waypoint"), py::arg("count"))
       .def("clear_robot_counts", &ei::WaypointGraph::clear_robot_counts)
-      .def("is_storage", &ei::WaypointGraph::is_storage, py::arg("waypoint"))
-      .def_property_readonly("waypoint_count", &ei::WaypointGraph::waypoint_count)
-      .def_property_readonly("edge_count", &ei::WaypointGraph::edge_count)
-      .def_property_readonly("crowding_penalty", &ei::WaypointGraph::crowding_penalty)
-      .def_property_readonly("max_expansions", &ei::WaypointGraph::max_expansions)
-      .def_property_readonly("seed", &ei::WaypointGraph::seed);
-  owned_view(cls, "robot_counts", &ei::WaypointGraph::robot_counts);
-  owned_view(cls, "tie_priority", &ei::WaypointGraph::tie_priority);
+      .def("is_storage", &ei::WaypointGraph::is_storage, py::arg("waypoint"));
+  using G = ei::WaypointGraph;
+  getter_properties(cls, EI_FIELD(G, waypoint_count), EI_FIELD(G, edge_count), EI_FIELD(G, crowding_penalty),
+      EI_FIELD(G, max_expansions), EI_FIELD(G, seed));
+  owned_views(cls, EI_FIELD(G, robot_counts), EI_FIELD(G, tie_priority));
 }
 
 }  // namespace ei_bind
