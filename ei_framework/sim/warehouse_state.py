@@ -39,9 +39,10 @@ class WarehouseState:
         self._releases = warehouse.config.n_buckets
         self.word_station_xy = np.array([s.xy for s in warehouse.word_stations])
         self.letter_station_xy = np.array([s.xy for s in warehouse.letter_stations])
-        # A view into kernel memory, valid for the fleet's life; fetched once, as the property makes a new
-        # numpy object at every access and carried_bucket runs several times per task.
+        # Views into kernel memory, valid for the fleet's life; fetched once, as the fleet's properties make a
+        # new numpy object at every access, and these are read several times per task.
         self._carrying = fleet.carrying
+        self._positions = fleet.positions
 
     # ---- reading: robots
     @property
@@ -52,7 +53,7 @@ class WarehouseState:
     @property
     def robot_positions(self) -> npt.NDArray[np.float64]:
         """Robot centres now, (N, 2) map units (a read-only view into the kernel)."""
-        return self.fleet.positions
+        return self._positions
 
     @property
     def robot_headings(self) -> npt.NDArray[np.float64]:

@@ -99,12 +99,30 @@ class GreedyReference(TaskAllocator):
         # The spot each robot was sent to store its bucket at, until it sets it down (section 8.7).
         self._reserved_spot = np.full(view.robot_count, NONE, dtype=np.int64)
         self._legs = StaticLegs(self.graph)
+        # A small move's amplitude, its margin off the map edges, and the upper bounds of x and y (map units).
+        config = view.config
+        r = config.robot_radius
+        margin = params.random_move_margin_robot_radii * r
+        self._small_move = (
+            2 * params.random_move_robot_radii * r,
+            margin,
+            config.map_width - margin,
+            config.map_height - margin,
+        )
 
     # ---- section 8.2: modes
     def next_task(self, robot: int) -> Task:
         """Try the mode's preferred kind of work, then the other kind (switching mode), else move away."""
         # Read once for both searches: a search that finds nothing claims no bucket.
-        idle = self.graph.idle_stored_buckets_by_release()
+        view = self.graph
+        idle = view.idle_stored_buckets_by_release()
+        if not idle and view.carried_bucket(robot) < 0:
+            # Nothing to carry and nothing to fetch with, in either mode: both searches fail and the mode
+            # stays, the delivery search having rotated the head request. This is nearly every request of a
+            # crowded run (docs/performance.md, session 12), so it skips the two searches' set-up.
+            if view.word_manager.has_open_requests:
+                view.requeue_request(0)
+            return self._move_a_little(robot)
         if self._deliver_mode[robot]:
             task = self._delivery(robot, idle)
             if task is None and (task := self._letter_trip(robot, idle)) is not None:
@@ -246,21 +264,19 @@ class GreedyReference(TaskAllocator):
     # ---- sections 8.5 and 8.6: storing and random small moves
     def _out_of_the_way(self, robot: int) -> Task:
         """Store a carried bucket at the closest free spot; an empty robot moves a little, off the edges."""
-        view = self.graph
-        if view.carried_bucket(robot) >= 0:
+        if self.graph.carried_bucket(robot) >= 0:
             return self._store(robot, self._closest_free_spot(robot))
-        config = view.config
-        r = config.robot_radius
-        amplitude = 2 * self.params.random_move_robot_radii * r
-        x, y = view.robot_positions[robot].tolist()
+        return self._move_a_little(robot)
+
+    def _move_a_little(self, robot: int) -> Roam:
+        """An empty robot's random small move, clamped off the map edges (section 8.6)."""
+        amplitude, margin, x_high, y_high = self._small_move
+        x, y = self.graph.robot_positions[robot].tolist()
         dx, dy = self.rng.random(2).tolist()  # x drawn before y, as in the reference
         x += amplitude * (dx - 0.5)
         y += amplitude * (dy - 0.5)
-        margin = self.params.random_move_margin_robot_radii * r
         # Raise to the margin first, then lower: on a map narrower than two margins the far bound wins.
-        x = min(max(x, margin), config.map_width - margin)
-        y = min(max(y, margin), config.map_height - margin)
-        return Roam(x, y)
+        return Roam(min(max(x, margin), x_high), min(max(y, margin), y_high))
 
     def _closest_free_spot(self, robot: int) -> int:
         """The free spot whose waypoint is nearest the robot; on a tie the first in free-spot order."""
