@@ -73,7 +73,7 @@ def finished_records(path: Path, config: dict[str, Any], seeds: list[int]) -> li
     kept: dict[int, dict[str, Any]] = {}
     for record in records:
         seed = record["seed"]
-        if seed in wanted and seed not in kept and comparable(record["config"]) == mine:
+        if seed in wanted and seed not in kept and same_run(record, mine, seed):
             kept[seed] = record
     return [kept[s] for s in sorted(kept)]
 
