@@ -21,7 +21,7 @@ import secrets
 from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeGuard
 
 RESULTS_SUFFIX = ".jsonl"
 
@@ -56,7 +56,7 @@ def read_jsonl(path: Path) -> list[dict[str, Any]]:
         return [json.loads(line) for line in source if line.strip()]
 
 
-def is_record(value: object) -> bool:
+def is_record(value: object) -> TypeGuard[dict[str, Any]]:
     """A results record: a JSON object with an integer ``seed`` and a ``config`` object."""
     return (
         isinstance(value, dict)

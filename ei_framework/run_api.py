@@ -144,7 +144,7 @@ def run(
     return _simulate(specs, cfg["jobs"])
 
 
-def _simulate(specs: list[Any], jobs: int) -> list[dict[str, Any]]:
+def _simulate(specs: Sequence[Any], jobs: int) -> list[dict[str, Any]]:
     """The replications' records in seed order, on ``jobs`` processes as ``ei-run`` runs them."""
     from ei_framework.cli.run import run_one
 

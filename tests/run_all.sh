@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The whole test suite: ruff, pytest on the installed package, and the C++ tests under ctest.
+# The whole test suite: ruff, mypy, pytest on the installed package, and the C++ tests under ctest.
 # Run after `pip install '.[test]'`; exits non-zero if any part fails.
 set -uo pipefail
 
@@ -29,6 +29,9 @@ install_gtest() {
 echo "== ruff check, ruff format --check"
 ruff check . || failed+=(ruff)
 ruff format --check . || failed+=(ruff-format)
+
+echo "== mypy (pyproject.toml says which packages)"
+mypy || failed+=(mypy)
 
 # The pytest script, unlike `python -m pytest`, does not put the current directory first on sys.path,
 # and pytest's --import-mode=append (pyproject.toml) puts the repository root, which the tests package

@@ -37,11 +37,11 @@ from ei_framework.api.view import (
 from ei_framework.world.config import WorldConfig
 from ei_framework.world.orders import AvailableBundle, OpenRequest
 
-METHODS: Registry = Registry("method", CoordinationMethod)
-ALLOCATORS: Registry = Registry("allocator", TaskAllocator)
-LEARNERS: Registry = Registry("learner", Learner)
-REWARDS: Registry = Registry("reward", Reward)
-STATE_FEATURES: Registry = Registry("state feature", StateFeature)
+METHODS: Registry[type[CoordinationMethod]] = Registry("method", CoordinationMethod)
+ALLOCATORS: Registry[type[TaskAllocator]] = Registry("allocator", TaskAllocator)
+LEARNERS: Registry[type[Learner]] = Registry("learner", Learner)
+REWARDS: Registry[type[Reward]] = Registry("reward", Reward)
+STATE_FEATURES: Registry[type[StateFeature]] = Registry("state feature", StateFeature)
 
 register_method = METHODS.register
 register_allocator = ALLOCATORS.register

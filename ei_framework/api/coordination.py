@@ -60,7 +60,7 @@ class CoordinationMethod(abc.ABC):
         self.rng = rng
 
     @classmethod
-    def contract_problem(cls, method: type) -> str | None:
+    def contract_problem(cls, method: type[CoordinationMethod]) -> str | None:
         """Why ``method`` cannot answer a conflict, or None: it must define ``reflex`` or ``respond``."""
         if method.reflex is CoordinationMethod.reflex and method.respond is CoordinationMethod.respond:
             return "defines neither reflex() nor respond(), so it has no answer to a conflict"

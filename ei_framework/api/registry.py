@@ -27,7 +27,7 @@ class Registry(Generic[T]):
     def __init__(self, kind: str, base: type) -> None:
         self.kind = kind
         self.base = base
-        self._classes: dict[str, type] = {}
+        self._classes: dict[str, T] = {}
 
     def register(self, name: str) -> Callable[[T], T]:
         """Class decorator; checks the class at import time, so a broken plugin fails loudly and early."""
@@ -61,7 +61,7 @@ class Registry(Generic[T]):
 
         return decorate
 
-    def get(self, name: str) -> type:
+    def get(self, name: str) -> T:
         """The class registered as ``name``; an unknown name lists the allowed ones."""
         load_plugins()
         try:
@@ -79,7 +79,7 @@ class Registry(Generic[T]):
         load_plugins()
         return sorted(self._classes)
 
-    def items(self) -> Iterator[tuple[str, type]]:
+    def items(self) -> Iterator[tuple[str, T]]:
         """(name, class) pairs, sorted by name."""
         load_plugins()
         for name in sorted(self._classes):

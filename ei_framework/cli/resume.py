@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 import logging
 import traceback
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -59,7 +60,7 @@ def same_run(record: dict[str, Any], mine: dict[str, Any], seed: int) -> bool:
     return record.get("seed") == seed and comparable(record.get("config", {})) == mine
 
 
-def finished_records(path: Path, config: dict[str, Any], seeds: list[int]) -> list[dict[str, Any]]:
+def finished_records(path: Path, config: dict[str, Any], seeds: Sequence[int]) -> list[dict[str, Any]]:
     """The records of ``path`` that belong to ``config`` and one of ``seeds``, one per seed, by seed.
 
     Records of other configs or other seeds stay in the file untouched (two jobs may share a folder; the

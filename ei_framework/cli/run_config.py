@@ -138,7 +138,7 @@ def _actions(cfg: dict[str, Any]) -> tuple[str, tuple[PluginChoice, ...]]:
             f"actions={name} has no actions: actions.methods (or actions.sweep) must list at least one "
             f"method; use actions={NO_ACTION_SET} to run the single method of the method group"
         )
-    choices = []
+    choices: list[PluginChoice] = []
     for k, entry in enumerate(methods):
         if not isinstance(entry, dict):
             raise ConfigError(

@@ -48,7 +48,7 @@ def _feature(choice: Any, world: Any) -> Any:
     return cls(choice.params if choice.params is not None else cls.Params(), world)
 
 
-class WarehouseEnv(AECEnv):  # type: ignore[misc]
+class WarehouseEnv(AECEnv):
     """PettingZoo AEC environment over one configured warehouse run per episode.
 
     Args:

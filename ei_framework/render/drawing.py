@@ -229,7 +229,7 @@ def render_frame_rgb(frame: Frame, size_px: tuple[int, int] = SIZE_PX) -> np.nda
     picture.show(frame)
     canvas = picture.figure.canvas
     canvas.draw()
-    return np.asarray(canvas.buffer_rgba())[..., :3].copy()  # type: ignore[attr-defined]
+    return np.asarray(canvas.buffer_rgba())[..., :3].copy()
 
 
 def render_gif(

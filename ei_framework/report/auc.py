@@ -5,12 +5,13 @@ from __future__ import annotations
 import json
 import statistics
 from collections import defaultdict
+from collections.abc import Sequence
 from typing import Any
 
 from ei_framework.report.series import SETTINGS, MixedSettingsError, differing_keys
 
 
-def trapezoid(xs: list[float], ys: list[float]) -> float:
+def trapezoid(xs: Sequence[float], ys: Sequence[float]) -> float:
     """Area under the piecewise-linear curve through (xs, ys), xs ascending."""
     return sum((x1 - x0) * (y0 + y1) / 2 for x0, x1, y0, y1 in zip(xs, xs[1:], ys, ys[1:], strict=False))
 

@@ -174,7 +174,7 @@ def caption(series: list[Series], metric: str, error: str) -> str:
     counts = [len(values) for s in series for values in s.points.values()]
     seeds = sorted({seed for s in series for values in s.points.values() for seed, _ in values})
     parts = [f"Mean {metric} per point; error bars: {ERROR_TEXT[error]}."]
-    warmups = [s.settings.get("warmup") for s in series if _numeric(s.settings.get("warmup"))]
+    warmups = [float(s.settings["warmup"]) for s in series if _numeric(s.settings.get("warmup"))]
     if durations and windows:
         warm = ""
         if any(w > 0 for w in warmups):

@@ -97,7 +97,7 @@ def load_records(root: Path, warn: Callable[[str], None] | None = None) -> list[
     (default: standard error), naming the file and how many.
     """
     root = Path(root)
-    found = []
+    found: list[tuple[str, dict[str, Any]]] = []
     for path in sorted(root.rglob(RESULTS_NAME)):
         job = str(path.parent.relative_to(root))
         records, bad = read_records(path)

@@ -47,7 +47,7 @@ LOG_DRAIN_INTERVAL_S = 120.0
 while keeping the fixed cost of a read (a few numpy calls) small beside a small fleet's run."""
 
 
-def _params(cls: type, choice: PluginChoice) -> Any:
+def _params(cls: type[Any], choice: PluginChoice) -> Any:
     """A choice's parameters; None (a RunSpec built in code with a default) means the plugin's defaults."""
     return choice.params if choice.params is not None else cls.Params()
 
@@ -87,16 +87,12 @@ class Simulation:
         else:
             self.warehouse = build_warehouse(world, world_rng)
         # Section 2.8: the simple world's rule around the greedy world's stations and stored buckets.
-        around = (
-            {
-                "stations": np.array([s.xy for s in self._all_stations()]),
-                "buckets": self.warehouse.bucket_positions,
-            }
-            if greedy
-            else {}
-        )
+        stations = np.array([s.xy for s in self._all_stations()]) if greedy else None
+        buckets = self.warehouse.bucket_positions if greedy else None
         try:
-            robots = initial_robot_positions(world, spec.robots, place_rng, **around)
+            robots = initial_robot_positions(
+                world, spec.robots, place_rng, stations=stations, buckets=buckets
+            )
         except ValueError as error:
             raise ConfigError(f"robots={spec.robots}: the map has no room for them ({error})") from None
         params = fleet_params(

@@ -96,8 +96,11 @@ class WarehouseState:
 
     @property
     def storage(self) -> StorageSpots:
-        """Storage spots and their free FIFO."""
-        return self.warehouse.storage
+        """Storage spots and their free FIFO (the greedy world's state overrides this with its own books)."""
+        storage = self.warehouse.storage
+        if not isinstance(storage, StorageSpots):
+            raise TypeError("the simple world's state was given the greedy world's storage: use GreedyState")
+        return storage
 
     # ---- reading: buckets
     @property
@@ -162,7 +165,7 @@ class WarehouseState:
         bucket = self.carried_bucket(robot)
         if bucket < 0:
             raise ValueError(f"robot {robot} carries no bucket to store")
-        spot = self.warehouse.storage.reserve_oldest()
+        spot = self.storage.reserve_oldest()
         return None if spot is None else StoreBucket(bucket, spot)
 
     def claim_spot(self, robot: int, spot: int) -> StoreBucket:
@@ -170,7 +173,7 @@ class WarehouseState:
         bucket = self.carried_bucket(robot)
         if bucket < 0:
             raise ValueError(f"robot {robot} carries no bucket to store")
-        if not self.warehouse.storage.reserve(spot):
+        if not self.storage.reserve(spot):
             raise ValueError(f"storage spot {spot} is not free")
         return StoreBucket(bucket, spot)
 
@@ -240,7 +243,7 @@ class WarehouseState:
         bucket = self.carried_bucket(robot)
         if bucket < 0:
             raise ValueError(f"robot {robot} carries no bucket")
-        storage = self.warehouse.storage
+        storage = self.storage
         if storage.spot_of(bucket) is not None:
             raise ValueError(f"carried bucket {bucket} still holds spot {storage.spot_of(bucket)}")
         spot = storage.reserve_oldest()

@@ -64,7 +64,7 @@ class StationsWithRoom(Generic[_S]):
 
     def __init__(self, stations: Sequence[_S]) -> None:
         self._stations = list(stations)
-        self._position = {station: k for k, station in enumerate(self._stations)}
+        self._position: dict[Station, int] = {station: k for k, station in enumerate(self._stations)}
         self._candidates = set(range(len(self._stations)))
         for station in self._stations:
             station.room_listeners.append(self._room_freed)

@@ -94,7 +94,7 @@ class GreedyReference(TaskAllocator):
                 "waypoints, robots per waypoint), which this world does not have"
             )
         super().__init__(params, view, rng)
-        self.graph: GreedyView = view  # type: ignore[assignment]  # checked just above
+        self.graph: GreedyView = view  # narrowed by the isinstance check above
         self._deliver_mode = np.ones(view.robot_count, dtype=bool)
         # The spot each robot was sent to store its bucket at, until it sets it down (section 8.7).
         self._reserved_spot = np.full(view.robot_count, NONE, dtype=np.int64)
