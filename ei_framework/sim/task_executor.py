@@ -107,13 +107,8 @@ class TaskExecutor:
         self.tasks[robot] = task
         if self.on_task_change is not None:
             self.on_task_change(robot)
-        self.shares.task_started(robot, task.kind, now)
-        if type(task) is Roam:
-            # One step, and the queue is empty here already: the greedy world's idle robots take this path at
-            # nearly every event of a crowded run, so it skips building and popping a queue.
-            self._start_step(robot, MoveStep(task.x, task.y), now)
-            return
         self.steps[robot] = deque(self._expand(robot, task))
+        self.shares.task_started(robot, task.kind, now)
         self._advance(robot, now)
 
     def _abort_task(self, robot: int, now: float) -> None:

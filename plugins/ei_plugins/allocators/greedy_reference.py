@@ -117,11 +117,11 @@ class GreedyReference(TaskAllocator):
         view = self.graph
         idle = view.idle_stored_buckets_by_release()
         if not idle and view.carried_bucket(robot) < 0:
-            # Nothing to carry and nothing to fetch with, in either mode: both searches fail and the mode
-            # stays, the delivery search having rotated the head request. This is nearly every request of a
-            # crowded run (docs/performance.md, session 12), so it skips the two searches' set-up.
-            if view.word_manager.has_open_requests:
-                view.requeue_request(0)
+            # Nothing to carry and nothing to fetch with: in either mode the letter trip fails at once and the
+            # delivery search fails after rotating the head request, and the mode stays. This is nearly every
+            # request of a crowded run (docs/performance.md, session 12), so the letter trip is not asked.
+            if self._delivery(robot, idle) is not None:
+                raise RuntimeError(f"robot {robot} was given a delivery with no bucket to carry or fetch")
             return self._move_a_little(robot)
         if self._deliver_mode[robot]:
             task = self._delivery(robot, idle)
